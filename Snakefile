@@ -4,17 +4,21 @@
 #   store/stiffness/{stiffness_key}.parquet      keyed by everything that can change the bytes
 #   store/response/{dynamics_key}.parquet
 #   store/analysis/{analysis_key}/{steady,poincare,spectrum,metrics}.parquet
+#   store/sweep/{batch_key}/{points,poincare}.parquet
 #   cases/{case}/*.parquet                        human-facing copies per configured case
 #   summary.parquet                               one row of metrics per case
-#   figures/*.png, *.svg                          one per paper figure
-#   sweeps/{sweep}/{points,poincare}.parquet      parameter sweeps (store/sweep/{batch_key}/ behind them)
-#   report.html                                   claims vs computed values, figures, provenance
+#   figures/*.png, *.svg                          the paper's figures and the sweeps'
+#   sweeps/{sweep}/{points,poincare}.parquet      parameter sweeps, labelled
+#   report.html, claims.parquet                   claims vs computed values, figures, provenance
 #   logs/{rule}/...                               one log per job
 import os
 
+
 configfile: "config/config.yaml"
 
+
 os.environ.setdefault("NUMBA_CACHE_DIR", os.path.abspath(".cache/numba"))
+
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/stiffness.smk"
@@ -28,7 +32,7 @@ rule all:
     input:
         case_files(),
         "results/summary.parquet",
-        figure_files(),
+        case_figure_files(),
         "results/report.html",
         "results/claims.parquet",
         sweep_outputs(SWEEPS),

@@ -69,7 +69,7 @@ sweeps:
     lyapunov: true
     span_mesh_periods: 200
     transient_mesh_periods: 120
-    batch_size: 20
+    batch_size: 40            # one job per branch (case x direction)
   coating_map:        # design map: coating modulus x mesh frequency (210 GPa = uncoated is on the grid)
     parameter: coating_E_GPa
     start: 45.0
@@ -78,7 +78,7 @@ sweeps:
     parameter_y: mesh_frequency_Hz
     values_y: [400.0, 1000.0, 2000.0, 3000.0, 4000.0, 5000.0, 6000.0, 7000.0, 8000.0]
     cases: [uncoated]
-    batch_size: 24
+    batch_size: 54
 
 # Full-size sweeps: `snakemake -j2 sweeps_full` (not part of `all`).
 sweeps_full:

@@ -5,10 +5,10 @@ import shutil
 
 import pytest
 
-from coatgear import config as cfgmod
-from coatgear.config import ConfigError, load_config, plan_cases, source_hash, validate_config
+from coatgear.config import ConfigError, codehash, load_config, plan_cases, validate_config
+from coatgear.config.codehash import STAGE_MODULES, source_hash
 
-REPO_CONFIG = cfgmod.PACKAGE_DIR.parents[1] / "config" / "config.yaml"
+REPO_CONFIG = codehash.PACKAGE_DIR.parents[1] / "config" / "config.yaml"
 
 
 @pytest.fixture(scope="module")
@@ -62,19 +62,52 @@ def test_missing_table_file_names_the_case(cfg, tmp_path):
         plan_cases(c, tmp_path)
 
 
-def test_code_hash_follows_the_stage_sources(tmp_path, monkeypatch):
+def _hashes_after_editing(tmp_path, monkeypatch, relative: str | None) -> dict:
+    """Every stage's code hash in a copy of the package, after appending a comment to one file."""
     copy_dir = tmp_path / "coatgear"
-    shutil.copytree(cfgmod.PACKAGE_DIR, copy_dir, ignore=shutil.ignore_patterns("__pycache__"))
-    monkeypatch.setattr(cfgmod, "PACKAGE_DIR", copy_dir)
-    before = {s: source_hash(s) for s in cfgmod.STAGE_SOURCES}
-    report = copy_dir / "report.py"
-    report.write_text(report.read_text() + "\n# changed\n")
-    after = {s: source_hash(s) for s in cfgmod.STAGE_SOURCES}
-    changed = {s for s in before if before[s] != after[s]}
-    assert changed == {"report"}  # a report change reruns the report only
-    kernel = copy_dir / "dynamics" / "kernel.py"
-    kernel.write_text(kernel.read_text() + "\n# changed\n")
-    assert source_hash("dynamics") != after["dynamics"] and source_hash("stiffness") == after["stiffness"]
+    if not copy_dir.exists():
+        shutil.copytree(codehash.PACKAGE_DIR, copy_dir, ignore=shutil.ignore_patterns("__pycache__"))
+    monkeypatch.setattr(codehash, "PACKAGE_DIR", copy_dir)
+    if relative:
+        f = copy_dir / relative
+        f.write_text(f.read_text() + "\n# changed\n")
+    codehash.source_hash.cache_clear()
+    codehash.direct_imports.cache_clear()
+    try:
+        return {s: source_hash(s) for s in STAGE_MODULES}
+    finally:
+        codehash.source_hash.cache_clear()
+        codehash.direct_imports.cache_clear()
+
+
+@pytest.mark.parametrize("relative, expected", [
+    ("report/claims.py", {"report"}),
+    ("figures/paper.py", {"figures"}),
+    ("dynamics/kernel.py", {"dynamics", "sweep"}),
+    ("stiffness/coating.py", {"stiffness", "sweep"}),
+    ("analysis/spectrum.py", {"analysis", "sweep"}),
+    ("_version.py", set(STAGE_MODULES)),  # the version is written into every table
+    ("__init__.py", set()),  # the front door shapes no bytes
+    ("check_outputs.py", set()),
+])
+def test_code_hash_covers_exactly_the_imported_code(tmp_path, monkeypatch, relative, expected):
+    before = _hashes_after_editing(tmp_path, monkeypatch, None)
+    after = _hashes_after_editing(tmp_path, monkeypatch, relative)
+    assert {s for s in before if before[s] != after[s]} == expected
+
+
+def test_code_hash_excludes_the_test_oracle_and_the_example_writer():
+    closure = {m for s in STAGE_MODULES for m in codehash.import_closure(STAGE_MODULES[s])}
+    assert "coatgear.stages.stiffness" in closure and "coatgear.dynamics.kernel" in closure
+    assert not any("reference" in m and "dynamics" in m for m in closure)
+    assert "coatgear.stiffness.example_table" not in closure
+
+
+def test_schema_is_package_data():
+    from coatgear.config.schema import SCHEMA_PATH
+
+    assert SCHEMA_PATH.is_file() and not SCHEMA_PATH.is_symlink()
+    assert SCHEMA_PATH.parent == codehash.PACKAGE_DIR / "config"
 
 
 def test_unbalanced_torques_are_rejected(cfg):
@@ -87,7 +120,7 @@ def test_unbalanced_torques_are_rejected(cfg):
 
 
 def test_config_reference_is_generated_from_the_schema():
-    from coatgear.config import reference_markdown
+    from coatgear.config.reference import reference_markdown
 
-    readme = (cfgmod.PACKAGE_DIR.parents[1] / "config" / "README.md").read_text()
+    readme = (codehash.PACKAGE_DIR.parents[1] / "config" / "README.md").read_text()
     assert readme == reference_markdown(), "run: python -m coatgear.config > config/README.md"

@@ -7,7 +7,7 @@ import pytest
 
 from coatgear.dynamics import DynamicsError, DynamicsParams, SolverSettings, simulate
 from coatgear.dynamics.params import equivalent_torsional_mass_kg, pack
-from coatgear.dynamics.reference import ReferenceModel
+from reference_integrator import ReferenceModel
 from coatgear.dynamics.simulate import static_initial_state
 
 from conftest import synthetic_table

@@ -11,7 +11,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from coatgear import figures, report
+from coatgear.figures import paper as figures
+from coatgear.report import claims as report
+from coatgear.report.html import provenance_info, render_report
 from coatgear.analysis import analyse_response
 from coatgear.geometry import GearPairSpec, mesh_geometry
 from coatgear.stiffness.table import table_from_pair_curve
@@ -162,13 +164,11 @@ def test_missing_inputs_are_not_comparable(summary, stiff_summary):
 def test_report_is_self_contained_escaped_and_deterministic(products, tables, summary, stiff_summary, tmp_path):
     pngs = [p for p in _all_figures(products, tables, tmp_path / "fig") if p.suffix == ".png"]
     claims = report.paper_claims(summary, stiff_summary, "uncoated")
-    prov = report.provenance_info({"uncoated": "abc123"}, {"cases": {"uncoated": {"note": "<b>&</b>"}}})
-    figs = [(f"Figure <{p.stem}>", p) for p in pngs]
+    prov = provenance_info({"uncoated": "abc123"}, {"cases": {"uncoated": {"note": "<b>&</b>"}}})
+    figs = [(f"Figure <{p.stem}>", p.read_bytes()) for p in pngs]
     tables_in = {"Stiffness summary": stiff_summary, "Claims": claims}
-    a = report.write_report(tmp_path / "a" / "report.html", claims, figs, prov, tables_in)
-    b = report.write_report(tmp_path / "b" / "report.html", claims, figs, prov, tables_in)
-    text = a.read_text(encoding="utf-8")
-    assert a.read_bytes() == b.read_bytes()
+    text = render_report(claims, figs, prov, tables_in)
+    assert text == render_report(claims, figs, prov, tables_in)
     assert text.startswith("<!DOCTYPE html>") and text.rstrip().endswith("</html>")
     assert text.count("<html") == 1 and text.count("</body>") == 1
     assert text.count('src="data:image/png;base64,') == len(pngs)

@@ -15,9 +15,8 @@ from coatgear.stiffness.ingest import (
     TableSpecError,
     angle_offset_for_position,
     ingest_stiffness_table,
-    synthetic_total_N_per_m,
-    write_example_table,
 )
+from coatgear.stiffness.example_table import synthetic_total_N_per_m, write_example_table
 from coatgear.stiffness.table import StiffnessTableError, table_from_pair_curve, validate_table
 
 N_SRC, N_OUT = 64, 256

@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from coatgear import sweep_figures as sf
+from coatgear.figures import sweeps as sf
 
 F_NAT = (1050.0, 2900.0, 4400.0)  # Hz; f_n1/2, f_n1/3 and f_n2/3 fall in the sweep range
 CASES = ("uncoated", "Ec420")

@@ -7,8 +7,17 @@ import pytest
 
 from coatgear import io
 from coatgear.config import ConfigError, plan_cases, validate_config
-from coatgear.sweeps import (apply_parameter, combined_label, gather, plan_all, plan_sweep, run_batch, sweep_values,
-                             with_defaults)
+from coatgear.config.sweeps import apply_parameter, plan_sweep, plan_sweeps, sweep_values, with_defaults
+from coatgear.stages.sweep import combined_label, gather, run_batch
+
+
+def plan_all(cfg, plans):
+    plan = plan_sweeps(cfg, plans)
+    return plan.specs, plan.batches, plan.chunks
+
+
+def batch_files(batches, root):
+    return {k: {"points": root / k / "points.parquet", "poincare": root / k / "poincare.parquet"} for k in batches}
 
 BASE = {"solver": {"span_mesh_periods": 40}, "stiffness": {"n_phase": 200},
         "cases": {"uncoated": {"coating": {"E_GPa": 210.0}}}}
@@ -75,7 +84,8 @@ def test_identical_physics_shares_batches_but_keeps_every_row(plans, tmp_path):
     for b in batches.values():
         run_batch(b.as_dict(), None, tmp_path / b.key / "points.parquet", tmp_path / b.key / "poincare.parquet")
     for name, n in (("a", 2), ("b", 2), ("t", 3)):
-        gather(name, specs[name], chunks[name], tmp_path, tmp_path / f"{name}.parquet", tmp_path / f"{name}_p.parquet")
+        gather(name, specs[name], chunks[name], batch_files(batches, tmp_path), tmp_path / f"{name}.parquet",
+               tmp_path / f"{name}_p.parquet")
         points, _ = io.read_table(tmp_path / f"{name}.parquet")
         assert len(points) == n and set(points["sweep"]) == {name}
     t, _ = io.read_table(tmp_path / "t.parquet")

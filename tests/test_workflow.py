@@ -90,13 +90,13 @@ def variant(base: Path, tmp_path: Path, change) -> Path:
 
 
 def test_all_outputs_and_noop_rerun(base_run, numba_cache):
-    from coatgear.reporting import FIGURE_FORMATS, FIGURES
+    from coatgear.figures.catalog import CASE_FIGURES, FIGURE_FORMATS
 
     res = base_run / "results"
     for case in SMALL_CONFIG["cases"]:
         for what in ("stiffness", "response", "steady", "poincare", "spectrum", "metrics"):
             assert (res / "cases" / case / f"{what}.parquet").stat().st_size > 0
-    for stem, _ in FIGURES:
+    for stem in (f.stem for f in CASE_FIGURES):
         for ext in FIGURE_FORMATS:
             assert (res / "figures" / f"{stem}.{ext}").stat().st_size > 1000
     html = (res / "report.html").read_text()
@@ -109,7 +109,7 @@ def test_adding_a_case_computes_only_that_case(base_run, numba_cache, tmp_path):
     wd = variant(base_run, tmp_path, lambda c: c["cases"].update(stiff={"label": "E_c = 420 GPa", "coating": {"E_GPa": 420.0}}))
     jobs = planned_jobs(wd, numba_cache)
     assert {s: jobs.get(s, 0) for s in STAGES} == {"stiffness": 1, "simulate": 1, "analyse": 1}
-    assert jobs["case_file"] == 6  # only the new case's six tables
+    assert jobs["case_files"] == 1  # only the new case's tables
     assert "warm_numba" not in jobs
     assert jobs["figures"] == jobs["report"] == jobs["summary"] == 1
 
@@ -121,7 +121,7 @@ def test_renaming_or_twin_case_computes_nothing_new(base_run, numba_cache, tmp_p
 
     jobs = planned_jobs(variant(base_run, tmp_path, rename), numba_cache)
     assert all(jobs.get(s, 0) == 0 for s in STAGES), jobs
-    assert jobs["case_file"] == 12
+    assert jobs["case_files"] == 2  # the two new names get their copies
 
 
 def test_changing_one_parameter_recomputes_that_case_only(base_run, numba_cache, tmp_path):

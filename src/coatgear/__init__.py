@@ -4,4 +4,6 @@ Reproduces and extends Xiao, Fu, Luo, Shi, Kang, "Nonlinear Dynamic Characterist
 Analysis of a Coated Gear Transmission System", Coatings 10(1):39, 2020.
 """
 
-__version__ = "0.1.0"
+from ._version import __version__
+
+__all__ = ["__version__"]

@@ -10,14 +10,14 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from .figures.catalog import CASE_FIGURES, FIGURE_FORMATS
 from .io import read_table
-from .reporting import FIGURE_FORMATS, FIGURES
-from .report import VERDICTS
+from .report.claims import VERDICTS
 
 
 def problems(results: Path) -> list[str]:
     out = []
-    for stem, _ in FIGURES:
+    for stem in (f.stem for f in CASE_FIGURES):
         for ext in FIGURE_FORMATS:
             f = results / "figures" / f"{stem}.{ext}"
             if not f.is_file() or f.stat().st_size == 0:

@@ -16,11 +16,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pandas as pd
-import pyarrow as pa
-import pyarrow.parquet as pq
 
-from . import __version__
+from ._version import __version__
+
+# pandas and pyarrow are imported where a table is read or written, so that code
+# which only needs canonical JSON or an atomic path (config planning in the
+# Snakemake process, file copies) does not pay for them.
 
 METADATA_KEY = b"coatgear"
 
@@ -58,11 +59,14 @@ def atomic_path(path: str | os.PathLike) -> tuple[Path, Path]:
     return Path(tmp), final
 
 
-def write_table(df: pd.DataFrame, path: str | os.PathLike, metadata: dict[str, Any] | None = None) -> Path:
-    """Write *df* to Parquet deterministically with *metadata* (JSON) in the schema.
+def write_table(df, path: str | os.PathLike, metadata: dict[str, Any] | None = None) -> Path:
+    """Write the DataFrame *df* to Parquet deterministically with *metadata* (JSON) in the schema.
 
     The file appears atomically: it is written to a temporary sibling and renamed.
     """
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
     meta = dict(metadata or {})
     meta.setdefault("coatgear_version", __version__)
     table = pa.Table.from_pandas(df, preserve_index=False)
@@ -88,8 +92,10 @@ def write_table(df: pd.DataFrame, path: str | os.PathLike, metadata: dict[str, A
     return final
 
 
-def read_table(path: str | os.PathLike) -> tuple[pd.DataFrame, dict[str, Any]]:
-    """Read a coatgear Parquet file: the DataFrame and its metadata mapping."""
+def read_table(path: str | os.PathLike):
+    """Read a coatgear Parquet file: (DataFrame, metadata mapping)."""
+    import pyarrow.parquet as pq
+
     table = pq.read_table(path)
     raw = (table.schema.metadata or {}).get(METADATA_KEY, b"{}")
     return table.to_pandas(), json.loads(raw)
@@ -97,5 +103,7 @@ def read_table(path: str | os.PathLike) -> tuple[pd.DataFrame, dict[str, Any]]:
 
 def read_metadata(path: str | os.PathLike) -> dict[str, Any]:
     """Only the metadata mapping of a coatgear Parquet file."""
+    import pyarrow.parquet as pq
+
     schema = pq.read_schema(path)
     return json.loads((schema.metadata or {}).get(METADATA_KEY, b"{}"))

@@ -4,40 +4,47 @@ rule analyse:
     output:
         **{p: f"results/store/analysis/{{akey}}/{p}.parquet" for p in PRODUCTS},
     params:
-        spec=lambda wc: ANALYSIS[wc.akey],
+        spec=lambda wc: canonical(PLAN.analysis[wc.akey]),
+        cases=lambda wc: names_of(wc.akey),
     log:
         "results/logs/analyse/{akey}.log",
+    message:
+        "analyse: {params.cases} [{wildcards.akey}]"
     script:
         "../scripts/analyse.py"
 
 
-rule case_file:
-    # Human-facing copy of a keyed store file under the case's name.
+rule case_files:
+    # Human-facing copies of a case's keyed store files; a file copy runs in the
+    # Snakemake process itself (no interpreter start-up per job).
     input:
-        lambda wc: store_path(wc.case, wc.product),
+        lambda wc: [store_path(wc.case, w) for w in CASE_FILES],
     output:
-        "results/cases/{case}/{product}.parquet",
+        [f"results/cases/{{case}}/{w}.parquet" for w in CASE_FILES],
     log:
-        "results/logs/case_file/{case}_{product}.log",
-    script:
-        "../scripts/case_file.py"
+        "results/logs/case_files/{case}.log",
+    message:
+        "case files: {wildcards.case}"
+    localrule: True
+    run:
+        from coatgear.stages.cases import copy_case_files
+
+        copy_case_files(zip(input, output))
+        Path(log[0]).write_text("".join(f"{a} -> {b}\n" for a, b in zip(input, output)))
 
 
 rule summary:
     input:
-        metrics=[store_path(c, "metrics") for c in sorted(PLANS)],
-        stiffness=[store_path(c, "stiffness") for c in sorted(PLANS)],
+        metrics=[store_path(c, "metrics") for c in CASES],
+        stiffness=[store_path(c, "stiffness") for c in CASES],
     output:
         report("results/summary.parquet", category="Tables"),
     params:
         code=source_hash("summary"),  # library code Snakemake cannot see
-        cases={c: {"label": p.label, "E_c_GPa": p.resolved["coating"]["E_GPa"],
-                   "ingested": p.resolved["stiffness_table"] is not None,
-                   "thickness_um": p.resolved["coating"]["thickness_um"],
-                   "metrics": store_path(c, "metrics"), "stiffness": store_path(c, "stiffness"),
-                   "keys": {"stiffness": p.stiffness_key, "dynamics": p.dynamics_key, "analysis": p.analysis_key}}
-               for c, p in sorted(PLANS.items())},
+        cases=canonical(case_summary_inputs()),
     log:
         "results/logs/summary.log",
+    message:
+        "summary of {} cases".format(len(CASES))
     script:
         "../scripts/summary.py"

@@ -1,37 +1,68 @@
-# Config validation, case planning (stage keys) and input functions.
+# Config validation, the plan (content key of every stage), wildcard constraints, input functions.
+# Everything is resolved once, here, by coatgear.config; rules read the plan.
 import sys
 from pathlib import Path
 
-from snakemake.utils import validate
+from coatgear.config import ConfigError, plan_workflow, read_yaml, validate_config
+from coatgear.config.codehash import source_hash
+from coatgear.figures.catalog import CASE_FIGURES, FIGURE_FORMATS, sweep_figures
+from coatgear.io import canonical_json
+from coatgear.stages.job import Annotation
 
-from coatgear.config import ConfigError, plan_cases, source_hash, validate_config
+
+def _plan():
+    for path in workflow.configfiles:  # Snakemake's own loader keeps the last of a duplicated key
+        read_yaml(path)
+    # stiffness-table paths are relative to the working directory
+    return plan_workflow(validate_config(config), Path.cwd())
+
 
 try:
-    CONFIG = validate_config(config)  # lists every offending field, then fills defaults
-    validate(CONFIG, "../schemas/config.schema.yaml")  # the same file coatgear.config reads
-    PLANS = plan_cases(CONFIG, Path.cwd())  # stiffness-table paths are relative to the working directory
+    PLAN = _plan()
 except ConfigError as exc:
     sys.stderr.write(f"coatgear: {exc}\n")
     sys.exit(1)
 
-STIFFNESS = {p.stiffness_key: p.stiffness_params for p in PLANS.values()}
-DYNAMICS = {p.dynamics_key: p.dynamics_params for p in PLANS.values()}
-ANALYSIS = {p.analysis_key: p.analysis_params for p in PLANS.values()}
+CASES = PLAN.cases
+SWEEPS = PLAN.sweeps["sweeps"]
+SWEEPS_FULL = PLAN.sweeps["sweeps_full"]
+ALL_SWEEP_SPECS = {**SWEEPS.specs, **SWEEPS_FULL.specs}
+ALL_BATCHES = {**SWEEPS.batches, **SWEEPS_FULL.batches}
+ALL_CHUNKS = {**SWEEPS.chunks, **SWEEPS_FULL.chunks}
 PRODUCTS = ("steady", "poincare", "spectrum", "metrics")
 CASE_FILES = ("stiffness", "response") + PRODUCTS
 NUMBA_STAMP = f"results/store/numba/{source_hash('dynamics')}.done"
+
+
+BATCH_NAMES = {}  # batch key -> "sweep case direction, n points" (several if physics is shared)
+for _name, _chunks in sorted(ALL_CHUNKS.items()):
+    for _c in _chunks:
+        _text = f"{_name} {_c['case']} {_c['direction']}, {len(_c['labels'])} points"
+        BATCH_NAMES[_c["batch"]] = f"{BATCH_NAMES[_c['batch']]}; {_text}" if _c["batch"] in BATCH_NAMES else _text
+
 
 wildcard_constraints:
     skey="[0-9a-f]{20}",
     dkey="[0-9a-f]{20}",
     akey="[0-9a-f]{20}",
-    case="|".join(sorted(PLANS)),
-    product="|".join(PRODUCTS + ("stiffness", "response")),
+    bkey="[0-9a-f]{20}",
+    case="|".join(CASES),
+    sweep="|".join(sorted(ALL_SWEEP_SPECS)) or "no-sweeps",
+
+
+def canonical(value):
+    """Job params as canonical (key-sorted) JSON: the config's key order never reruns a job."""
+    return canonical_json(value)
+
+
+def names_of(key):
+    """The cases (or sweep chunks) sharing a key, as a param that does not rerun the job when it changes."""
+    return Annotation(PLAN.names_by_key.get(key) or BATCH_NAMES.get(key, key))
 
 
 def store_path(case, what):
     """Keyed store file behind results/cases/{case}/{what}.parquet."""
-    p = PLANS[case]
+    p = CASES[case]
     if what == "stiffness":
         return f"results/store/stiffness/{p.stiffness_key}.parquet"
     if what == "response":
@@ -40,21 +71,77 @@ def store_path(case, what):
 
 
 def case_files():
-    return [f"results/cases/{c}/{w}.parquet" for c in sorted(PLANS) for w in CASE_FILES]
+    return [f"results/cases/{c}/{w}.parquet" for c in CASES for w in CASE_FILES]
 
 
-def all_store_files():
-    return sorted({store_path(c, w) for c in PLANS for w in CASE_FILES})
+def case_figure_files():
+    return [f"results/figures/{f.stem}.{ext}" for f in CASE_FIGURES for ext in FIGURE_FORMATS]
 
 
 def stiffness_of_dynamics(wildcards):
-    return f"results/store/stiffness/{DYNAMICS[wildcards.dkey]['stiffness_key']}.parquet"
+    return f"results/store/stiffness/{PLAN.dynamics[wildcards.dkey]['stiffness_key']}.parquet"
 
 
 def response_of_analysis(wildcards):
-    return f"results/store/response/{ANALYSIS[wildcards.akey]['dynamics_key']}.parquet"
+    return f"results/store/response/{PLAN.analysis[wildcards.akey]['dynamics_key']}.parquet"
 
 
-def figure_files():
-    from coatgear.reporting import FIGURE_FORMATS, FIGURES
-    return [f"results/figures/{stem}.{ext}" for stem, _ in FIGURES for ext in FIGURE_FORMATS]
+def batch_file(key, what):
+    return f"results/store/sweep/{key}/{what}.parquet"
+
+
+def previous_batch(wildcards):
+    prev = ALL_BATCHES[wildcards.bkey].previous
+    return [batch_file(prev, "points")] if prev else []
+
+
+def batches_of(sweep):
+    return sorted({c["batch"] for c in ALL_CHUNKS[sweep]})
+
+
+def sweep_figure_files(name):
+    return [f"results/figures/{stem}.{ext}" for _, stem, _ in sweep_figures(name, ALL_SWEEP_SPECS[name])
+            for ext in FIGURE_FORMATS]
+
+
+def sweep_outputs(plan):
+    out = []
+    for name in sorted(plan.specs):
+        out += [f"results/sweeps/{name}/points.parquet", f"results/sweeps/{name}/poincare.parquet"]
+        out += sweep_figure_files(name)
+    return out
+
+
+def sweep_figure_context(name):
+    spec = ALL_SWEEP_SPECS[name]
+    from coatgear.config.sweeps import case_marks
+
+    return {"marks": case_marks(spec, CASES), "labels": {c: CASES[c].label for c in spec["cases"]},
+            "substrate_E_GPa": CASES[spec["cases"][0]].resolved["substrate"]["E_GPa"]}
+
+
+def case_summary_inputs():
+    return {name: {"label": p.label, "E_c_GPa": p.resolved["coating"]["E_GPa"], "ingested": p.ingested,
+                   "thickness_um": p.resolved["coating"]["thickness_um"], "stiffness_params": p.stiffness_params,
+                   "metrics": store_path(name, "metrics"), "stiffness": store_path(name, "stiffness"),
+                   "keys": {"stiffness": p.stiffness_key, "dynamics": p.dynamics_key, "analysis": p.analysis_key}}
+            for name, p in CASES.items()}
+
+
+def case_figure_inputs():
+    return {name: {"label": p.label, "ingested": p.ingested, "stiffness_params": p.stiffness_params,
+                   **{w: store_path(name, w) for w in ("stiffness", "steady", "poincare", "spectrum")}}
+            for name, p in CASES.items()}
+
+
+def report_figures():
+    figs = [(f"results/figures/{f.stem}.png", f.title) for f in CASE_FIGURES]
+    for name in sorted(SWEEPS.specs):
+        figs += [(f"results/figures/{stem}.png", title) for _, stem, title in sweep_figures(name, SWEEPS.specs[name])]
+    return figs
+
+
+def reference_inputs():
+    dyn = PLAN.reference.resolved["dynamics"]
+    return {"name": PLAN.reference.name, "support_stiffness_N_per_m": dyn["support_stiffness_N_per_m"],
+            "friction_coefficient": dyn["friction_coefficient"]}

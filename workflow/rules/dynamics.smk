@@ -4,6 +4,8 @@ rule warm_numba:
         touch(NUMBA_STAMP),
     log:
         "results/logs/warm_numba.log",
+    message:
+        "compiling the numba kernels (or loading them from the cache)"
     script:
         "../scripts/warm_numba.py"
 
@@ -15,8 +17,11 @@ rule simulate:
     output:
         response="results/store/response/{dkey}.parquet",
     params:
-        spec=lambda wc: DYNAMICS[wc.dkey],
+        spec=lambda wc: canonical(PLAN.dynamics[wc.dkey]),
+        cases=lambda wc: names_of(wc.dkey),
     log:
         "results/logs/simulate/{dkey}.log",
+    message:
+        "simulate: {params.cases} [{wildcards.dkey}]"
     script:
         "../scripts/simulate.py"

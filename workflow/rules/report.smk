@@ -1,28 +1,24 @@
 rule figures:
     input:
-        tables=[store_path(c, w) for c in sorted(PLANS) for w in ("stiffness", "steady", "poincare", "spectrum")],
+        tables=[store_path(c, w) for c in CASES for w in ("stiffness", "steady", "poincare", "spectrum")],
         summary="results/summary.parquet",
     output:
-        [report(f, category="Figures") for f in figure_files()],
+        [report(f, category="Figures") for f in case_figure_files()],
     params:
         code=source_hash("figures"),  # library code Snakemake cannot see
-        cases={c: {"label": p.label, "ingested": p.resolved["stiffness_table"] is not None,
-                   "summary": "results/summary.parquet",
-                   **{w: store_path(c, w) for w in ("stiffness", "steady", "poincare", "spectrum")}}
-               for c, p in sorted(PLANS.items())},
-        reference=CONFIG["reference_case"],
-        iso={"gear_pair": PLANS[CONFIG["reference_case"]].resolved["gear_pair"],
-             "substrate": PLANS[CONFIG["reference_case"]].resolved["substrate"],
-             "torque_pinion_Nm": PLANS[CONFIG["reference_case"]].resolved["operating"]["torque_pinion_Nm"]},
+        cases=canonical(case_figure_inputs()),
+        reference=PLAN.reference.name,
     log:
         "results/logs/figures.log",
+    message:
+        "figures of {} cases".format(len(CASES))
     script:
         "../scripts/figures.py"
 
 
 rule report:
     input:
-        figures=figure_files(),
+        figures=[png for png, _ in report_figures()],
         sweeps=sweep_outputs(SWEEPS),
         summary="results/summary.parquet",
     output:
@@ -30,14 +26,15 @@ rule report:
         claims="results/claims.parquet",
     params:
         code=source_hash("report"),  # library code Snakemake cannot see
-        reference=CONFIG["reference_case"],
-        sweep_figures=[[f"results/figures/{stem}.png", title] for name, spec in sorted(SWEEPS.items())
-                       for stem, title in figure_stems(name, spec)],
-        sweep_points={name: f"results/sweeps/{name}/points.parquet" for name in sorted(SWEEPS)},
-        config=CONFIG,
-        case_keys={c: {"stiffness": p.stiffness_key, "dynamics": p.dynamics_key, "analysis": p.analysis_key}
-              for c, p in sorted(PLANS.items())},
+        figures=report_figures(),
+        sweep_points={name: f"results/sweeps/{name}/points.parquet" for name in sorted(SWEEPS.specs)},
+        reference=canonical(reference_inputs()),
+        provenance=canonical({"config": PLAN.config, "case_keys": {
+            c: {"stiffness": p.stiffness_key, "dynamics": p.dynamics_key, "analysis": p.analysis_key}
+            for c, p in CASES.items()}}),
     log:
         "results/logs/report.log",
+    message:
+        "report"
     script:
         "../scripts/report.py"

@@ -1,36 +1,4 @@
 # Parameter sweeps: batched, content-addressed points; continuation chains batch to batch.
-from coatgear.sweeps import FIGURE_KINDS, case_marks, figure_stems, plan_all
-
-try:
-    SWEEPS, SWEEP_BATCHES, SWEEP_CHUNKS = plan_all(CONFIG, PLANS, "sweeps")
-    SWEEPS_FULL, FULL_BATCHES, FULL_CHUNKS = plan_all(CONFIG, PLANS, "sweeps_full")
-except ConfigError as exc:
-    sys.stderr.write(f"coatgear: {exc}\n")
-    sys.exit(1)
-ALL_SWEEPS = {**SWEEPS, **SWEEPS_FULL}
-ALL_BATCHES = {**SWEEP_BATCHES, **FULL_BATCHES}
-ALL_CHUNKS = {**SWEEP_CHUNKS, **FULL_CHUNKS}
-
-wildcard_constraints:
-    sweep="|".join(sorted(ALL_SWEEPS)) or "no-sweeps",
-    kind="|".join(FIGURE_KINDS),
-
-
-def batch_file(key, what):
-    return f"results/store/sweep/{key}/{what}.parquet"
-
-
-def sweep_outputs(specs):
-    out = []
-    for name, spec in sorted(specs.items()):
-        out += [f"results/sweeps/{name}/points.parquet", f"results/sweeps/{name}/poincare.parquet"]
-        out += [f"results/figures/{stem}.{ext}" for stem, _ in figure_stems(name, spec) for ext in ("png", "svg")]
-    return out
-
-
-def previous_batch(wildcards):
-    prev = ALL_BATCHES[wildcards.bkey].previous
-    return [batch_file(prev, "points")] if prev else []
 
 
 rule sweep_batch:
@@ -41,45 +9,67 @@ rule sweep_batch:
         points="results/store/sweep/{bkey}/points.parquet",
         poincare="results/store/sweep/{bkey}/poincare.parquet",
     params:
-        batch=lambda wc: ALL_BATCHES[wc.bkey].as_dict(),
+        batch=lambda wc: canonical(ALL_BATCHES[wc.bkey].as_dict()),
+        names=lambda wc: names_of(wc.bkey),
     log:
         "results/logs/sweep_batch/{bkey}.log",
+    message:
+        "sweep batch: {params.names} [{wildcards.bkey}]"
     script:
         "../scripts/sweep_batch.py"
 
 
 rule sweep_gather:
+    # Reading and concatenating a few small tables: in the Snakemake process itself.
     input:
-        points=lambda wc: sorted({batch_file(c["batch"], "points") for c in ALL_CHUNKS[wc.sweep]}),
-        poincare=lambda wc: sorted({batch_file(c["batch"], "poincare") for c in ALL_CHUNKS[wc.sweep]}),
+        points=lambda wc: [batch_file(b, "points") for b in batches_of(wc.sweep)],
+        poincare=lambda wc: [batch_file(b, "poincare") for b in batches_of(wc.sweep)],
     output:
         points="results/sweeps/{sweep}/points.parquet",
         poincare="results/sweeps/{sweep}/poincare.parquet",
     params:
-        code=source_hash("sweeps"),  # library code Snakemake cannot see
-        spec=lambda wc: ALL_SWEEPS[wc.sweep],
-        chunks=lambda wc: ALL_CHUNKS[wc.sweep],
+        code=source_hash("sweep"),  # library code Snakemake cannot see
+        spec=lambda wc: canonical(ALL_SWEEP_SPECS[wc.sweep]),
+        chunks=lambda wc: canonical(ALL_CHUNKS[wc.sweep]),
     log:
         "results/logs/sweep_gather/{sweep}.log",
-    script:
-        "../scripts/sweep_gather.py"
+    message:
+        "gather sweep {wildcards.sweep}"
+    localrule: True
+    run:
+        import json
+
+        from coatgear.stages.job import run_job
+        from coatgear.stages.sweep import gather
+
+        files = {b: {"points": batch_file(b, "points"), "poincare": batch_file(b, "poincare")}
+                 for b in batches_of(wildcards.sweep)}
+        run_job(log[0], gather, wildcards.sweep, json.loads(params.spec), json.loads(params.chunks), files,
+                output.points, output.poincare, title=f"gather sweep {wildcards.sweep}")
 
 
-rule sweep_figure:
-    input:
-        points="results/sweeps/{sweep}/points.parquet",
-        poincare="results/sweeps/{sweep}/poincare.parquet",
-    output:
-        png=report("results/figures/sweep_{sweep}_{kind}.png", category="Sweeps"),
-        svg="results/figures/sweep_{sweep}_{kind}.svg",
-    params:
-        code=source_hash("sweep_figures"),  # library code Snakemake cannot see
-        marks=lambda wc: case_marks(ALL_SWEEPS[wc.sweep], PLANS),
-        substrate=lambda wc: PLANS[ALL_SWEEPS[wc.sweep]["cases"][0]].resolved["substrate"]["E_GPa"],
-    log:
-        "results/logs/sweep_figure/{sweep}_{kind}.log",
-    script:
-        "../scripts/sweep_figure.py"
+# One figure job per sweep draws every figure the catalogue has for it.
+for _sweep in sorted(ALL_SWEEP_SPECS):
+
+    rule:
+        name:
+            f"sweep_figures_{_sweep}"
+        input:
+            points=f"results/sweeps/{_sweep}/points.parquet",
+            poincare=f"results/sweeps/{_sweep}/poincare.parquet",
+        output:
+            [report(f, category="Sweeps") if f.endswith(".png") else f for f in sweep_figure_files(_sweep)],
+        params:
+            code=source_hash("figures"),  # library code Snakemake cannot see
+            name=_sweep,
+            spec=canonical(ALL_SWEEP_SPECS[_sweep]),
+            context=canonical(sweep_figure_context(_sweep)),
+        log:
+            f"results/logs/sweep_figures/{_sweep}.log",
+        message:
+            f"figures of sweep {_sweep}"
+        script:
+            "../scripts/sweep_figures.py"
 
 
 rule sweeps_full:

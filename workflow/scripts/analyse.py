@@ -1,8 +1,8 @@
 """Snakemake adapter: steady state, Poincaré, spectrum and metrics of one response."""
-from coatgear.pipeline import stage_analysis
-from coatgear.workflow_support import run_logged
+from coatgear.stages.analysis import run_analysis
+from coatgear.stages.job import run_job
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 outputs = {name: sm.output[name] for name in ("steady", "poincare", "spectrum", "metrics")}
-run_logged(sm.log[0], stage_analysis, sm.params.spec, sm.wildcards.akey, sm.input.response, outputs,
-           context=f"analysis {sm.wildcards.akey}: ")
+run_job(sm.log[0], run_analysis, sm.params.spec, sm.wildcards.akey, sm.input.response, outputs,
+        title=f"analyse {sm.params.cases}", facts={"key": sm.wildcards.akey, "response": sm.input.response})

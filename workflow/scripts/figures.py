@@ -1,7 +1,7 @@
-"""Snakemake adapter: every figure for the configured cases."""
-from coatgear.reporting import stage_figures
-from coatgear.workflow_support import run_logged
+"""Snakemake adapter: every case figure of the catalogue."""
+from coatgear.stages.figures import run_case_figures
+from coatgear.stages.job import run_job
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
-run_logged(sm.log[0], stage_figures, dict(sm.params.cases), sm.params.reference, dict(sm.params.iso),
-           "results/figures")
+run_job(sm.log[0], run_case_figures, sm.params.cases, sm.params.reference, sm.input.summary, "results/figures",
+        title="case figures")

@@ -1,8 +1,7 @@
-"""Snakemake adapter: report.html with the paper's claims, the figures and provenance."""
-from coatgear.reporting import stage_report
-from coatgear.workflow_support import run_logged
+"""Snakemake adapter: claims.parquet and report.html."""
+from coatgear.stages.job import run_job
+from coatgear.stages.report import run_report
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
-run_logged(sm.log[0], stage_report, sm.input.summary, "results/figures", sm.params.reference,
-           dict(sm.params.config), dict(sm.params.case_keys), sm.output.html, sm.output.claims,
-           extra_figures=[tuple(f) for f in sm.params.sweep_figures], sweep_points=dict(sm.params.sweep_points))
+run_job(sm.log[0], run_report, sm.input.summary, [tuple(f) for f in sm.params.figures], dict(sm.params.sweep_points),
+        sm.params.reference, sm.params.provenance, sm.output.html, sm.output.claims, title="report")

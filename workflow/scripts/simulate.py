@@ -1,8 +1,8 @@
 """Snakemake adapter: integrate the 6-DOF model for one dynamics key."""
-from coatgear.pipeline import stage_dynamics
-from coatgear.workflow_support import cases_with_key, run_logged
+from coatgear.stages.dynamics import run_dynamics
+from coatgear.stages.job import run_job
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
-cases = ", ".join(cases_with_key(sm.config, "dynamics_key", sm.wildcards.dkey))
-run_logged(sm.log[0], stage_dynamics, sm.params.spec, sm.wildcards.dkey, sm.input.stiffness,
-           sm.output.response, case=cases)
+run_job(sm.log[0], run_dynamics, sm.params.spec, sm.wildcards.dkey, sm.input.stiffness, sm.output.response,
+        cases=str(sm.params.cases), title=f"simulate {sm.params.cases}",
+        facts={"key": sm.wildcards.dkey, "stiffness": sm.input.stiffness, "output": sm.output.response})

@@ -1,6 +1,6 @@
 """Snakemake adapter: one row of metrics per case."""
-from coatgear.reporting import stage_summary
-from coatgear.workflow_support import run_logged
+from coatgear.stages.job import run_job
+from coatgear.stages.summary import run_summary
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
-run_logged(sm.log[0], stage_summary, dict(sm.params.cases), sm.output[0])
+run_job(sm.log[0], run_summary, sm.params.cases, sm.output[0], title="summary")

@@ -1,9 +1,11 @@
 """Snakemake adapter: one batch of sweep points."""
+import json
 from pathlib import Path
 
-from coatgear.sweeps import run_batch
-from coatgear.workflow_support import run_logged
+from coatgear.stages.job import run_job
+from coatgear.stages.sweep import run_batch
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
-run_logged(sm.log[0], run_batch, dict(sm.params.batch), sm.input.previous[0] if sm.input.previous else None,
-           sm.output.points, sm.output.poincare, base_dir=Path.cwd(), context=f"sweep batch {sm.wildcards.bkey}: ")
+run_job(sm.log[0], run_batch, json.loads(sm.params.batch), sm.input.previous[0] if sm.input.previous else None,
+        sm.output.points, sm.output.poincare, base_dir=Path.cwd(), title=f"sweep batch {sm.params.names}",
+        facts={"key": sm.wildcards.bkey})

@@ -1,6 +1,6 @@
 """Snakemake adapter: compile the numba kernels once into the shared cache."""
-from coatgear.pipeline import warm_numba
-from coatgear.workflow_support import run_logged
+from coatgear.stages.dynamics import warm_numba
+from coatgear.stages.job import run_job
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
-run_logged(sm.log[0], warm_numba)
+run_job(sm.log[0], warm_numba, title="numba warm-up")

@@ -20,6 +20,7 @@ import pandas as pd
 from ..geometry import MeshGeometry
 from ..tooth_profile import ToothOutline, pair_outlines
 from .coating import coated_half_width_m, layered_approach_compliance_m_per_N, yang_lin_compliance_m_per_N
+from .materials import Coating, Material
 from .energy import (
     ToothBeam,
     beam_compliances_m_per_N,
@@ -34,38 +35,6 @@ MODEL_VERSION = "1"
 
 COMPONENTS = ("bending", "shear", "axial", "foundation", "contact")
 GEARS = ("pinion", "gear")
-
-
-@dataclass(frozen=True)
-class Material:
-    """Isotropic linear-elastic substrate."""
-
-    youngs_modulus_Pa: float
-    poisson_ratio: float
-
-    def __post_init__(self):
-        _check_elastic("substrate", self.youngs_modulus_Pa, self.poisson_ratio)
-
-
-@dataclass(frozen=True)
-class Coating:
-    """Perfectly bonded surface layer of uniform thickness (normal to the surface)."""
-
-    thickness_m: float
-    youngs_modulus_Pa: float
-    poisson_ratio: float
-
-    def __post_init__(self):
-        if not (np.isfinite(self.thickness_m) and 0.0 <= self.thickness_m < 5e-3):
-            raise ValueError(f"coating.thickness_m={self.thickness_m!r}: must be in [0, 5e-3) m")
-        _check_elastic("coating", self.youngs_modulus_Pa, self.poisson_ratio)
-
-
-def _check_elastic(name, E, nu):
-    if not (np.isfinite(E) and E > 0):
-        raise ValueError(f"{name}.youngs_modulus_Pa={E!r}: must be a positive finite number")
-    if not (np.isfinite(nu) and 0.0 <= nu < 0.5):
-        raise ValueError(f"{name}.poisson_ratio={nu!r}: must be in [0, 0.5)")
 
 
 @dataclass(frozen=True)

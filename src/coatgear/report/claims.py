@@ -2,9 +2,8 @@
 
 :func:`paper_claims` turns the per-case summaries into one row per claim of Xiao et al.
 (Coatings 2020, §3–5) with a verdict computed from the numbers — 'reproduced', 'partly',
-'not reproduced' or 'not comparable' — and a sentence explaining it.  :func:`write_report`
-writes a single self-contained ``report.html`` (figures embedded as base64 PNG, no
-scripts, no external resources, no timestamps), so the same inputs give the same bytes.
+'not reproduced' or 'not comparable' — and a sentence explaining it.  :mod:`.html` writes them
+into the report.
 
 Inputs of :func:`paper_claims`
 ------------------------------
@@ -32,21 +31,12 @@ verdict 'not comparable' with the reason, never an exception.
 
 from __future__ import annotations
 
-import base64
-import html
-import json
 import math
-import os
-import platform
-from importlib import metadata as importlib_metadata
-from pathlib import Path
-from typing import Callable, Mapping, Sequence
+from typing import Callable, Mapping
 
 import numpy as np
 import pandas as pd
 
-from . import __version__
-from .io import _jsonable, atomic_path
 
 VERDICTS = ("reproduced", "partly", "not reproduced", "not comparable")
 CLAIM_COLUMNS = ("claim", "paper_value", "computed_value", "verdict", "explanation")
@@ -419,145 +409,19 @@ def paper_claims(summary: pd.DataFrame, stiffness_summary: pd.DataFrame, referen
     return pd.DataFrame(rows, columns=list(CLAIM_COLUMNS))
 
 
-# --------------------------------------------------------------------------- provenance
-def _version(dist: str) -> str:
-    try:
-        return importlib_metadata.version(dist)
-    except importlib_metadata.PackageNotFoundError:
-        return "not installed"
 
 
-def provenance_info(case_keys: Mapping[str, str], config: Mapping, extra: Mapping | None = None) -> dict:
-    """The provenance mapping write_report expects: versions, case keys, resolved config."""
-    info = {"coatgear version": __version__, "Python": platform.python_version()}
-    for dist in ("numpy", "scipy", "numba", "pandas", "pyarrow", "matplotlib"):
-        info[dist] = _version(dist)
-    info["case keys"] = dict(case_keys)
-    info.update(dict(extra or {}))
-    info["resolved config"] = dict(config)
-    return info
+def claims_from_summary(summary: pd.DataFrame, reference_case: str, support_stiffness_N_per_m: float,
+                        friction_coefficient: float) -> pd.DataFrame:
+    """:func:`paper_claims` from the summary table (one row per case, as the summary stage writes it).
 
-
-# --------------------------------------------------------------------------- HTML
-CSS = """
-body{font-family:"DejaVu Sans",Helvetica,Arial,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;
-color:#111;line-height:1.4}
-h1{font-size:1.5em}h2{font-size:1.2em;border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:2em}
-table{border-collapse:collapse;margin:.5em 0;font-size:.85em}
-th,td{border:1px solid #ccc;padding:.3em .5em;vertical-align:top;text-align:left}
-th{background:#f2f2f2}
-.verdict{font-weight:bold;white-space:nowrap}
-.reproduced{background:#d9f2d9}.partly{background:#fff0c2}.not-reproduced{background:#f8d0d0}
-.not-comparable{background:#e6e6e6}
-figure{margin:1.5em 0}figure img{max-width:100%;height:auto;border:1px solid #eee}
-figcaption{font-size:.9em;color:#333}
-pre{background:#f7f7f7;border:1px solid #ddd;padding:.7em;overflow-x:auto;font-size:.8em}
-.scroll{overflow-x:auto}
-""".strip()
-
-PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
-
-
-def _e(text) -> str:
-    return html.escape(str(text), quote=True)
-
-
-def _fmt_cell(v) -> str:
-    if isinstance(v, (float, np.floating)):
-        return "—" if not np.isfinite(v) else f"{float(v):.6g}"
-    return str(v)
-
-
-def _claims_html(claims: pd.DataFrame) -> str:
-    head = "".join(f"<th>{_e(h)}</th>" for h in ("Claim", "Paper", "Computed", "Verdict", "Explanation"))
-    rows = []
-    for r in claims.itertuples(index=False):
-        cls = str(r.verdict).replace(" ", "-")
-        rows.append(f'<tr><td>{_e(r.claim)}</td><td>{_e(r.paper_value)}</td><td>{_e(r.computed_value)}</td>'
-                    f'<td class="verdict {_e(cls)}">{_e(r.verdict)}</td><td>{_e(r.explanation)}</td></tr>')
-    return f'<table class="claims"><thead><tr>{head}</tr></thead><tbody>\n' + "\n".join(rows) + "\n</tbody></table>"
-
-
-def _verdict_counts_html(claims: pd.DataFrame) -> str:
-    counts = claims["verdict"].value_counts()
-    items = "".join(f'<li><span class="verdict {v.replace(" ", "-")}">{_e(v)}</span>: {int(counts.get(v, 0))}</li>'
-                    for v in VERDICTS)
-    return f"<ul>{items}</ul>"
-
-
-def _figure_html(title: str, png_path) -> str:
-    data = Path(png_path).read_bytes()
-    if not data.startswith(PNG_MAGIC):
-        raise ValueError(f"figure {title!r}: {png_path} is not a PNG file")
-    b64 = base64.b64encode(data).decode("ascii")
-    return (f'<figure><img alt="{_e(title)}" src="data:image/png;base64,{b64}">'
-            f"<figcaption>{_e(title)}</figcaption></figure>")
-
-
-def _table_html(name: str, df: pd.DataFrame) -> str:
-    head = "".join(f"<th>{_e(c)}</th>" for c in df.columns)
-    body = "\n".join("<tr>" + "".join(f"<td>{_e(_fmt_cell(v))}</td>" for v in row) + "</tr>"
-                     for row in df.itertuples(index=False))
-    return (f"<h3>{_e(name)}</h3>\n<div class=\"scroll\"><table><thead><tr>{head}</tr></thead><tbody>\n"
-            f"{body}\n</tbody></table></div>")
-
-
-def _provenance_html(provenance: Mapping) -> str:
-    items, blocks = [], []
-    for key, value in provenance.items():
-        if isinstance(value, (Mapping, list, tuple)):
-            text = json.dumps(_jsonable(value), sort_keys=True, indent=2, ensure_ascii=False, allow_nan=True)
-            blocks.append(f"<h3>{_e(key)}</h3>\n<pre>{_e(text)}</pre>")
-        else:
-            items.append(f"<tr><th>{_e(key)}</th><td>{_e(value)}</td></tr>")
-    table = f"<table><tbody>{''.join(items)}</tbody></table>" if items else ""
-    return table + "\n" + "\n".join(blocks)
-
-
-def render_report(claims: pd.DataFrame, figures: Sequence[tuple[str, str | os.PathLike]],
-                  provenance: Mapping, tables: Mapping[str, pd.DataFrame],
-                  title: str = "coatgear: reproduction of Xiao et al., Coatings 2020") -> str:
-    """The report as one HTML string (see :func:`write_report`)."""
-    missing = [c for c in CLAIM_COLUMNS if c not in claims.columns]
-    if missing:
-        raise ValueError(f"claims table is missing columns {missing}")
-    parts = [
-        "<!DOCTYPE html>", '<html lang="en">', "<head>", '<meta charset="utf-8">',
-        '<meta name="viewport" content="width=device-width, initial-scale=1">',
-        f"<title>{_e(title)}</title>", f"<style>\n{CSS}\n</style>", "</head>", "<body>",
-        f"<h1>{_e(title)}</h1>",
-        "<p>Source: Xiao, Fu, Luo, Shi, Kang, &ldquo;Nonlinear Dynamic Characteristic Analysis of a Coated "
-        "Gear Transmission System&rdquo;, <i>Coatings</i> 10(1):39, 2020, doi:10.3390/coatings10010039. "
-        "Each claim of the paper is set beside the value computed here; the verdict is derived from the "
-        "numbers with the tolerances stated in <code>coatgear.report</code>.</p>",
-        '<h2 id="verdicts">Verdicts</h2>', _verdict_counts_html(claims),
-        '<h2 id="claims">Paper claims and computed values</h2>', _claims_html(claims),
-        '<h2 id="figures">Figures</h2>',
-        *[_figure_html(t, p) for t, p in figures],
-        '<h2 id="tables">Tables</h2>',
-        *[_table_html(n, df) for n, df in tables.items()],
-        '<h2 id="provenance">Provenance</h2>', _provenance_html(provenance),
-        "</body>", "</html>",
-    ]
-    return "\n".join(parts) + "\n"
-
-
-def write_report(path: str | os.PathLike, claims: pd.DataFrame,
-                 figures: Sequence[tuple[str, str | os.PathLike]], provenance: Mapping,
-                 tables: Mapping[str, pd.DataFrame]) -> Path:
-    """Write the self-contained ``report.html`` atomically; return its path.
-
-    ``claims``: output of :func:`paper_claims`; ``figures``: (title, PNG path) in the order
-    shown; ``provenance``: mapping shown as a table (scalars) and JSON blocks (mappings and
-    lists, e.g. the case keys and the resolved config; see :func:`provenance_info`);
-    ``tables``: name -> DataFrame shown in full.  Everything is HTML-escaped; no dates.
+    An ingested table carries no coating model, so only built-in cases (and the
+    reference) speak to the E_c trends.
     """
-    text = render_report(claims, figures, provenance, tables)
-    tmp, final = atomic_path(path)
-    try:
-        tmp.write_text(text, encoding="utf-8", newline="\n")
-        os.replace(tmp, final)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
-    return final
+    summary = summary[(summary["stiffness_source"] == "builtin") | (summary["case"] == reference_case)]
+    stiffness = pd.DataFrame({
+        "case": summary["case"], "E_c_GPa": summary["E_c_GPa"], "k_mean_N_per_m": summary["k_mesh_mean_N_per_m"],
+        "k_min_N_per_m": summary["k_mesh_min_N_per_m"], "k_max_N_per_m": summary["k_mesh_max_N_per_m"],
+        "k_p2p_N_per_m": summary["k_mesh_p2p_N_per_m"]})
+    return paper_claims(summary, stiffness, reference_case, support_stiffness_N_per_m=support_stiffness_N_per_m,
+                        friction_coefficient=friction_coefficient)

@@ -28,8 +28,8 @@ import pandas as pd
 from matplotlib.patches import Patch
 from matplotlib import patheffects
 
-from .figures import (COLORS, DOUBLE_COLUMN_IN, SINGLE_COLUMN_IN, _legend_below, _render,
-                      _style, display_scale)
+from .style import (COLORS, DOUBLE_COLUMN_IN, SINGLE_COLUMN_IN, legend_below, render,
+                      line_style, display_scale)
 
 __all__ = ["bifurcation_diagram", "frequency_response", "periodicity_map", "design_map",
            "PARAMETER_LABELS", "PERIODICITY_STYLES", "parameter_label", "metric_axis_label"]
@@ -152,7 +152,7 @@ def _series_label(case: str, direction: str, n_cases: int, labels: Mapping[str, 
 
 def _series_style(case_i: int, direction: str, n_cases: int) -> dict:
     """Line style of one (case, direction): colour by direction for one case, else by case."""
-    color = _DIRECTION_COLOR.get(direction, COLORS[0]) if n_cases == 1 else _style(case_i)["color"]
+    color = _DIRECTION_COLOR.get(direction, COLORS[0]) if n_cases == 1 else line_style(case_i)["color"]
     return {"color": color, "linestyle": _DIRECTION_LINESTYLE.get(direction, "-"),
             "marker": _DIRECTION_MARKER.get(direction, "o")}
 
@@ -298,11 +298,11 @@ def bifurcation_diagram(points: pd.DataFrame, poincare: pd.DataFrame, stem, case
                 ax.tick_params(labelbottom=False)
         axs[-1].set_xlabel(parameter_label(parameter))
         axs[0].set_xlim(x_range[0] - 0.01 * (x_range[1] - x_range[0]), x_range[1] + 0.01 * (x_range[1] - x_range[0]))
-        _legend_below(fig, axs[0], ncols=4 if n > 1 else 2)
+        legend_below(fig, axs[0], ncols=4 if n > 1 else 2)
 
     if n == 1:
-        return _render(draw, SINGLE_COLUMN_IN, 3.0, stem)
-    return _render(draw, DOUBLE_COLUMN_IN, 0.6 + 1.75 * n, stem, nrows=n)
+        return render(draw, SINGLE_COLUMN_IN, 3.0, stem)
+    return render(draw, DOUBLE_COLUMN_IN, 0.6 + 1.75 * n, stem, nrows=n)
 
 
 # --------------------------------------------------------------------------- 2. frequency response
@@ -358,9 +358,9 @@ def frequency_response(points: pd.DataFrame, stem, *, labels: Mapping[str, str] 
         for ax in axs[:-1]:
             ax.tick_params(labelbottom=False)
         axs[-1].set_xlabel(parameter_label(parameter))
-        _legend_below(fig, axs[0], ncols=2)
+        legend_below(fig, axs[0], ncols=2)
 
-    return _render(draw, SINGLE_COLUMN_IN, 5.6, stem, nrows=3)
+    return render(draw, SINGLE_COLUMN_IN, 5.6, stem, nrows=3)
 
 
 # --------------------------------------------------------------------------- 3. periodicity map
@@ -446,7 +446,7 @@ def periodicity_map(points: pd.DataFrame, stem, *, labels: Mapping[str, str] | N
                    title="Periodicity of the steady response", title_fontsize=6.5)
 
     height = top_h + 0.9 + (1.8 if has_lle else 0.0)
-    return _render(draw, DOUBLE_COLUMN_IN, height, stem, nrows=2 if has_lle else 1)
+    return render(draw, DOUBLE_COLUMN_IN, height, stem, nrows=2 if has_lle else 1)
 
 
 # --------------------------------------------------------------------------- 4. design map
@@ -512,4 +512,18 @@ def design_map(points: pd.DataFrame, metric: str, stem, marks: Sequence[tuple[fl
         ax.set_xlabel(parameter_label(px))
         ax.set_ylabel(parameter_label(py))
 
-    return _render(draw, SINGLE_COLUMN_IN, 3.0, stem)
+    return render(draw, SINGLE_COLUMN_IN, 3.0, stem)
+
+
+def change_against_uncoated_pct(points: pd.DataFrame, metric: str, substrate_E_GPa: float) -> pd.Series:
+    """100 (m / m_ref − 1) with m_ref the metric at E_c = E_s in the same row of a coating map.
+
+    The x value nearest to the substrate modulus is the reference; a map without a
+    point within 1 % of E_s has no uncoated reference and raises ValueError.
+    """
+    xs = np.unique(points["value"].to_numpy(dtype=float))
+    ref_x = xs[np.argmin(np.abs(xs - substrate_E_GPa))]
+    if abs(ref_x - substrate_E_GPa) > 0.01 * substrate_E_GPa:
+        raise ValueError(f"coating map has no point at E_c = E_s = {substrate_E_GPa} GPa (nearest {ref_x} GPa)")
+    ref = points[points["value"] == ref_x].set_index("value_y")[metric]
+    return 100.0 * (points[metric] / points["value_y"].map(ref).to_numpy() - 1.0)

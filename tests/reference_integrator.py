@@ -13,8 +13,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.interpolate import CubicSpline
 
-from ..geometry import MeshGeometry
-from .params import DynamicsParams, mesh_damping_N_s_per_m, mesh_period_s
+from coatgear.geometry import MeshGeometry
+from coatgear.dynamics.params import DynamicsParams, mesh_damping_N_s_per_m, mesh_period_s
 
 
 class ReferenceModel:

@@ -1,1 +1,0 @@
-../../workflow/schemas/config.schema.yaml

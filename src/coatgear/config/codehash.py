@@ -1,0 +1,96 @@
+"""Which code can change a stage's bytes: the static import closure of its stage module.
+
+A stage key hashes the source text of every coatgear module the stage's module
+imports, directly or through others (imports inside functions included), found
+by reading the modules' syntax trees, not by running them. Code that a stage
+does not import — the test oracle, the example-table writer, the figures for a
+simulation — cannot rekey it. Package ``__init__`` files are counted only where
+they are imported by name; they hold re-exports, nothing that shapes the bytes.
+"""
+
+from __future__ import annotations
+
+import ast
+import hashlib
+from functools import lru_cache
+from pathlib import Path
+
+PACKAGE = "coatgear"
+PACKAGE_DIR = Path(__file__).resolve().parents[1]
+
+# The module behind each stage (keyed stages hash it into their key; unkeyed ones
+# carry it as a Snakemake param so a code change reruns them).
+STAGE_MODULES = {
+    "stiffness": "coatgear.stages.stiffness",
+    "dynamics": "coatgear.stages.dynamics",
+    "analysis": "coatgear.stages.analysis",
+    "sweep": "coatgear.stages.sweep",
+    "summary": "coatgear.stages.summary",
+    "figures": "coatgear.stages.figures",
+    "report": "coatgear.stages.report",
+}
+
+
+def module_file(module: str) -> Path | None:
+    """The source file of a coatgear module (a package's ``__init__.py``), or None."""
+    if module != PACKAGE and not module.startswith(PACKAGE + "."):
+        return None
+    rel = Path(*module.split(".")[1:])
+    for candidate in (PACKAGE_DIR / rel.with_suffix(".py"), PACKAGE_DIR / rel / "__init__.py"):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def _resolve(module: str, level: int, current: str, is_package: bool) -> str:
+    if level == 0:
+        return module
+    base = current.split(".") if is_package else current.split(".")[:-1]
+    base = base[: len(base) - (level - 1)]
+    return ".".join(base + ([module] if module else []))
+
+
+@lru_cache(maxsize=None)
+def direct_imports(module: str) -> frozenset[str]:
+    """The coatgear modules one module imports (a submodule wins over its package)."""
+    path = module_file(module)
+    tree = ast.parse(path.read_text(), str(path))
+    is_package = path.name == "__init__.py"
+    found = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            found.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            target = _resolve(node.module or "", node.level, module, is_package)
+            for alias in node.names:
+                sub = f"{target}.{alias.name}"
+                found.add(sub if module_file(sub) else target)
+    return frozenset(m for m in found if module_file(m) is not None and m != module)
+
+
+def import_closure(module: str) -> list[str]:
+    """*module* and every coatgear module it reaches through imports, sorted."""
+    seen, todo = set(), [module]
+    while todo:
+        m = todo.pop()
+        if m not in seen:
+            seen.add(m)
+            todo.extend(direct_imports(m))
+    return sorted(seen)
+
+
+@lru_cache(maxsize=None)
+def source_hash(stage: str) -> str:
+    """Hash of the source text of the modules a stage runs (sorted by module name).
+
+    Cached for the life of the process: a plan is made from one state of the code.
+    """
+    h = hashlib.sha256()
+    for m in import_closure(STAGE_MODULES[stage]):
+        h.update(m.encode())
+        h.update(module_file(m).read_bytes())
+    return h.hexdigest()[:16]
+
+
+def file_sha256(path: str | Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()

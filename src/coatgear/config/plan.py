@@ -1,0 +1,195 @@
+"""Case planning: resolved cases, the parameters and content key of each stage, the whole plan.
+
+A case is the base configuration deep-merged with the case's overrides. Each
+pipeline stage gets a *key*: a hash of everything that can change its bytes —
+its resolved parameters, the keys (or file hashes) of its inputs and the hash of
+the source code that runs it (:mod:`.codehash`). Outputs live under their key, so
+two cases with the same physics share one result, renaming a case recomputes
+nothing and a code change recomputes only the stages it touches.
+
+Planning also checks, before any job runs, what can be checked without
+computing: the torque balance, that the geometry meshes, that a stiffness table
+reads and validates. Every problem is collected and raised at once.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..io import canonical_json
+from .codehash import file_sha256, source_hash
+from .convert import balanced_torque_gear_Nm, gear_pair_spec
+from .schema import BASE_SECTIONS, ConfigError, deep_merge
+
+
+def content_hash(obj) -> str:
+    return hashlib.sha256(canonical_json(obj).encode()).hexdigest()[:20]
+
+
+def stage_key(stage: str, params: dict) -> str:
+    return content_hash({"stage": stage, "params": params, "code": source_hash(stage)})
+
+
+def is_uncoated(resolved: dict) -> bool:
+    c, s = resolved["coating"], resolved["substrate"]
+    return c["thickness_um"] == 0 or (c["E_GPa"] == s["E_GPa"] and c["poisson"] == s["poisson"])
+
+
+def stiffness_params_of(resolved: dict, table_ref: dict | None) -> dict:
+    """The stiffness stage's inputs of a resolved case (an uncoated pair ignores the coating's thickness)."""
+    return {
+        "gear_pair": resolved["gear_pair"], "substrate": resolved["substrate"],
+        "coating": None if is_uncoated(resolved) else resolved["coating"],
+        "stiffness": resolved["stiffness"], "torque_pinion_Nm": resolved["operating"]["torque_pinion_Nm"],
+        "table": table_ref,
+    }
+
+
+def dynamics_params_of(resolved: dict, stiffness_key: str | None) -> dict:
+    """The dynamics stage's inputs of a resolved case."""
+    return {"stiffness_key": stiffness_key, "gear_pair": resolved["gear_pair"], "operating": resolved["operating"],
+            "dynamics": resolved["dynamics"], "solver": resolved["solver"]}
+
+
+@dataclass(frozen=True)
+class CasePlan:
+    """A resolved case: the parameters and key of each of its stages."""
+
+    name: str
+    label: str
+    resolved: dict
+    stiffness_params: dict
+    stiffness_key: str
+    dynamics_params: dict
+    dynamics_key: str
+    analysis_params: dict
+    analysis_key: str
+
+    @property
+    def ingested(self) -> bool:
+        return self.resolved["stiffness_table"] is not None
+
+    def key(self, stage: str) -> str:
+        return {"stiffness": self.stiffness_key, "dynamics": self.dynamics_key, "analysis": self.analysis_key}[stage]
+
+
+def _table_ref(name: str, table: dict | None, base_dir: Path) -> dict | None:
+    if table is None:
+        return None
+    path = Path(table["path"])
+    path = path if path.is_absolute() else base_dir / path
+    where = f"cases.{name}.stiffness_table.path"
+    if path.is_dir():
+        raise ConfigError(f"{where}: {table['path']!r} is a directory, not a table file")
+    if not path.is_file():
+        what = "not a regular file" if path.exists() else "no such file"
+        raise ConfigError(f"{where}: {what} {table['path']!r}")
+    return {"spec": table, "sha256": file_sha256(path)}
+
+
+def _check_torque(name: str, resolved: dict) -> None:
+    op = resolved["operating"]
+    t_g = balanced_torque_gear_Nm(op["torque_pinion_Nm"], resolved["gear_pair"])
+    if abs(op["torque_gear_Nm"] - t_g) > 1e-6 * t_g:
+        raise ConfigError(f"cases.{name}.operating.torque_gear_Nm={op['torque_gear_Nm']}: steady running at constant "
+                          f"speed needs T_g = T_p z_g/z_p = {t_g:.6g} N m (docs/model.md)")
+
+
+def plan_case(name: str, cfg: dict, base_dir: Path = Path(".")) -> CasePlan:
+    override = cfg["cases"][name]
+    resolved = deep_merge({k: cfg[k] for k in BASE_SECTIONS}, {k: v for k, v in override.items() if k != "label"})
+    _check_torque(name, resolved)
+    stiffness_params = stiffness_params_of(resolved, _table_ref(name, resolved["stiffness_table"], base_dir))
+    s_key = stage_key("stiffness", stiffness_params)
+    dynamics_params = dynamics_params_of(resolved, s_key)
+    d_key = stage_key("dynamics", dynamics_params)
+    analysis_params = {"dynamics_key": d_key, "analysis": resolved["analysis"]}
+    a_key = stage_key("analysis", analysis_params)
+    return CasePlan(name, override.get("label", name), resolved, stiffness_params, s_key,
+                    dynamics_params, d_key, analysis_params, a_key)
+
+
+def _check_buildable(plans: dict[str, CasePlan], base_dir: Path) -> list[str]:
+    """Geometry that meshes and stiffness tables that validate, once per distinct input."""
+    from ..geometry import GeometryError, mesh_geometry
+
+    problems, seen_geometry, seen_tables = [], set(), set()
+    for name, plan in plans.items():
+        gp = plan.resolved["gear_pair"]
+        if canonical_json(gp) not in seen_geometry:
+            seen_geometry.add(canonical_json(gp))
+            try:
+                mesh_geometry(gear_pair_spec(gp))
+            except (GeometryError, ValueError) as exc:
+                problems.append(f"cases.{name}.gear_pair: {exc}")
+                continue
+        if plan.ingested and plan.stiffness_key not in seen_tables:
+            seen_tables.add(plan.stiffness_key)
+            from ..stiffness.table import StiffnessTableError
+            from .stiffness_models import stiffness_table
+
+            try:
+                stiffness_table(plan.stiffness_params, base_dir)
+            except (StiffnessTableError, ValueError, OSError) as exc:
+                problems.append(f"cases.{name}.stiffness_table: {exc}")
+    return problems
+
+
+def plan_cases(cfg: dict, base_dir: Path = Path("."), check_inputs: bool = True) -> dict[str, CasePlan]:
+    """Every case's plan; ConfigError lists every problem of every case at once."""
+    problems, plans = [], {}
+    for name in cfg["cases"]:
+        try:
+            plans[name] = plan_case(name, cfg, base_dir)
+        except ConfigError as exc:
+            problems.append(str(exc))
+    if check_inputs and not problems:
+        problems += _check_buildable(plans, base_dir)
+    if problems:
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
+    return plans
+
+
+@dataclass(frozen=True)
+class WorkflowPlan:
+    """Everything the workflow needs, resolved once: cases, stage specs by key, sweeps."""
+
+    config: dict
+    cases: dict  # name -> CasePlan, sorted by name
+    sweeps: dict  # section ('sweeps' | 'sweeps_full') -> SweepPlan
+    stiffness: dict = field(default_factory=dict)  # key -> params
+    dynamics: dict = field(default_factory=dict)
+    analysis: dict = field(default_factory=dict)
+    names_by_key: dict = field(default_factory=dict)  # stage key -> "case, case"
+
+    @property
+    def reference(self) -> CasePlan:
+        return self.cases[self.config["reference_case"]]
+
+
+def plan_workflow(cfg: dict, base_dir: Path = Path(".")) -> WorkflowPlan:
+    """The whole plan of a validated configuration (ConfigError lists every problem)."""
+    from .sweeps import plan_sweeps
+
+    cases = dict(sorted(plan_cases(cfg, base_dir).items()))
+    problems, sweeps = [], {}
+    for section in ("sweeps", "sweeps_full"):
+        try:
+            sweeps[section] = plan_sweeps(cfg, cases, section)
+        except ConfigError as exc:
+            problems.append(str(exc).removeprefix("invalid configuration:\n  "))
+    if problems:
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
+    names: dict[str, list[str]] = {}
+    for name, p in cases.items():
+        for key in (p.stiffness_key, p.dynamics_key, p.analysis_key):
+            names.setdefault(key, []).append(name)
+    return WorkflowPlan(
+        config=cfg, cases=cases, sweeps=sweeps,
+        stiffness={p.stiffness_key: p.stiffness_params for p in cases.values()},
+        dynamics={p.dynamics_key: p.dynamics_params for p in cases.values()},
+        analysis={p.analysis_key: p.analysis_params for p in cases.values()},
+        names_by_key={k: ", ".join(v) for k, v in names.items()},
+    )

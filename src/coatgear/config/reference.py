@@ -1,0 +1,78 @@
+"""config/README.md, generated from the schema: every key with its default, range and meaning."""
+
+from __future__ import annotations
+
+from .schema import load_schema
+
+_README_HEAD = """# Configuration reference
+
+<!-- generated from src/coatgear/config/schema.yaml by `python -m coatgear.config > config/README.md` -->
+
+`config/config.yaml` holds the paper's parameters once (Xiao et al. 2020, Tables 1–3) and the
+coating cases. It is validated against the schema (`src/coatgear/config/schema.yaml`) before any job
+runs; every offending field is listed with its path and value. Defaults come from the schema.
+Units are in the key names (`_mm`, `_um`, `_GPa`, `_Nm`, `_N_per_m`, …); inside the code
+everything is SI.
+
+A **case** (`cases.<name>`) overrides only the sections it names — `coating`, `substrate`,
+`gear_pair`, `operating`, `dynamics`, `solver`, `stiffness`, `stiffness_table`, `analysis` —
+and may carry a `label` for figures. Case names: letters, digits, `_ . -`. A case's
+`operating.torque_gear_Nm` must equal `torque_pinion_Nm · z_gear/z_pinion` (the model runs
+at constant mean speed).
+"""
+
+_README_SWEEPS = """## Sweeps (`sweeps.<name>`, `sweeps_full.<name>`)
+
+`sweeps` run with `snakemake -j2 all` (keep them small); `sweeps_full` only with the named
+target `snakemake -j2 sweeps_full`. Give the values either as `values: [...]` or as
+`start`, `step`, `stop` (inclusive). A map adds `parameter_y` with `values_y` or `start_y`,
+`step_y`, `stop_y`.
+"""
+
+_README_TAIL = """
+Every point is content-addressed: its key hashes the point's physics, the sweep's numerical
+settings and the code, and in a continuation sweep the previous point's key. Points run in
+batches of `batch_size`; identical physics anywhere (two sweeps, or a thickness sweep of an
+uncoated pair) shares one batch. An independent 1-D sweep is batched on the absolute grid
+index round(value/step), so moving `start` or `stop` recomputes only the edge batch; a
+continuation branch depends on the points before it, so changing the start of the upward
+branch (or the top of the downward one) recomputes that branch. A frequency sweep reuses the
+case's stiffness; torque and coating sweeps recompute it per point (about 20 ms).
+
+## `snakemake --lint`
+
+The only finding is “Specify a conda environment or container for each rule”.
+coatgear's software environment is the Python package itself, with pinned dependencies in
+`pyproject.toml`, installed once by `pip install -e .`; every rule runs coatgear code from that
+environment, so a per-rule conda environment would duplicate it without adding anything.
+"""
+
+
+def _key_rows(props: dict) -> list[str]:
+    rows = ["| key | default | meaning |", "|---|---|---|"]
+    for key, sub in props.items():
+        desc = sub.get("description", "")
+        if "enum" in sub:
+            desc = f"{desc}; one of {', '.join(map(str, sub['enum']))}".strip("; ")
+        limits = [f"{b} {sub[b]}" for b in ("minimum", "exclusiveMinimum", "maximum", "exclusiveMaximum") if b in sub]
+        if limits:
+            desc += f" ({', '.join(limits)})"
+        rows.append(f"| `{key}` | `{sub.get('default', '—')}` | {desc} |")
+    return rows
+
+
+def reference_markdown() -> str:
+    """config/README.md: every key of the schema with its default, range and meaning."""
+    schema = load_schema()
+    out = [_README_HEAD]
+    for section, sub in schema["properties"].items():
+        if section in ("cases", "sweeps", "sweeps_full"):
+            continue
+        out += [f"## `{section}`", "", sub.get("description", ""), ""]
+        if "properties" in sub:
+            out += _key_rows(sub["properties"]) + [""]
+        else:
+            out += [f"Default: `{sub.get('default')}`.", ""]
+    out += [_README_SWEEPS] + _key_rows(schema["$defs"]["sweep"]["properties"]) + [_README_TAIL]
+    return "\n".join(out)
+

@@ -1,0 +1,171 @@
+"""The configuration schema: loading, number normalisation, validation and defaults.
+
+The schema (``schema.yaml`` beside this module, package data) gives every key's
+type, unit, range and default. :func:`validate_config` lists *every* problem at
+once, each with its config path and value, and returns the configuration with
+defaults filled and numbers normalised, so the same physics written in any key
+order or number format (``105``, ``105.0``, ``"1.05e2"`` from ``--config``)
+resolves to identical values and identical content keys.
+"""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+
+import jsonschema
+import yaml
+
+SCHEMA_PATH = Path(__file__).resolve().parent / "schema.yaml"
+BASE_SECTIONS = ("gear_pair", "substrate", "coating", "stiffness", "stiffness_table", "operating",
+                 "dynamics", "solver", "analysis")
+
+
+class ConfigError(ValueError):
+    """Every problem found in a configuration, one per line, each with its path and value."""
+
+
+def load_schema() -> dict:
+    return yaml.safe_load(SCHEMA_PATH.read_text())
+
+
+class _StrictLoader(yaml.SafeLoader):
+    """SafeLoader that refuses a key given twice in one mapping (YAML would keep the last)."""
+
+
+def _strict_mapping(loader: _StrictLoader, node: yaml.MappingNode, deep: bool = False) -> dict:
+    seen = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        if key in seen:
+            raise ConfigError(f"{loader.name}:{key_node.start_mark.line + 1}: key {key!r} is given twice "
+                              f"(first on line {seen[key] + 1}); YAML would silently keep the second")
+        seen[key] = key_node.start_mark.line
+    return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
+
+
+_StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _strict_mapping)
+
+
+def read_yaml(path: str | Path) -> dict:
+    """A YAML configuration file, refusing duplicate keys; ConfigError names the file."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read the configuration: {exc.strerror}") from None
+    loader = _StrictLoader(text)
+    loader.name = str(path)
+    try:
+        return loader.get_single_data() or {}
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: not valid YAML: {exc}") from None
+    finally:
+        loader.dispose()
+
+
+def _number(value, integer: bool):
+    """A number the schema expects, from a numeric string or int/float; None if it is not one."""
+    if isinstance(value, bool):
+        return None
+    if isinstance(value, str):
+        try:
+            value = float(value.strip())
+        except ValueError:
+            return None
+    if isinstance(value, (int, float)):
+        if integer:
+            return int(value) if float(value).is_integer() else None
+        return float(value)
+    return None
+
+
+def _types(schema: dict) -> set:
+    t = schema.get("type", ())
+    return {t} if isinstance(t, str) else set(t)
+
+
+def normalise(value, schema: dict, root: dict):
+    """*value* with numbers as the schema types them: int for integer, float for number.
+
+    Numeric strings (``snakemake --config solver.rtol=1e-7`` passes strings) become
+    numbers; anything that is not a number is left for the validator to report.
+    """
+    if "$ref" in schema:
+        schema = root["$defs"][schema["$ref"].split("/")[-1]]
+    types = _types(schema)
+    if isinstance(value, dict):
+        props = schema.get("properties", {})
+        extra = schema.get("additionalProperties")
+        return {k: normalise(v, props.get(k, extra if isinstance(extra, dict) else {}), root) for k, v in value.items()}
+    if isinstance(value, list):
+        return [normalise(v, schema.get("items", {}), root) for v in value]
+    if types & {"integer", "number"} and not (value is None and "null" in types):
+        n = _number(value, integer="integer" in types and "number" not in types)
+        return value if n is None else n
+    return value
+
+
+def _errors(instance: dict, schema: dict, prefix: str) -> list[str]:
+    validator = jsonschema.Draft202012Validator(schema)
+    out = []
+    for err in sorted(validator.iter_errors(instance), key=lambda e: [str(p) for p in e.absolute_path]):
+        path = ".".join([prefix] + [str(p) for p in err.absolute_path]) if prefix else ".".join(
+            str(p) for p in err.absolute_path)
+        value = err.instance if not isinstance(err.instance, dict) else "{…}"
+        out.append(f"{path or '<top>'}: {err.message.split(' is not valid under')[0]} (value: {value!r})")
+    return out
+
+
+def _fill_defaults(instance: dict, schema: dict) -> None:
+    """Fill schema defaults into *instance* (top-level sections only, not into cases)."""
+    for key, sub in schema.get("properties", {}).items():
+        if key == "cases":
+            continue
+        if key not in instance and "default" in sub:
+            instance[key] = copy.deepcopy(sub["default"])
+        if isinstance(instance.get(key), dict) and sub.get("type") == "object":
+            _fill_defaults(instance[key], sub)
+
+
+def deep_merge(base: dict, override: dict) -> dict:
+    out = copy.deepcopy(base)
+    for k, v in override.items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict):
+            out[k] = deep_merge(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+def validate_config(config: dict) -> dict:
+    """Validate the whole configuration; return it normalised, with defaults filled.
+
+    Raises ConfigError listing *every* offending field (base sections and each
+    case's overrides), with its path and value, before any job runs.
+    """
+    schema = load_schema()
+    sections = schema["properties"]
+    cfg = normalise(copy.deepcopy(config or {}), schema, schema)
+    cases = cfg.get("cases") if isinstance(cfg.get("cases"), dict) else {}
+    for name, override in cases.items():
+        if isinstance(override, dict):
+            cases[name] = {s: normalise(v, sections[s], schema) if s in BASE_SECTIONS else v
+                           for s, v in override.items()}
+    problems = _errors(cfg, schema, "")
+    for name, override in cases.items():
+        for section, value in (override.items() if isinstance(override, dict) else ()):
+            if section in BASE_SECTIONS:
+                problems += _errors(value, sections[section], f"cases.{name}.{section}")
+    ref = cfg.get("reference_case", sections["reference_case"]["default"])
+    if cases and ref not in cases:
+        problems.append(f"reference_case: no case named {ref!r} (cases: {sorted(cases)})")
+    if problems:
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(dict.fromkeys(problems)))
+    _fill_defaults(cfg, schema)
+    return cfg
+
+
+def load_config(path: str | Path) -> dict:
+    """Read (refusing duplicate keys) and validate one configuration file."""
+    return validate_config(read_yaml(path))

@@ -1,0 +1,232 @@
+"""The figures' fixed style, unit scaling and deterministic, atomic writer (shared by every figure).
+
+Every function takes plain DataFrames (a dict ``case -> DataFrame`` for overlays) and an
+output path *stem*, writes ``<stem>.png`` (300 dpi) and ``<stem>.svg`` and returns the
+list of paths written.  No physics is computed here beyond unit scaling (m → µm,
+m/s → mm/s, N/m → 10⁸ N/m) and tiling a periodic stiffness table over mesh periods.
+
+Determinism: figures are built on :class:`matplotlib.figure.Figure` (no pyplot state)
+with the Agg canvas, inside :func:`matplotlib.rc_context` starting from matplotlib's
+built-in defaults (a user's matplotlibrc has no effect), DejaVu Sans, fixed sizes
+(single column 3.5 in, double column 7.2 in), ``svg.hashsalt = 'coatgear'`` and no
+date/software metadata, so the same inputs give byte-identical files.  Each file is
+written to a temporary sibling and renamed (no half-written figure).
+
+Column names are those of the stiffness table (:mod:`coatgear.stiffness.table`), the
+dynamics response (:mod:`coatgear.dynamics.simulate`) and the analysis products
+(:mod:`coatgear.analysis`); all look-ups of analysis columns go through
+:func:`signal_columns`.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+from typing import Sequence
+
+import matplotlib
+
+if "matplotlib.pyplot" not in sys.modules:  # never switch an interactive session's backend
+    matplotlib.use("Agg")
+
+import numpy as np
+import pandas as pd
+from cycler import cycler
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from ..analysis._common import column_unit
+from ..io import atomic_path
+
+SINGLE_COLUMN_IN = 3.5
+DOUBLE_COLUMN_IN = 7.2
+DPI = 300
+#: Okabe–Ito colour-blind-safe palette; line styles differ too, for grey-scale print.
+COLORS = ("#000000", "#D55E00", "#0072B2", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442")
+LINESTYLES = ("-", "--", "-.", ":", (0, (5, 1, 1, 1, 1, 1)), (0, (1, 1)), (0, (8, 2)), (0, (3, 1, 3, 3)))
+
+STYLE = {
+    "font.family": "sans-serif",
+    "font.sans-serif": ["DejaVu Sans"],
+    "mathtext.fontset": "dejavusans",
+    "font.size": 8.0,
+    "axes.titlesize": 8.0,
+    "axes.labelsize": 8.0,
+    "xtick.labelsize": 7.0,
+    "ytick.labelsize": 7.0,
+    "legend.fontsize": 6.5,
+    "legend.frameon": False,
+    "lines.linewidth": 0.9,
+    "lines.markersize": 3.0,
+    "axes.linewidth": 0.6,
+    "axes.grid": True,
+    "grid.linewidth": 0.35,
+    "grid.alpha": 0.5,
+    "xtick.direction": "in",
+    "ytick.direction": "in",
+    "xtick.major.width": 0.6,
+    "ytick.major.width": 0.6,
+    "axes.formatter.useoffset": False,
+    "axes.prop_cycle": cycler(color=list(COLORS)),
+    "figure.dpi": 100,
+    "savefig.dpi": DPI,
+    "savefig.facecolor": "white",
+    "figure.facecolor": "white",
+    "svg.fonttype": "path",
+    "svg.hashsalt": "coatgear",
+    "path.simplify": True,
+}
+
+SAVE_METADATA = {"png": {"Software": None}, "svg": {"Date": None, "Creator": None}}
+
+#: Unit scaling of SI columns for display: column suffix -> (factor, unit label).
+DISPLAY_UNITS = (
+    ("_m_per_s", 1e3, "mm/s"),
+    ("_N_per_m", 1e-8, r"$10^{8}$ N/m"),
+    ("_Nm", 1.0, "N·m"),
+    ("_m", 1e6, "µm"),
+    ("_N", 1.0, "N"),
+    ("_s", 1.0, "s"),
+)
+
+#: Axis labels of the signals four_panel and the overlays know (quantity, rate).
+SIGNAL_LABELS = {
+    "x_p": (r"Pinion OLOA displacement $x_p$", r"Velocity $\dot{x}_p$"),
+    "y_p": (r"Pinion LOA displacement $y_p$", r"Velocity $\dot{y}_p$"),
+    "x_g": (r"Gear OLOA displacement $x_g$", r"Velocity $\dot{x}_g$"),
+    "y_g": (r"Gear LOA displacement $y_g$", r"Velocity $\dot{y}_g$"),
+    "delta": (r"DTE $\delta$", r"Rate $\dot{\delta}$"),
+}
+
+
+# --------------------------------------------------------------------------- adapters
+def signal_columns(signal: str) -> dict[str, str]:
+    """Column names of one coordinate in the analysis products (the one place they live).
+
+    Keys: ``disp`` and ``vel`` (steady and Poincaré tables, m and m/s), ``amp`` (spectrum
+    table, m zero-to-peak), ``t`` (time, s), ``order`` (spectrum mesh order, 1).
+    """
+    if signal not in SIGNAL_LABELS:
+        raise ValueError(f"signal={signal!r}: expected one of {sorted(SIGNAL_LABELS)}")
+    disp = f"{signal}_m"
+    return {"disp": disp, "vel": f"{signal}_dot_m_per_s", "amp": f"{disp}_amp",
+            "t": "t_s", "order": "mesh_order"}
+
+
+#: SI unit of a column (as coatgear.analysis.column_unit names it) -> (factor, shown unit).
+UNIT_SCALES = {"m": (1e6, "µm"), "m/s": (1e3, "mm/s"), "N/m": (1e-8, r"$10^{8}$ N/m"), "N": (1.0, "N"),
+               "s": (1.0, "s"), "Hz": (1.0, "Hz"), "1": (1.0, "1")}
+
+
+def display_scale(column: str) -> tuple[float, str]:
+    """(factor, unit) that turns an SI column into the unit shown on an axis.
+
+    Response and stiffness columns by their unit suffix; derived analysis columns
+    (``delta_m_p2p``, ``dynamic_factor`` …) by :func:`coatgear.analysis.column_unit`.
+    """
+    for suffix, factor, unit in DISPLAY_UNITS:
+        if column.endswith(suffix):
+            return factor, unit
+    try:
+        return UNIT_SCALES.get(column_unit(column), (1.0, column_unit(column) or "1"))
+    except KeyError:
+        return 1.0, "1"
+
+
+def require(df: pd.DataFrame, columns: Sequence[str], what: str) -> None:
+    missing = [c for c in columns if c not in df.columns]
+    if missing:
+        raise KeyError(f"{what}: missing columns {missing}")
+
+
+def mesh_period_s(steady: pd.DataFrame) -> float:
+    """Mesh period T (s) of a response on the dynamics grid (from ``mesh_phase`` and ``t_s``)."""
+    require(steady, ["t_s", "mesh_phase"], "steady response")
+    t = steady["t_s"].to_numpy(dtype=float)
+    step = np.diff(steady["mesh_phase"].to_numpy(dtype=float))
+    step = step[step > 0]
+    if t.size < 2 or step.size == 0:
+        raise ValueError("cannot infer the mesh period: need a uniform t_s and a rising mesh_phase")
+    samples_per_period = int(round(1.0 / float(np.median(step))))
+    return samples_per_period * (t[-1] - t[0]) / (t.size - 1)
+
+
+def last_periods(steady: pd.DataFrame, n_periods: float, period_s: float) -> pd.DataFrame:
+    """Rows of the last ``n_periods`` mesh periods (the whole record if shorter)."""
+    t = steady["t_s"].to_numpy(dtype=float)
+    t0 = t[-1] - n_periods * period_s
+    return steady[t >= t0 - 1e-9 * period_s]
+
+
+def tiled_stiffness(table: pd.DataFrame, n_periods: int) -> tuple[np.ndarray, np.ndarray]:
+    """Pinion angle (deg) and k_mesh (N/m) of a periodic table repeated over n_periods.
+
+    The first sample of the next period is appended so the curve closes.
+    """
+    require(table, ["mesh_phase", "theta_p_deg", "k_mesh_N_per_m"], "stiffness table")
+    phase = table["mesh_phase"].to_numpy(dtype=float)
+    theta = table["theta_p_deg"].to_numpy(dtype=float)
+    k = table["k_mesh_N_per_m"].to_numpy(dtype=float)
+    nz = phase > 0
+    period_deg = float(np.median(theta[nz] / phase[nz])) if nz.any() else 0.0
+    angles = [theta + i * period_deg for i in range(n_periods)] + [theta[:1] + n_periods * period_deg]
+    values = [k] * n_periods + [k[:1]]
+    return np.concatenate(angles), np.concatenate(values)
+
+
+# --------------------------------------------------------------------------- drawing helpers
+def new_figure(width_in: float, height_in: float, nrows: int = 1, ncols: int = 1):
+    fig = Figure(figsize=(width_in, height_in), layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(nrows, ncols, squeeze=False)
+    return fig, axes
+
+
+def line_style(i: int) -> dict:
+    return {"color": COLORS[i % len(COLORS)], "linestyle": LINESTYLES[i % len(LINESTYLES)]}
+
+
+def save(fig: Figure, stem: str | os.PathLike) -> list[Path]:
+    """Write <stem>.png and <stem>.svg atomically; return both paths."""
+    written = []
+    for ext, meta in SAVE_METADATA.items():
+        tmp, final = atomic_path(Path(f"{os.fspath(stem)}.{ext}"))
+        try:
+            fig.savefig(tmp, format=ext, dpi=DPI, metadata=meta)
+            os.replace(tmp, final)
+        finally:
+            if tmp.exists():
+                tmp.unlink()
+        written.append(final)
+    return written
+
+
+def render(draw, width_in: float, height_in: float, stem, nrows: int = 1, ncols: int = 1) -> list[Path]:
+    """Build a figure with the fixed style, let ``draw(fig, axes)`` fill it, save it."""
+    with matplotlib.rc_context():
+        matplotlib.rcdefaults()
+        matplotlib.rcParams.update(STYLE)
+        fig, axes = new_figure(width_in, height_in, nrows, ncols)
+        draw(fig, axes)
+        return save(fig, stem)
+
+
+def legend_below(fig, ax, ncols: int = 2) -> None:
+    """Legend outside the axes, below them, so it never hides a curve."""
+    handles, labels = ax.get_legend_handles_labels()
+    if handles:
+        fig.legend(handles, labels, loc="outside lower center", ncols=ncols)
+
+
+def panel_letter(ax, letter: str) -> None:
+    ax.set_title(f"({letter})", loc="left", fontweight="bold")
+
+
+def iso_value(iso, key: str) -> float:
+    """c′ or c_γα (N/m) from a mapping or an IsoStiffness-like object."""
+    if hasattr(iso, "as_dict"):
+        iso = iso.as_dict()
+    return float(iso[key])
+
+

@@ -1,0 +1,22 @@
+"""The human-facing copies ``results/cases/{case}/*.parquet`` of the keyed store files.
+
+Copies (not symlinks) so the folder survives being zipped or moved. This runs in
+the Snakemake process itself (a ``run:`` rule): starting an interpreter to copy
+a file would cost more than the copy.
+"""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+from typing import Iterable
+
+from ..io import atomic_path
+
+
+def copy_case_files(pairs: Iterable[tuple[str | Path, str | Path]]) -> None:
+    """Copy each (store file, case file) pair atomically."""
+    for src, dst in pairs:
+        tmp, final = atomic_path(dst)
+        shutil.copyfile(src, tmp)
+        tmp.replace(final)
