@@ -19,6 +19,7 @@ def plan_all(cfg, plans):
 def batch_files(batches, root):
     return {k: {"points": root / k / "points.parquet", "poincare": root / k / "poincare.parquet"} for k in batches}
 
+
 BASE = {"solver": {"span_mesh_periods": 40}, "stiffness": {"n_phase": 200},
         "cases": {"uncoated": {"coating": {"E_GPa": 210.0}}}}
 
@@ -49,6 +50,26 @@ def test_apply_parameter(plans):
     assert out["operating"]["torque_gear_Nm"] == pytest.approx(180.0)
     assert apply_parameter(r, "coating_E_GPa", 420.0)["coating"]["E_GPa"] == 420.0
     assert r["coating"]["E_GPa"] == 210.0  # the case itself is not changed
+
+
+def test_case_solver_settings_the_sweep_overrides_do_not_rekey_its_points():
+    keys = lambda cfg: {b.key for b in plan_sweep("s", sweep(), plan_cases(validate_config(cfg)))[0]}  # noqa: E731
+    base = keys(copy.deepcopy(BASE))
+    for solver in ({"rtol": 1e-9}, {"samples_per_mesh_period": 512}, {"span_mesh_periods": 80},
+                   {"initial_state": "zero"}):
+        cfg = copy.deepcopy(BASE)
+        cfg["cases"]["uncoated"]["solver"] = solver
+        assert keys(cfg) == base, solver  # the sweep sets these itself
+    cfg = copy.deepcopy(BASE)
+    cfg["cases"]["uncoated"]["solver"] = {"max_abs_delta_m": 5e-4}  # used by the points: it must rekey them
+    assert keys(cfg).isdisjoint(base)
+
+
+def test_a_point_runs_with_the_solver_its_key_names(plans):
+    batches, _ = plan_sweep("s", sweep(rtol=1e-7, samples_per_mesh_period=48), plans)
+    solver = batches[0].points[0]["dynamics"]["solver"]
+    assert solver["rtol"] == 1e-7 and solver["samples_per_mesh_period"] == 48 and solver["span_mesh_periods"] == 40
+    assert solver["initial_state"] == "static"
 
 
 def test_extending_range_keeps_existing_batches(plans):

@@ -105,6 +105,47 @@ def test_all_outputs_and_noop_rerun(base_run, numba_cache):
     assert planned_jobs(base_run, numba_cache) == {}
 
 
+def _reordered(value, number_format):
+    """The same mapping with keys in reverse order and numbers written another way."""
+    if isinstance(value, dict):
+        return {k: _reordered(value[k], number_format) for k in reversed(list(value))}
+    if isinstance(value, list):
+        return [_reordered(v, number_format) for v in value]
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return value
+    return number_format(value)
+
+
+def test_same_physics_in_any_key_order_or_number_format_reruns_nothing(base_run, numba_cache, tmp_path):
+    config = yaml.safe_load((base_run / "config" / "config.yaml").read_text())
+    wd = variant(base_run, tmp_path, lambda c: None)
+    # floats written as ints where integral (105.0 -> 105) and ints as floats (40 -> 40.0)
+    swapped = _reordered(config, lambda v: int(v) if isinstance(v, float) and v.is_integer() else float(v))
+    (wd / "config" / "config.yaml").write_text(yaml.safe_dump(swapped, sort_keys=False, default_flow_style=True))
+    assert planned_jobs(wd, numba_cache) == {}
+
+
+def test_numeric_config_overrides_from_the_command_line(base_run, numba_cache):
+    # --config passes nested values as strings; the schema turns them into the numbers it expects
+    out = snakemake(base_run, numba_cache, "-n", "-j1", "all", "--config",
+                    "solver={span_mesh_periods: 40, samples_per_mesh_period: 32, rtol: 1.0e-6}")
+    assert "Nothing to be done" in out.stdout + out.stderr
+    out = snakemake(base_run, numba_cache, "-n", "-j1", "all", "--config", "solver={span_mesh_periods: 48}")
+    assert re.search(r"^simulate\s+2$", (out.stdout + out.stderr).split("Job stats:")[1], re.M)
+
+
+def test_logs_name_cases_and_record_what_the_job_did(base_run):
+    logs = base_run / "results" / "logs"
+    simulate = {p.read_text() for p in (logs / "simulate").glob("*.log")}
+    assert len(simulate) == 2
+    assert {re.search(r"simulate (\w+)", t).group(1) for t in simulate} == {"soft", "uncoated"}
+    for text in simulate:
+        assert re.search(r"\d+ accepted steps, \d+ rejected", text) and "mesh frequency 400 Hz" in text
+        assert re.search(r"wall [\d.]+ s, CPU [\d.]+ s", text)
+    for log in logs.rglob("*.log"):
+        assert log.stat().st_size > 0, log
+
+
 def test_adding_a_case_computes_only_that_case(base_run, numba_cache, tmp_path):
     wd = variant(base_run, tmp_path, lambda c: c["cases"].update(stiff={"label": "E_c = 420 GPa", "coating": {"E_GPa": 420.0}}))
     jobs = planned_jobs(wd, numba_cache)
@@ -193,8 +234,10 @@ def test_bad_stiffness_table_names_file_and_value(numba_cache, tmp_path):
     write_config(tmp_path, config)
     proc = snakemake(tmp_path, numba_cache, "-j1", "all", "--keep-going", check=False)
     assert proc.returncode != 0
-    assert "fe.csv" in proc.stderr and "Traceback" not in proc.stderr.split("coatgear:")[-1]
-    assert not (tmp_path / "results" / "cases" / "fe").exists()
+    last = proc.stderr.strip().splitlines()[-1]  # found while planning: the message is the last line
+    assert "fe.csv" in last and "cases.fe.stiffness_table" in last and "nan" in last, proc.stderr[-2000:]
+    assert "Traceback" not in proc.stderr
+    assert not (tmp_path / "results").exists()  # before any job
 
 
 def test_check_outputs_catches_a_missing_figure(base_run, tmp_path):

@@ -1,0 +1,97 @@
+"""Stages without Snakemake: each job imports only what it runs, and logs what it did."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from coatgear.config import plan_workflow, validate_config
+from coatgear.io import canonical_json, read_metadata
+from coatgear.stages.job import run_job
+
+CONFIG = {"solver": {"span_mesh_periods": 12, "samples_per_mesh_period": 16}, "stiffness": {"n_phase": 200},
+          "cases": {"uncoated": {"coating": {"E_GPa": 210.0}}}}
+
+
+@pytest.fixture(scope="module")
+def plan():
+    return plan_workflow(validate_config(CONFIG))
+
+
+def _run_isolated(code: str, cwd: Path) -> set[str]:
+    """Run *code* in a fresh interpreter; return the top-level packages it imported."""
+    script = code + "\nimport sys, json\nprint(json.dumps(sorted({m.split('.')[0] for m in sys.modules})))\n"
+    env = dict(os.environ, MPLBACKEND="Agg")
+    out = subprocess.run([sys.executable, "-c", script], cwd=cwd, env=env, capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-3000:]
+    return set(json.loads(out.stdout.strip().splitlines()[-1]))
+
+
+def test_stiffness_analysis_summary_jobs_import_neither_numba_nor_matplotlib(plan, tmp_path):
+    case = plan.cases["uncoated"]
+    spec = {"stiffness": canonical_json(case.stiffness_params), "dynamics": canonical_json(case.dynamics_params),
+            "analysis": canonical_json(case.analysis_params)}
+    stiffness_code = (f"from coatgear.stages.stiffness import run_stiffness\n"
+                      f"run_stiffness({spec['stiffness']!r}, 'k', 'stiffness.parquet')")
+    mods = _run_isolated(stiffness_code, tmp_path)
+    assert "numba" not in mods and "matplotlib" not in mods and "scipy" not in mods
+    mods = _run_isolated(f"from coatgear.stages.dynamics import run_dynamics\n"
+                         f"run_dynamics({spec['dynamics']!r}, 'd', 'stiffness.parquet', 'response.parquet')", tmp_path)
+    assert "numba" in mods and "matplotlib" not in mods
+    outputs = {p: f"{p}.parquet" for p in ("steady", "poincare", "spectrum", "metrics")}
+    mods = _run_isolated(f"from coatgear.stages.analysis import run_analysis\n"
+                         f"run_analysis({spec['analysis']!r}, 'a', 'response.parquet', {outputs!r})", tmp_path)
+    assert "numba" not in mods and "matplotlib" not in mods
+    summary_cases = {"uncoated": {"label": "u", "E_c_GPa": 210.0, "ingested": False, "thickness_um": 55.0,
+                                  "stiffness_params": case.stiffness_params, "metrics": "metrics.parquet",
+                                  "stiffness": "stiffness.parquet", "keys": {"stiffness": "k"}}}
+    mods = _run_isolated(f"from coatgear.stages.summary import run_summary\n"
+                         f"run_summary({canonical_json(summary_cases)!r}, 'summary.parquet')", tmp_path)
+    assert "numba" not in mods and "matplotlib" not in mods
+    assert read_metadata(tmp_path / "summary.parquet")["stage"] == "summary"
+
+
+def test_planning_imports_no_table_library(tmp_path):
+    mods = _run_isolated("from coatgear.config import plan_workflow, validate_config\n"
+                         f"plan_workflow(validate_config({CONFIG!r}))", tmp_path)
+    assert not mods & {"numba", "matplotlib", "pandas", "pyarrow", "scipy"}
+
+
+def test_run_job_logs_facts_warnings_and_time(tmp_path):
+    import warnings
+
+    def stage(x):
+        from coatgear.stages.job import logger
+
+        logger.info(f"  doubled {x}")
+        warnings.warn("something odd", RuntimeWarning)
+        return 2 * x
+
+    log = tmp_path / "logs" / "job.log"
+    assert run_job(log, stage, 21, title="demo job", facts={"key": "abc", "rtol": 1e-7}) == 42
+    text = log.read_text()
+    assert text.startswith("coatgear ") and "demo job" in text and "key: abc" in text and "rtol: 1e-07" in text
+    assert "doubled 21" in text and "RuntimeWarning: something odd" in text and "wall " in text
+
+
+def test_run_job_user_error_is_one_line_and_a_bug_keeps_its_traceback(tmp_path, capsys):
+    def bad_input():
+        raise ValueError("cases.x.coating.E_GPa=-1: must be positive")
+
+    with pytest.raises(SystemExit) as exit_info:
+        run_job(tmp_path / "a.log", bad_input, title="stiffness of x")
+    assert exit_info.value.code == 1
+    err = capsys.readouterr().err
+    assert err.strip() == "coatgear: stiffness of x: cases.x.coating.E_GPa=-1: must be positive"
+    assert "Traceback" in (tmp_path / "a.log").read_text()  # the log keeps the detail
+
+    def bug():
+        raise KeyError("internal")
+
+    with pytest.raises(KeyError):
+        run_job(tmp_path / "b.log", bug, title="x")
