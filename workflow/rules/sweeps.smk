@@ -42,8 +42,8 @@ rule sweep_gather:
         from coatgear.stages.job import run_job
         from coatgear.stages.sweep import gather
 
-        files = {b: {"points": batch_file(b, "points"), "poincare": batch_file(b, "poincare")}
-                 for b in batches_of(wildcards.sweep)}
+        files = {b: {"points": p, "poincare": q}
+                 for b, p, q in zip(batches_of(wildcards.sweep), input.points, input.poincare)}
         run_job(log[0], gather, wildcards.sweep, json.loads(params.spec), json.loads(params.chunks), files,
                 output.points, output.poincare, title=f"gather sweep {wildcards.sweep}")
 
