@@ -124,3 +124,93 @@ def test_config_reference_is_generated_from_the_schema():
 
     readme = (codehash.PACKAGE_DIR.parents[1] / "config" / "README.md").read_text()
     assert readme == reference_markdown(), "run: python -m coatgear.config > config/README.md"
+
+
+# --- refused while planning, by config path, value and allowed range (issue: bad input) -----------------
+
+def _plan_error(cfg, change) -> str:
+    from coatgear.config import plan_workflow
+
+    c = copy.deepcopy(cfg)
+    change(c)
+    with pytest.raises(ConfigError) as err:
+        plan_workflow(validate_config(c))
+    return str(err.value)
+
+
+@pytest.mark.parametrize("change, expected", [
+    (lambda c: c["cases"]["soft"].update(solver={"span_mesh_periods": 10**9}),
+     r"cases.soft.solver.span_mesh_periods: 1000000000 is greater than the maximum of 10000000"),
+    (lambda c: c["cases"]["soft"].update(solver={"span_mesh_periods": 10**6, "samples_per_mesh_period": 4096}),
+     r"cases.soft.solver.span_mesh_periods=1000000: .* MB\), above limits.max_response_MB=4000"),
+    (lambda c: c["cases"]["soft"].update(operating={"speed_pinion_rad_per_s": 1e7}),
+     r"cases.soft.operating.speed_pinion_rad_per_s=1e\+07: mesh frequency 2.546e\+07 Hz is above 50000 Hz.*"
+     r"allowed: up to 19635 rad/s"),
+    (lambda c: c["cases"]["soft"].update(operating={"torque_pinion_Nm": 6000.0, "torque_gear_Nm": 9000.0}),
+     r"cases.soft.operating.torque_pinion_Nm=6000: nominal line load 8868 N/mm is above 5000 N/mm"),
+    (lambda c: c["cases"]["soft"].update(gear_pair={"tip_diameter_pinion_mm": 60.0, "shift_pinion": -2.0}),
+     r"cases.soft.gear_pair.tip_diameter_pinion_mm=60: tip circle inside the base circle"),
+    (lambda c: c["cases"]["soft"].update(gear_pair={"tip_diameter_pinion_mm": 95.0}),
+     r"cases.soft.gear_pair.tip_diameter_pinion_mm=95: gives a pointed tooth"),
+    (lambda c: c["cases"].update({"x" * 65: {}}), r"cases: 'x{65}' does not match"),
+    (lambda c: c["sweeps"]["speed"].update(stop=60000.0),
+     r"sweeps.speed.stop=60000: mesh frequency above 50000 Hz"),
+])
+def test_plan_refuses_by_config_path(cfg, change, expected):
+    import re
+
+    assert re.search(expected, _plan_error(cfg, change))
+
+
+def test_a_million_point_sweep_is_refused_in_well_under_a_second(cfg):
+    import time
+
+    t0 = time.perf_counter()
+    text = _plan_error(cfg, lambda c: c["sweeps"]["speed"].update(step=0.01))
+    assert time.perf_counter() - t0 < 1.0
+    assert "sweeps.speed.step: the sweep has 3800004 points" in text and "limits.max_sweep_points=200000" in text
+
+
+def test_every_plan_error_at_once(cfg):
+    def change(c):
+        c["cases"]["soft"].update(operating={"speed_pinion_rad_per_s": 1e7})
+        c["cases"]["stiff"].update(gear_pair={"tip_diameter_pinion_mm": 95.0})
+
+    text = _plan_error(cfg, change)
+    assert "cases.soft.operating.speed_pinion_rad_per_s" in text and "cases.stiff.gear_pair" in text
+
+
+def test_unusual_but_valid_values_are_warned(cfg):
+    from coatgear.config import plan_workflow
+
+    c = copy.deepcopy(cfg)
+    c["cases"]["soft"]["operating"] = {"speed_pinion_rad_per_s": 9000.0}  # 22.9 kHz mesh frequency
+    plan = plan_workflow(validate_config(c))
+    assert any("cases.soft.operating.speed_pinion_rad_per_s=9000" in w for w in plan.warnings)
+
+
+def test_duplicate_yaml_keys_are_refused(tmp_path):
+    f = tmp_path / "c.yaml"
+    f.write_text("cases:\n  soft:\n    coating: {E_GPa: 105.0}\n  soft:\n    coating: {E_GPa: 420.0}\n")
+    with pytest.raises(ConfigError, match=r"c.yaml:4: key 'soft' is given twice \(first on line 2\)"):
+        load_config(f)
+
+
+def test_table_spec_typo_and_directory_are_refused_while_planning(cfg, tmp_path):
+    (tmp_path / "t.csv").write_text("angle_deg,k\n0,1\n")
+    c = copy.deepcopy(cfg)
+    c["cases"]["fe"] = {"stiffness_table": {"path": "t.csv", "absicssa": "angle_deg"}}
+    with pytest.raises(ConfigError, match=r"cases.fe.stiffness_table.*absicssa"):
+        plan_cases(validate_config(c), tmp_path)
+    (tmp_path / "d").mkdir()
+    c["cases"]["fe"] = {"stiffness_table": {"path": "d"}}
+    with pytest.raises(ConfigError, match=r"cases.fe.stiffness_table.path: 'd' is a directory"):
+        plan_cases(validate_config(c), tmp_path)
+
+
+def test_numbers_are_normalised_so_format_does_not_change_keys(cfg):
+    c = copy.deepcopy(cfg)
+    c["cases"]["soft"]["coating"] = {"E_GPa": "1.05e2"}  # as `snakemake --config` passes it
+    c["solver"]["samples_per_mesh_period"] = 256.0
+    a, b = plan_cases(validate_config(c))["soft"], plan_cases(cfg)["soft"]
+    assert a.dynamics_key == b.dynamics_key

@@ -22,6 +22,8 @@ try:
 except ConfigError as exc:
     sys.stderr.write(f"coatgear: {exc}\n")
     sys.exit(1)
+for _warning in PLAN.warnings:
+    sys.stderr.write(f"coatgear: warning: {_warning}\n")
 
 CASES = PLAN.cases
 SWEEPS = PLAN.sweeps["sweeps"]

@@ -15,6 +15,7 @@ reads and validates. Every problem is collected and raised at once.
 from __future__ import annotations
 
 import hashlib
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -111,21 +112,49 @@ def plan_case(name: str, cfg: dict, base_dir: Path = Path(".")) -> CasePlan:
                     dynamics_params, d_key, analysis_params, a_key)
 
 
-def _check_buildable(plans: dict[str, CasePlan], base_dir: Path) -> list[str]:
-    """Geometry that meshes and stiffness tables that validate, once per distinct input."""
-    from ..geometry import GeometryError, mesh_geometry
+_SI_FIELD = re.compile(r"\b(\w+)_m=([-+0-9.eE]+)")
+_DIAMETER = re.compile(r"\b(pinion|gear): (tip|bore) diameter ([-+0-9.eE]+) m")
 
-    problems, seen_geometry, seen_tables = [], set(), set()
+
+def _geometry_message(where: str, exc: Exception) -> str:
+    """A geometry error in config terms: ``gear_pair.tip_diameter_pinion_mm=60`` rather than SI field names."""
+    text = _SI_FIELD.sub(lambda m: f"{where}.{m.group(1)}_mm={float(m.group(2)) * 1e3:g}", str(exc))
+    text = _DIAMETER.sub(lambda m: f"{where}.{m.group(2)}_diameter_{m.group(1)}_mm={float(m.group(3)) * 1e3:g}:", text)
+    return text if text.startswith(where) else f"{where}: {text}"
+
+
+def _check_geometry(where: str, gear_pair: dict):
+    """The pair's mesh geometry, or an error message: it must mesh and both teeth must generate."""
+    from ..geometry import GeometryError, mesh_geometry
+    from ..tooth_profile import pair_outlines
+
+    try:
+        geom = mesh_geometry(gear_pair_spec(gear_pair))
+        pair_outlines(geom)
+    except (GeometryError, ValueError) as exc:
+        return None, _geometry_message(where, exc)
+    return geom, None
+
+
+def _check_buildable(plans: dict[str, CasePlan], cfg: dict, base_dir: Path) -> tuple[list[str], list[str]]:
+    """(errors, warnings): geometry that meshes, valid operating points, bounded sizes, tables that validate."""
+    from .limits import check_operating_point, check_response_size
+
+    problems, warnings, geometries, seen_tables = [], [], {}, set()
     for name, plan in plans.items():
         gp = plan.resolved["gear_pair"]
-        if canonical_json(gp) not in seen_geometry:
-            seen_geometry.add(canonical_json(gp))
-            try:
-                mesh_geometry(gear_pair_spec(gp))
-            except (GeometryError, ValueError) as exc:
-                problems.append(f"cases.{name}.gear_pair: {exc}")
-                continue
-        if plan.ingested and plan.stiffness_key not in seen_tables:
+        key = canonical_json(gp)
+        if key not in geometries:
+            geometries[key] = _check_geometry(f"cases.{name}.gear_pair", gp)
+            if geometries[key][1]:
+                problems.append(geometries[key][1])
+        geom = geometries[key][0]
+        if geom is None:
+            continue
+        errors, warns = check_operating_point(f"cases.{name}", plan.resolved, geom.base_radius_pinion_m)
+        problems += errors + check_response_size(f"cases.{name}", plan.resolved, cfg["limits"])
+        warnings += warns
+        if plan.ingested and plan.stiffness_key not in seen_tables and not errors:
             seen_tables.add(plan.stiffness_key)
             from ..stiffness.table import StiffnessTableError
             from .stiffness_models import stiffness_table
@@ -134,22 +163,28 @@ def _check_buildable(plans: dict[str, CasePlan], base_dir: Path) -> list[str]:
                 stiffness_table(plan.stiffness_params, base_dir)
             except (StiffnessTableError, ValueError, OSError) as exc:
                 problems.append(f"cases.{name}.stiffness_table: {exc}")
-    return problems
+    return problems, warnings
 
 
-def plan_cases(cfg: dict, base_dir: Path = Path("."), check_inputs: bool = True) -> dict[str, CasePlan]:
-    """Every case's plan; ConfigError lists every problem of every case at once."""
+def _plan_cases(cfg: dict, base_dir: Path) -> tuple[dict[str, CasePlan], list[str]]:
     problems, plans = [], {}
     for name in cfg["cases"]:
         try:
             plans[name] = plan_case(name, cfg, base_dir)
         except ConfigError as exc:
             problems.append(str(exc))
-    if check_inputs and not problems:
-        problems += _check_buildable(plans, base_dir)
+    warnings = []
+    if not problems:
+        errors, warnings = _check_buildable(plans, cfg, base_dir)
+        problems += errors
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
-    return plans
+    return plans, warnings
+
+
+def plan_cases(cfg: dict, base_dir: Path = Path(".")) -> dict[str, CasePlan]:
+    """Every case's plan; ConfigError lists every problem of every case at once."""
+    return _plan_cases(cfg, base_dir)[0]
 
 
 @dataclass(frozen=True)
@@ -163,6 +198,7 @@ class WorkflowPlan:
     dynamics: dict = field(default_factory=dict)
     analysis: dict = field(default_factory=dict)
     names_by_key: dict = field(default_factory=dict)  # stage key -> "case, case"
+    warnings: tuple = ()  # plausible but unusual values, one line each
 
     @property
     def reference(self) -> CasePlan:
@@ -173,13 +209,18 @@ def plan_workflow(cfg: dict, base_dir: Path = Path(".")) -> WorkflowPlan:
     """The whole plan of a validated configuration (ConfigError lists every problem)."""
     from .sweeps import plan_sweeps
 
-    cases = dict(sorted(plan_cases(cfg, base_dir).items()))
+    from .limits import check_job_count
+
+    cases, warnings = _plan_cases(cfg, base_dir)
+    cases = dict(sorted(cases.items()))
     problems, sweeps = [], {}
     for section in ("sweeps", "sweeps_full"):
         try:
             sweeps[section] = plan_sweeps(cfg, cases, section)
         except ConfigError as exc:
             problems.append(str(exc).removeprefix("invalid configuration:\n  "))
+    if not problems:
+        problems += check_job_count(cfg, cases, sweeps)
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
     names: dict[str, list[str]] = {}
@@ -192,4 +233,5 @@ def plan_workflow(cfg: dict, base_dir: Path = Path(".")) -> WorkflowPlan:
         dynamics={p.dynamics_key: p.dynamics_params for p in cases.values()},
         analysis={p.analysis_key: p.analysis_params for p in cases.values()},
         names_by_key={k: ", ".join(v) for k, v in names.items()},
+        warnings=tuple(warnings),
     )

@@ -16,7 +16,8 @@ everything is SI.
 
 A **case** (`cases.<name>`) overrides only the sections it names — `coating`, `substrate`,
 `gear_pair`, `operating`, `dynamics`, `solver`, `stiffness`, `stiffness_table`, `analysis` —
-and may carry a `label` for figures. Case names: letters, digits, `_ . -`. A case's
+and may carry a `label` for figures. Case names: letters, digits, `_ . -`, at most 64 characters
+(they become directory names, and every filesystem accepts that length). A case's
 `operating.torque_gear_Nm` must equal `torque_pinion_Nm · z_gear/z_pinion` (the model runs
 at constant mean speed).
 """

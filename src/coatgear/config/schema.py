@@ -11,6 +11,7 @@ resolves to identical values and identical content keys.
 from __future__ import annotations
 
 import copy
+from functools import lru_cache
 from pathlib import Path
 
 import jsonschema
@@ -25,7 +26,9 @@ class ConfigError(ValueError):
     """Every problem found in a configuration, one per line, each with its path and value."""
 
 
+@lru_cache(maxsize=1)
 def load_schema() -> dict:
+    """The schema, parsed once per process; treat it as read-only."""
     return yaml.safe_load(SCHEMA_PATH.read_text())
 
 

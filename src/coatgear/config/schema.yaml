@@ -94,7 +94,7 @@ properties:
     default: {}
     properties:
       rtol: {type: number, minimum: 1.0e-13, maximum: 1.0e-3, default: 1.0e-6, description: relative tolerance of the Dormand-Prince pair}
-      span_mesh_periods: {type: [integer, "null"], minimum: 4, default: null, description: "simulated mesh periods; null = the paper's 100 pi/omega_p"}
+      span_mesh_periods: {type: [integer, "null"], minimum: 4, maximum: 10000000, default: null, description: "simulated mesh periods; null = the paper's 100 pi/omega_p"}
       samples_per_mesh_period: {type: integer, minimum: 8, maximum: 4096, default: 64, description: output samples per mesh period}
       initial_state: {enum: [static, zero], default: static, description: start from the static-equilibrium estimate or from rest}
       max_steps: {type: integer, minimum: 100, default: 50000000, description: step budget; exhausting it ends the run as diverged}
@@ -116,12 +116,21 @@ properties:
     type: object
     default: {}
     additionalProperties: {$ref: "#/$defs/sweep"}
+  limits:
+    type: object
+    description: "Budgets the planner enforces before any job runs, so a typo cannot ask for terabytes; raise them deliberately."
+    additionalProperties: false
+    default: {}
+    properties:
+      max_response_MB: {type: number, exclusiveMinimum: 0, default: 4000.0, description: "largest response table of one case (rows x columns x 8 bytes), MB"}
+      max_sweep_points: {type: integer, minimum: 1, default: 200000, description: points of one sweep (all cases and directions)}
+      max_jobs: {type: integer, minimum: 1, default: 20000, description: jobs of the whole workflow}
   reference_case: {type: string, default: uncoated, description: "the case of the paper's Figs. 7, 9, 11 (E_c = E_s)"}
   cases:
     type: object
     description: "Named coating cases: each overrides sections of the base (coating, operating, dynamics, solver, stiffness, stiffness_table, analysis)."
     minProperties: 1
-    propertyNames: {pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"}
+    propertyNames: {pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$"}
     additionalProperties:
       type: object
       additionalProperties: false

@@ -47,8 +47,13 @@ def sweep_values(spec: dict, axis: str = "") -> list[float]:
 
 
 def apply_parameter(resolved: dict, parameter: str, value: float) -> dict:
-    """The resolved case with one swept parameter set (torque keeps the gear ratio)."""
-    out = copy.deepcopy(resolved)
+    """The resolved case with one swept parameter set (torque keeps the gear ratio).
+
+    Only the changed section is copied; the others are shared with *resolved*, so
+    treat the result as read-only.
+    """
+    section = PARAMETERS[parameter][0]
+    out = {**resolved, section: dict(resolved[section])}
     if parameter == "mesh_frequency_Hz":
         out["operating"]["speed_pinion_rad_per_s"] = speed_for_mesh_frequency(value, out["gear_pair"]["z_pinion"])
     elif parameter == "torque_pinion_Nm":
@@ -56,8 +61,7 @@ def apply_parameter(resolved: dict, parameter: str, value: float) -> dict:
         out["operating"]["torque_pinion_Nm"] = value
         out["operating"]["torque_gear_Nm"] = value * ratio
     else:
-        section, key = PARAMETERS[parameter]
-        out[section][key] = value
+        out[section][PARAMETERS[parameter][1]] = value
     return out
 
 
@@ -167,8 +171,14 @@ def case_marks(spec: dict, plans: dict) -> list:
             for name, p in sorted(plans.items()) if p.resolved["stiffness_table"] is None]
 
 
-def with_defaults(name: str, spec: dict, where: str = "sweeps") -> dict:
-    """A sweep spec with the schema's defaults filled; checks what the schema cannot."""
+def with_defaults(name: str, spec: dict, where: str = "sweeps", limits: dict | None = None) -> dict:
+    """A sweep spec with the schema's defaults filled; checks what the schema cannot.
+
+    The number of points is checked against ``limits.max_sweep_points`` before any
+    point is listed.
+    """
+    from .limits import sweep_point_count
+
     props = load_schema()["$defs"]["sweep"]["properties"]
     out = {k: copy.deepcopy(v["default"]) for k, v in props.items() if "default" in v}
     out.update(copy.deepcopy(spec))
@@ -177,9 +187,40 @@ def with_defaults(name: str, spec: dict, where: str = "sweeps") -> dict:
     if out["transient_mesh_periods"] >= out["span_mesh_periods"] - 10:
         raise ConfigError(f"{where}.{name}.transient_mesh_periods={out['transient_mesh_periods']}: leave at least "
                           f"10 of span_mesh_periods={out['span_mesh_periods']} for the steady part")
-    if not sweep_values(out):
+    n = sweep_point_count(out)
+    if n == 0:
         raise ConfigError(f"{where}.{name}: the range start..stop holds no point")
+    from .limits import MAX_MESH_FREQUENCY_HZ
+
+    for suffix in ("", "_y"):
+        if out.get(f"parameter{suffix}") == "mesh_frequency_Hz":
+            top = max(out[f"values{suffix}"]) if f"values{suffix}" in out else out[f"stop{suffix}"]
+            if top > MAX_MESH_FREQUENCY_HZ:
+                key = f"values{suffix}" if f"values{suffix}" in out else f"stop{suffix}"
+                raise ConfigError(f"{where}.{name}.{key}={top:g}: mesh frequency above {MAX_MESH_FREQUENCY_HZ:g} Hz, "
+                                  f"outside the lumped model's validity")
+    budget = (limits or {}).get("max_sweep_points")
+    if budget is not None and n > budget:
+        axis = "step" if "step" in out else "values"
+        raise ConfigError(f"{where}.{name}.{axis}: the sweep has {n} points (cases x directions x values), above "
+                          f"limits.max_sweep_points={budget}; use a coarser {axis} or a narrower range, or raise "
+                          f"the limit")
     return out
+
+
+def _check_points(where: str, batches: list, plans: dict, case: str) -> list[str]:
+    """Operating-point errors of a sweep's points (the first per sweep: one line, not thousands)."""
+    from ..geometry import mesh_geometry
+    from .convert import gear_pair_spec
+    from .limits import check_operating_point
+
+    geom = mesh_geometry(gear_pair_spec(plans[case].resolved["gear_pair"]))
+    for batch in batches:
+        for point in batch.points:
+            errors, _ = check_operating_point(where, point["dynamics"], geom.base_radius_pinion_m)
+            if errors:
+                return [errors[0] + " (at a point of this sweep)"]
+    return []
 
 
 @dataclass(frozen=True)
@@ -197,10 +238,14 @@ def plan_sweeps(cfg: dict, plans: dict, section: str = "sweeps") -> SweepPlan:
     problems = []
     for name, spec in sorted(cfg.get(section, {}).items()):
         try:
-            full = with_defaults(name, spec, section)
+            full = with_defaults(name, spec, section, cfg.get("limits"))
             sweep_batches, sweep_chunks = plan_sweep(name, full, plans)
         except ConfigError as exc:
             problems.append(str(exc))
+            continue
+        errors = _check_points(f"{section}.{name}", sweep_batches, plans, full["cases"][0])
+        if errors:
+            problems += errors
             continue
         out.specs[name] = full
         out.batches.update({b.key: b for b in sweep_batches})
