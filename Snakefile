@@ -30,6 +30,7 @@ include: "workflow/rules/report.smk"
 
 rule all:
     input:
+        store_files(),
         case_files(),
         "results/summary.parquet",
         case_figure_files(),

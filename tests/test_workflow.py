@@ -68,7 +68,8 @@ def planned_jobs(workdir: Path, numba_cache: str) -> dict[str, int]:
 def output_bytes(workdir: Path) -> dict[str, bytes]:
     res = workdir / "results"
     return {str(p.relative_to(res)): p.read_bytes() for p in sorted(res.rglob("*"))
-            if p.is_file() and p.suffix in (".parquet", ".png", ".svg", ".html")}
+            if p.is_file() and p.suffix in (".parquet", ".png", ".svg", ".html")
+            and p.relative_to(res).parts[0] != "quarantine"}
 
 
 @pytest.fixture(scope="module")
@@ -248,6 +249,40 @@ def test_check_outputs_catches_a_missing_figure(base_run, tmp_path):
     shutil.copytree(base_run / "results", copy)
     (copy / "figures" / "fig07_x_p_reference.png").unlink()
     assert any("fig07_x_p_reference.png" in p for p in problems(copy))
+
+
+def _damage(path: Path, how: str) -> None:
+    if how == "edit":
+        data = bytearray(path.read_bytes())
+        data[len(data) // 2] ^= 0xFF  # same size: only the checksum can tell
+        path.write_bytes(bytes(data))
+    elif how == "truncate":
+        path.write_bytes(path.read_bytes()[: path.stat().st_size // 3])
+    else:
+        path.unlink()
+
+
+@pytest.mark.parametrize("rotation", [0, 1])
+def test_damaged_outputs_are_detected_and_restored_byte_identically(base_run, numba_cache, tmp_path, rotation):
+    from coatgear.check_outputs import problems
+
+    wd = tmp_path / "wd"
+    shutil.copytree(base_run, wd, symlinks=True)
+    res = wd / "results"
+    targets = [next((res / "store" / "stiffness").glob("*.parquet")), next((res / "store" / "response").glob("*.parquet")),
+               next((res / "store" / "analysis").glob("*/metrics.parquet")), res / "cases" / "soft" / "steady.parquet",
+               res / "summary.parquet", res / "figures" / "fig12_delta_by_case.png", res / "report.html"]
+    kinds = ("edit", "truncate", "delete")
+    for i, path in enumerate(targets):
+        _damage(path, kinds[(i + rotation) % 3])
+    found = problems(res)
+    for path in targets:
+        assert any(str(path) in p for p in found), (path, found)
+    out = snakemake(wd, numba_cache, "-j2", "all")
+    assert "recomputing it" in out.stderr
+    a, b = output_bytes(base_run), output_bytes(wd)
+    assert [k for k in a if a.get(k) != b.get(k)] == [] and sorted(a) == sorted(b)
+    assert problems(res) == []
 
 
 def test_slurm_profile_dry_run(numba_cache, tmp_path):

@@ -89,6 +89,20 @@ def write_table(df, path: str | os.PathLike, metadata: dict[str, Any] | None = N
     finally:
         if tmp.exists():
             tmp.unlink()
+    record_checksum(final)
+    return final
+
+
+def write_text(text: str, path: str | os.PathLike) -> Path:
+    """Write a text file (UTF-8, LF) atomically, with its checksum record."""
+    tmp, final = atomic_path(path)
+    try:
+        tmp.write_text(text, encoding="utf-8", newline="\n")
+        os.replace(tmp, final)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+    record_checksum(final)
     return final
 
 
@@ -107,3 +121,57 @@ def read_metadata(path: str | os.PathLike) -> dict[str, Any]:
 
     schema = pq.read_schema(path)
     return json.loads((schema.metadata or {}).get(METADATA_KEY, b"{}"))
+
+
+# --------------------------------------------------------------------------- integrity records
+CHECKSUM_DIR = ".checksums"
+
+
+def checksum_record_path(path: str | os.PathLike) -> Path:
+    """Where the record of *path* lives: ``<dir>/.checksums/<name>.json`` (hidden, one per file)."""
+    p = Path(path)
+    return p.parent / CHECKSUM_DIR / f"{p.name}.json"
+
+
+def file_sha256(path: str | os.PathLike) -> str:
+    import hashlib
+
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def record_checksum(path: str | os.PathLike) -> Path:
+    """Record the sha256, size and modification time of a file just written (atomically)."""
+    p = Path(path)
+    st = p.stat()
+    record = {"sha256": file_sha256(p), "size": st.st_size, "mtime_ns": st.st_mtime_ns}
+    tmp, final = atomic_path(checksum_record_path(p))
+    tmp.write_text(json.dumps(record, sort_keys=True) + "\n")
+    os.replace(tmp, final)
+    return final
+
+
+def integrity_problem(path: str | os.PathLike, full: bool = False) -> str | None:
+    """Why *path* cannot be trusted (missing, no record, truncated, edited), or None.
+
+    A file whose size and modification time match its record is trusted without
+    reading it, as git trusts its index; ``full=True`` always compares the sha256.
+    """
+    p = Path(path)
+    rec_path = checksum_record_path(p)
+    if not p.is_file():
+        return "deleted" if rec_path.is_file() else "missing"
+    try:
+        record = json.loads(rec_path.read_text())
+    except (OSError, ValueError):
+        return "has no checksum record (written by an interrupted job or another tool)"
+    st = p.stat()
+    if st.st_size != record["size"]:
+        return f"is {st.st_size} bytes, {record['size']} were written (truncated or edited)"
+    if full or st.st_mtime_ns != record["mtime_ns"]:
+        if file_sha256(p) != record["sha256"]:
+            return "was changed after it was written (sha256 differs from its record)"
+    return None

@@ -76,6 +76,13 @@ def case_files():
     return [f"results/cases/{c}/{w}.parquet" for c in CASES for w in CASE_FILES]
 
 
+def store_files():
+    """Every keyed store file of the cases and of the small sweeps (targets too: a deleted one is rebuilt)."""
+    files = {store_path(c, w) for c in CASES for w in CASE_FILES}
+    files |= {batch_file(b, w) for name in SWEEPS.specs for b in batches_of(name) for w in ("points", "poincare")}
+    return sorted(files)
+
+
 def case_figure_files():
     return [f"results/figures/{f.stem}.{ext}" for f in CASE_FIGURES for ext in FIGURE_FORMATS]
 
@@ -147,3 +154,18 @@ def reference_inputs():
     dyn = PLAN.reference.resolved["dynamics"]
     return {"name": PLAN.reference.name, "support_stiffness_N_per_m": dyn["support_stiffness_N_per_m"],
             "friction_coefficient": dyn["friction_coefficient"]}
+
+
+def check_integrity():
+    """Before a run: set aside every planned output that was edited, truncated or left unrecorded."""
+    from coatgear.stages.integrity import set_aside_untrusted
+
+    if workflow.remote_exec or workflow.subprocess_exec:  # a job on a cluster node parses this file too
+        return
+    planned = store_files() + case_files() + case_figure_files() + sweep_outputs(SWEEPS)
+    planned += ["results/summary.parquet", "results/report.html", "results/claims.parquet"]
+    for line in set_aside_untrusted(planned, "results", "results/quarantine"):
+        sys.stderr.write(f"coatgear: {line}\n")
+
+
+check_integrity()

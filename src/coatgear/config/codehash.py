@@ -90,7 +90,3 @@ def source_hash(stage: str) -> str:
         h.update(m.encode())
         h.update(module_file(m).read_bytes())
     return h.hexdigest()[:16]
-
-
-def file_sha256(path: str | Path) -> str:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()

@@ -19,8 +19,8 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..io import canonical_json
-from .codehash import file_sha256, source_hash
+from ..io import canonical_json, file_sha256
+from .codehash import source_hash
 from .convert import balanced_torque_gear_Nm, gear_pair_spec
 from .schema import BASE_SECTIONS, ConfigError, deep_merge
 
@@ -76,17 +76,33 @@ class CasePlan:
         return {"stiffness": self.stiffness_key, "dynamics": self.dynamics_key, "analysis": self.analysis_key}[stage]
 
 
+def _file_kind(path: Path) -> str | None:
+    """What a path is if it is not a regular file ("a directory", "a FIFO", …), or None."""
+    import stat
+
+    if not path.exists():
+        return "a broken symbolic link" if path.is_symlink() else None
+    mode = path.stat().st_mode
+    for test, kind in ((stat.S_ISDIR, "a directory"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
+                       (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+                       (stat.S_ISSOCK, "a socket")):
+        if test(mode):
+            return kind
+    return None if stat.S_ISREG(mode) else "not a regular file"
+
+
 def _table_ref(name: str, table: dict | None, base_dir: Path) -> dict | None:
+    """The table file's identity for the stiffness key: its spec and the sha256 of its bytes."""
     if table is None:
         return None
     path = Path(table["path"])
     path = path if path.is_absolute() else base_dir / path
     where = f"cases.{name}.stiffness_table.path"
-    if path.is_dir():
-        raise ConfigError(f"{where}: {table['path']!r} is a directory, not a table file")
+    kind = _file_kind(path)
+    if kind is not None:
+        raise ConfigError(f"{where}: {table['path']!r} is {kind}, not a table file")
     if not path.is_file():
-        what = "not a regular file" if path.exists() else "no such file"
-        raise ConfigError(f"{where}: {what} {table['path']!r}")
+        raise ConfigError(f"{where}: no such file {table['path']!r}")
     return {"spec": table, "sha256": file_sha256(path)}
 
 

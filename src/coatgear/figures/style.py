@@ -37,7 +37,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from ..analysis._common import column_unit
-from ..io import atomic_path
+from ..io import atomic_path, record_checksum
 
 SINGLE_COLUMN_IN = 3.5
 DOUBLE_COLUMN_IN = 7.2
@@ -198,6 +198,7 @@ def save(fig: Figure, stem: str | os.PathLike) -> list[Path]:
         finally:
             if tmp.exists():
                 tmp.unlink()
+        record_checksum(final)
         written.append(final)
     return written
 

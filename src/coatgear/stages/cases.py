@@ -11,7 +11,7 @@ import shutil
 from pathlib import Path
 from typing import Iterable
 
-from ..io import atomic_path
+from ..io import atomic_path, record_checksum
 
 
 def copy_case_files(pairs: Iterable[tuple[str | Path, str | Path]]) -> None:
@@ -20,3 +20,4 @@ def copy_case_files(pairs: Iterable[tuple[str | Path, str | Path]]) -> None:
         tmp, final = atomic_path(dst)
         shutil.copyfile(src, tmp)
         tmp.replace(final)
+        record_checksum(final)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import Mapping, Sequence
 
@@ -33,11 +32,4 @@ def run_report(summary_path: str | Path, figures: Sequence[tuple[str, str]], swe
     pngs = [(title, Path(png).read_bytes()) for png, title in figures]
     tables = report_tables(summary, {name: io.read_table(p)[0] for name, p in sweep_points.items()})
     text = render_report(claims, pngs, provenance_info(prov["case_keys"], prov["config"]), tables)
-    tmp, final = io.atomic_path(html_path)
-    try:
-        tmp.write_text(text, encoding="utf-8", newline="\n")
-        os.replace(tmp, final)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
-    return final
+    return io.write_text(text, html_path)
