@@ -220,6 +220,42 @@ class WorkflowPlan:
     def reference(self) -> CasePlan:
         return self.cases[self.config["reference_case"]]
 
+    def coating_series(self) -> dict:
+        """The cases the paper's E_c trends are judged on, and why any other case is left out.
+
+        A member differs from the reference case only in the coating modulus, has a
+        built-in (model) stiffness, and a modulus no other member has (of cases with the
+        same modulus the reference, or else the first by name, is kept). Returns
+        ``{"cases": [names by E_c], "E_c_GPa": [...], "left_out": {name: reason}}``.
+        """
+        return coating_series(self.cases, self.config["reference_case"])
+
+
+def _without_modulus(resolved: dict) -> str:
+    rest = {k: v for k, v in resolved.items() if k != "coating"}
+    rest["coating"] = {k: v for k, v in resolved["coating"].items() if k != "E_GPa"}
+    return canonical_json(rest)
+
+
+def coating_series(cases: dict, reference: str) -> dict:
+    """See :meth:`WorkflowPlan.coating_series`."""
+    ref = cases[reference]
+    base = _without_modulus(ref.resolved)
+    members, left_out = {}, {}
+    for name in [reference] + sorted(n for n in cases if n != reference):
+        p = cases[name]
+        e = p.resolved["coating"]["E_GPa"]
+        if p.ingested:
+            left_out[name] = "its stiffness is an ingested table, which carries no coating model"
+        elif _without_modulus(p.resolved) != base:
+            left_out[name] = f"it differs from the reference case {reference!r} in more than the coating modulus"
+        elif e in members:
+            left_out[name] = f"case {members[e]!r} already has E_c = {e:g} GPa"
+        else:
+            members[e] = name
+    order = sorted(members)
+    return {"cases": [members[e] for e in order], "E_c_GPa": order, "left_out": left_out}
+
 
 def plan_workflow(cfg: dict, base_dir: Path = Path(".")) -> WorkflowPlan:
     """The whole plan of a validated configuration (ConfigError lists every problem)."""
