@@ -117,7 +117,7 @@ EMPTY_REC = (np.zeros(0), np.zeros(0), np.zeros((0, 10)), np.zeros((0, 7, 10)), 
 def flow(p: np.ndarray, curve: np.ndarray, y0: np.ndarray, n_periods: int = 1, variational: bool = True,
          sens: np.ndarray | None = None, var_error_control: bool = True, record: bool = False,
          max_steps: int = 2_000_000, max_records: int = 400_000, locate_kinks: bool = True,
-         saltation: bool = True) -> Flow:
+         saltation: bool = True, detect_dips: bool = True) -> Flow:
     """Integrate state (and Φ, and the parameter column if ``sens`` is given) over n periods."""
     n_aug = var.N if not variational else (var.N_AUG if sens is not None else var.N_AUG - var.N)
     sens_arr = np.zeros(3) if sens is None else np.asarray(sens, dtype=float)
@@ -128,7 +128,7 @@ def flow(p: np.ndarray, curve: np.ndarray, y0: np.ndarray, n_periods: int = 1, v
     Y = np.empty(var.N_AUG)
     counters = np.zeros(var.N_COUNTERS)
     status = var.integrate_orbit(p, curve, np.ascontiguousarray(y0, dtype=float), int(n_periods), n_aug, sens_arr,
-                                 var_error_control, locate_kinks, saltation, max_steps, Y, counters, *rec)
+                                 var_error_control, locate_kinks, saltation, detect_dips, max_steps, Y, counters, *rec)
     mono = Y[var.I_PHI:var.I_SENS].reshape(10, 10).copy() if n_aug > var.N else None
     s_col = Y[var.I_SENS:].copy() if n_aug == var.N_AUG else None
     n_rec = int(counters[var.C_N_REC])

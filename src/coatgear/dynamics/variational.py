@@ -72,7 +72,7 @@ I_PHI = 10
 I_SENS = 110
 
 # counters written by integrate_orbit
-C_ACCEPTED, C_REJECTED, C_RHS, C_EVENTS, C_T, C_MIN_EVENT_SPEED, C_N_REC = 0, 1, 2, 3, 4, 5, 6
+C_ACCEPTED, C_REJECTED, C_RHS, C_EVENTS, C_T, C_MIN_EVENT_SPEED, C_N_REC, C_DIPS = 0, 1, 2, 3, 4, 5, 6, 7
 N_COUNTERS = 8
 STATUS_RECORD_FULL = 5  # the dense-output record overflowed (orbit metrics incomplete)
 
@@ -217,8 +217,8 @@ def _dense_state(Y, h, k_st, theta, out):
 
 
 @njit(cache=True, error_model="numpy")
-def integrate_orbit(p, curve, y0, n_periods, n_aug, sens, var_err, locate_kinks, saltation, max_steps, Y_end,
-                    counters, rec_t, rec_h, rec_y, rec_k, rec_disc):
+def integrate_orbit(p, curve, y0, n_periods, n_aug, sens, var_err, locate_kinks, saltation, detect_dips,
+                    max_steps, Y_end, counters, rec_t, rec_h, rec_y, rec_k, rec_disc):
     """Integrate from t = 0 over ``n_periods`` mesh periods; Y_end gets the final augmented state.
 
     ``n_aug`` = 10 (state only), 110 (with Φ) or 120 (with Φ and the parameter
@@ -233,6 +233,11 @@ def integrate_orbit(p, curve, y0, n_periods, n_aug, sens, var_err, locate_kinks,
     located like events and steps end on them, with no saltation (f⁺ = f⁻):
     otherwise Φ is integrated across a Jacobian jump inside a step (measured:
     ~1e-6 error in Φ at rtol 1e-12, against ~1e-10 when located).
+    With ``detect_dips`` a backlash boundary crossed and re-crossed within one step
+    (δ̇ changes sign inside the step and δ's extremum lies past ±b) is an event
+    too; :func:`.kernel.integrate` checks the mode at step ends only and misses
+    such dips, which makes the numerical map discontinuous near grazing
+    (measured: a jump of 1e-3 in the scaled residual for a 1e-5 perturbation).
     ``saltation=False`` skips the saltation matrices (a negative control for tests).
 
     Returns a status (kernel STATUS_*, or STATUS_RECORD_FULL); counters: accepted,
@@ -274,6 +279,7 @@ def integrate_orbit(p, curve, y0, n_periods, n_aug, sens, var_err, locate_kinks,
     n_rhs = 0
     n_evt = 0
     n_rec = 0
+    n_dips = 0
     min_evt_speed = np.inf
     status = STATUS_OK
     h = p[P_H0] if p[P_H0] > 0.0 else 1e-3 * t_mesh
@@ -329,9 +335,32 @@ def integrate_orbit(p, curve, y0, n_periods, n_aug, sens, var_err, locate_kinks,
         h_used = h
         event = False
         kink = False
+        theta_hi = 1.0
+        if new_mode == mode and detect_dips:
+            # a boundary crossed and re-crossed inside one step (δ dips past ±b and back):
+            # δ̇ changes sign within the step and δ at that extremum is in another mode
+            r0 = Y[6] - Y[8] + Y[9]
+            r1 = Y_new[6] - Y_new[8] + Y_new[9]
+            if r0 * r1 < 0.0:
+                lo, hi = 0.0, 1.0
+                for _ in range(60):
+                    mid = 0.5 * (lo + hi)
+                    _dense_state(Y, h, k_st, mid, yout)
+                    if (yout[6] - yout[8] + yout[9]) * r0 > 0.0:
+                        lo = mid
+                    else:
+                        hi = mid
+                    if (hi - lo) < 1e-13:
+                        break
+                _dense_state(Y, h, k_st, 0.5 * (lo + hi), yout)
+                mode_ext = mode_of(yout[1] - yout[3] + yout[4], b)
+                if mode_ext != mode:
+                    new_mode = mode_ext
+                    theta_hi = 0.5 * (lo + hi)
+                    n_dips += 1
         if new_mode != mode:
             # locate the crossing on the dense output, as kernel.integrate does
-            lo, hi = 0.0, 1.0
+            lo, hi = 0.0, theta_hi
             for _ in range(60):
                 mid = 0.5 * (lo + hi)
                 _dense_state(Y, h, k_st, mid, yout)
@@ -451,6 +480,7 @@ def integrate_orbit(p, curve, y0, n_periods, n_aug, sens, var_err, locate_kinks,
     counters[C_T] = t
     counters[C_MIN_EVENT_SPEED] = min_evt_speed
     counters[C_N_REC] = n_rec
+    counters[C_DIPS] = n_dips
     return status
 
 
