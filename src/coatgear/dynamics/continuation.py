@@ -126,6 +126,24 @@ def interpolated_parameter(name: str, values: np.ndarray, systems: list[tuple[np
     return ContinuationParameter(name, system, None, scale, (float(values[0]), float(values[-1])))
 
 
+def coating_modulus_parameter(geom, params, solver, moduli_GPa, table_of: Callable[[float], pd.DataFrame],
+                              scale_GPa: float = 100.0) -> ContinuationParameter:
+    """Coating Young's modulus E_c (GPa) through stiffness tables at nodes (``table_of(E_GPa)``).
+
+    Each node is packed with :func:`.params.pack` (so c_m and the tolerance
+    scales follow the table's mean stiffness) and the packed systems are
+    interpolated (:func:`interpolated_parameter`). The mesh frequency and the
+    torque are those of ``params``.
+    """
+    from .params import P_ZCELLS, pack
+
+    systems = [pack(geom, params, solver, table_of(float(e))) for e in moduli_GPa]
+    cells = {tuple(sp[0][P_ZCELLS:P_ZCELLS + 3]) for sp in systems}
+    if len(cells) != 1:
+        raise ValueError(f"coating_modulus_parameter: the tables' contact zones differ ({cells}); use one phase grid")
+    return interpolated_parameter("coating_E_GPa", np.asarray(moduli_GPa, dtype=float), systems, scale_GPa)
+
+
 @dataclass
 class ContinuationSettings:
     """Numerical settings of :func:`continue_orbits` (arclength in scaled units)."""
