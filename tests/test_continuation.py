@@ -199,3 +199,36 @@ def test_coating_modulus_through_interpolated_tables(paper_geometry):
     assert direct.converged
     # a stiffer coating stiffens the mesh: δ's mean falls monotonically along the branch
     assert np.all(np.diff(pts.sort_values("value").delta_m_mean.to_numpy()) < 0)
+
+
+def test_grazing_located_where_contact_loss_begins(paper_geometry, builtin_table):
+    """Grazing (di Bernardo et al. 2008): min δ − b crosses zero at the located frequency.
+
+    Below it the teeth stay in contact (no events), above it they separate
+    briefly (two events); the gap at δ's minimum is linear in f through zero.
+    """
+    g, table = paper_geometry, builtin_table
+    _, p, curve, y0 = start(g, table, 3500.0)
+    par = co.mesh_frequency_parameter(p, curve, bounds_Hz=(3500.0, 3900.0))
+    df = co.continue_orbits(par, 3500.0, y0, 1, settle_periods=60)
+    graz = [b["value"] for b in df.attrs["bifurcations"] if b["type"] == "grazing"]
+    assert len(graz) == 1
+    f_g = graz[0]
+    pts = df[df.mu_abs_max.notna()]
+    gaps = []
+    for off in (-2.0, 2.0):
+        pf = ob.with_mesh_frequency(p, f_g + off)
+        near = pts.iloc[np.argmin(np.abs(pts.value - (f_g + off)))]
+        orb = ob.find_periodic_orbit(pf, curve, np.array([near[f"y0_{i}"] for i in range(10)]), 1)
+        met = ob.orbit_metrics(pf, curve, orb.y0, 1)
+        gaps.append(met["delta_m_min"] - pf[P.P_B])
+        assert orb.n_events == (0 if off < 0 else 2)
+    assert gaps[0] > 0 > gaps[1]
+    # linear through zero: the located point is within 1 % of the interval's zero crossing
+    f_zero = f_g - 2.0 + 4.0 * gaps[0] / (gaps[0] - gaps[1])
+    assert abs(f_zero - f_g) < 0.04
+    # brute force agrees on the side: in contact throughout 20 Hz below, separating 20 Hz above
+    for off, apart in ((-20.0, False), (20.0, True)):
+        resp, _ = simulate(table, g, DynamicsParams(speed_pinion_rad_per_s=speed(f_g + off)),
+                           SolverSettings(span_mesh_periods=300, samples_per_mesh_period=256))
+        assert ((resp["contact_state"].to_numpy()[-256:] == 0).any()) == apart

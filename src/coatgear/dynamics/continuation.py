@@ -161,7 +161,7 @@ class ContinuationSettings:
     max_folds: int = 12  # more folds than this within ``fold_window`` of λ: 'turning_back'
     fold_window: float = 0.02  # as a fraction of the bounds' width
     locate: bool = True
-    locate_iterations: int = 6
+    locate_iterations: int = 10
     branch_switch: bool = True
     max_period: int = 8
     switch_amplitude: float = 0.005  # α of the PD branch switch, scaled units
@@ -326,28 +326,37 @@ def _row(run, branch, parent, n, k, pt, status, p, curve):
 
 
 def _locate_secant(run, a, b, n, test, h_ab):
-    """Secant iteration along the branch between points a and b on a scalar test function."""
+    """Root of a scalar test function along the branch between points a and b.
+
+    Regula falsi with the Illinois modification on the arclength s from a
+    (each iterate a corrected point on the branch, predictor along a's
+    tangent); stops when the bracket's iterate moves less than 1e-9 in s.
+    """
     ga, gb = test(a), test(b)
     if not (np.isfinite(ga) and np.isfinite(gb)) or ga * gb > 0:
         return None
     sa, sb = 0.0, h_ab
-    best = None
+    best, s_prev, side = None, np.inf, 0
     for _ in range(run.st.locate_iterations):
         s = sa - ga * (sb - sa) / (gb - ga)
-        z_pred = a.z + s * a.tangent
-        pt, _, status = run.correct(z_pred, a.tangent, n)
+        pt, _, status = run.correct(a.z + s * a.tangent, a.tangent, n)
         if pt is None:
             break
         g = test(pt)
         best = pt
-        if not np.isfinite(g) or abs(g) < 1e-9:
+        if not np.isfinite(g) or g == 0.0 or abs(s - s_prev) < 1e-9:
             break
+        s_prev = s
         if g * ga < 0:
             sb, gb = s, g
+            if side == -1:
+                ga *= 0.5
+            side = -1
         else:
             sa, ga = s, g
-        if abs(sb - sa) < 1e-9:
-            break
+            if side == 1:
+                gb *= 0.5
+            side = 1
     return best
 
 
@@ -403,10 +412,8 @@ def _follow(run, start, n, branch, parent, direction_sign, deadline, parent_pds=
         s_total += h
         lam_new = run.lam(new.z)
         p, curve = run.system(new.z)
-        if not (lo <= lam_new <= hi):
-            run.rows.append(_row(run, branch, parent, n, k, new, "outside_range", p, curve))
-            break
-        row = _row(run, branch, parent, n, k, new, "converged", p, curve)
+        outside = not (lo <= lam_new <= hi)
+        row = _row(run, branch, parent, n, k, new, "outside_range" if outside else "converged", p, curve)
         labels, values = [], []
         # fold
         if new.tangent[-1] * pt.tangent[-1] < 0:
@@ -440,6 +447,9 @@ def _follow(run, start, n, branch, parent, direction_sign, deadline, parent_pds=
             for lab, v in zip(labels, values):
                 run.bifurcations.append({"branch": branch, "period": n, "type": lab, "value": v,
                                          "parameter": run.par.name})
+        if outside:  # its test functions are evaluated (a crossing just inside the range is located)
+            run.rows.append(row)
+            break
         # a period-2n branch that came back onto a period-n orbit (the other end of its PD loop,
         # or the pitchfork it was born at, where the corrector would cross to the symmetric half)
         if parent >= 0 and n > 1 and k > 2:
