@@ -21,8 +21,8 @@ breakpoints stay at fixed τ, the period of a period-n orbit is n, and T_m
 enters the vector field (:func:`.orbits.mesh_period_sensitivity`).
 
 **Test functions** along a branch, checked between consecutive points:
-fold — the tangent's λ-component changes sign (located on the cubic Hermite
-interpolant of λ along the arclength); period doubling — det(M + I) changes
+fold — the tangent's λ-component changes sign (located by the secant method
+on that component, the cubic Hermite interpolant of λ(s) as a fallback); period doubling — det(M + I) changes
 sign (a real multiplier crosses −1); Neimark–Sacker — the number of complex
 multipliers outside the unit circle changes; grazing — the number of
 backlash events per period changes (di Bernardo et al. 2008, ch. 7: contact
@@ -417,8 +417,11 @@ def _follow(run, start, n, branch, parent, direction_sign, deadline, parent_pds=
         labels, values = [], []
         # fold
         if new.tangent[-1] * pt.tangent[-1] < 0:
-            lf = _hermite_extremum(0.0, h, run.lam(pt.z), lam_new, pt.tangent[-1] * run.par.scale,
-                                   new.tangent[-1] * run.par.scale)
+            # secant on the tangent's λ-component (oriented by pt's tangent: tᵀτ = 1 in the solve);
+            # the cubic Hermite extremum of λ(s) if that fails (e.g. a corner at a grazing)
+            loc = _locate_secant(run, pt, new, n, lambda q: q.tangent[-1], h) if st.locate else None
+            lf = run.lam(loc.z) if loc is not None else _hermite_extremum(
+                0.0, h, run.lam(pt.z), lam_new, pt.tangent[-1] * run.par.scale, new.tangent[-1] * run.par.scale)
             labels.append("fold")
             values.append(lf)
             fold_values.append(lf)
