@@ -7,9 +7,8 @@ long-time response is the period-2 orbit), and direct shooting at fixed
 parameter values.
 """
 
-from dataclasses import replace
-
 import numpy as np
+import pandas as pd
 import pytest
 
 from coatgear.dynamics import DynamicsParams, SolverSettings, simulate
@@ -232,3 +231,21 @@ def test_grazing_located_where_contact_loss_begins(paper_geometry, builtin_table
         resp, _ = simulate(table, g, DynamicsParams(speed_pinion_rad_per_s=speed(f_g + off)),
                            SolverSettings(span_mesh_periods=300, samples_per_mesh_period=256))
         assert ((resp["contact_state"].to_numpy()[-256:] == 0).any()) == apart
+
+
+def test_turning_back_and_parquet_round_trip(paper_geometry, builtin_table, tmp_path):
+    """A branch that keeps folding within a narrow window ends as 'turning_back'; the table
+    (statuses, lists, bifurcation labels) survives a Parquet round trip."""
+    g, table = paper_geometry, builtin_table
+    _, p, curve, y0 = start(g, table, 3400.0)
+    par = co.mesh_frequency_parameter(p, curve, bounds_Hz=(3400.0, 4700.0))
+    st = co.ContinuationSettings(branch_switch=False, max_folds=1, fold_window=1.0)
+    df = co.continue_orbits(par, 3400.0, y0, 1, settle_periods=40, settings=st)
+    assert df.status.iloc[-1] == "turning_back"
+    assert sum(b["type"] == "fold" for b in df.attrs["bifurcations"]) == 2
+    path = tmp_path / "branch.parquet"
+    df.to_parquet(path)
+    back = pd.read_parquet(path)
+    assert list(back.status) == list(df.status)
+    assert list(back.bifurcation) == list(df.bifurcation)
+    assert np.allclose(np.stack(back.delta_harmonic_amp_m.to_numpy()), np.stack(df.delta_harmonic_amp_m.to_numpy()))

@@ -6,7 +6,6 @@ the Mathieu tongue from perturbation theory, finite differences of the plain
 flow (events re-located in every run), and the brute-force integrator.
 """
 
-from dataclasses import replace
 
 import numpy as np
 import pytest

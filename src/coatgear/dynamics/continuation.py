@@ -311,7 +311,7 @@ def _row(run, branch, parent, n, k, pt, status, p, curve):
                 "tangent_dparam": float(pt.tangent[-1]), "stability": ob.stability_label(mu),
                 "mu_abs_max": float(np.abs(mu[0])), "n_unstable": int(np.sum(np.abs(mu) > 1 + 1e-6)),
                 "n_events": pt.n_events, "min_event_speed_m_per_s": pt.min_event_speed,
-                "bifurcation": "", "bifurcation_value": np.nan})
+                "bifurcation": "", "bifurcation_value": np.nan, "bifurcation_values": ""})
     for i in range(MAX_MULTIPLIERS):
         row[f"mu_{i + 1}_re"] = float(mu[i].real)
         row[f"mu_{i + 1}_im"] = float(mu[i].imag)

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import kernel, variational as var
-from .params import P_ATOL_V, P_ATOL_X, P_AT, P_B, P_EA, P_PHE, P_RTOL, P_TMESH, P_WE, N_STATE
+from .params import P_ATOL_V, P_ATOL_X, P_AT, P_B, P_RTOL, P_TMESH, P_WE, N_STATE
 
 SENS_NONE = np.zeros(3)
 
@@ -116,9 +116,26 @@ EMPTY_REC = (np.zeros(0), np.zeros(0), np.zeros((0, 10)), np.zeros((0, 7, 10)), 
 
 def flow(p: np.ndarray, curve: np.ndarray, y0: np.ndarray, n_periods: int = 1, variational: bool = True,
          sens: np.ndarray | None = None, var_error_control: bool = True, record: bool = False,
-         max_steps: int = 2_000_000, max_records: int = 400_000, locate_kinks: bool = True,
+         max_steps: int = 2_000_000, max_records: int | None = None, locate_kinks: bool = True,
          saltation: bool = True, detect_dips: bool = True) -> Flow:
-    """Integrate state (and Φ, and the parameter column if ``sens`` is given) over n periods."""
+    """Integrate state (and Φ, and the parameter column if ``sens`` is given) over n periods.
+
+    With ``record`` every accepted step's dense-output data is kept (buffer of
+    ``max_records`` steps, by default 2000 per period, enlarged and rerun if it
+    overflows).
+    """
+    if record and max_records is None:
+        max_records = 2000 * int(n_periods)
+    while True:
+        fl = _flow(p, curve, y0, n_periods, variational, sens, var_error_control, record, max_steps, max_records,
+                   locate_kinks, saltation, detect_dips)
+        if not (record and fl.status == var.STATUS_RECORD_FULL):
+            return fl
+        max_records *= 4
+
+
+def _flow(p, curve, y0, n_periods, variational, sens, var_error_control, record, max_steps, max_records,
+          locate_kinks, saltation, detect_dips):
     n_aug = var.N if not variational else (var.N_AUG if sens is not None else var.N_AUG - var.N)
     sens_arr = np.zeros(3) if sens is None else np.asarray(sens, dtype=float)
     rec = EMPTY_REC
