@@ -249,3 +249,17 @@ def test_turning_back_and_parquet_round_trip(paper_geometry, builtin_table, tmp_
     assert list(back.status) == list(df.status)
     assert list(back.bifurcation) == list(df.bifurcation)
     assert np.allclose(np.stack(back.delta_harmonic_amp_m.to_numpy()), np.stack(df.delta_harmonic_amp_m.to_numpy()))
+
+
+def test_continue_case_writes_a_pipeline_table(paper_geometry, builtin_table, tmp_path):
+    """The pipeline entry point: a downward mesh-frequency run, written and read with coatgear.io."""
+    from coatgear import io
+
+    df, meta = co.continue_case(builtin_table, paper_geometry, DynamicsParams(), SolverSettings(rtol=1e-9),
+                                "mesh_frequency_Hz", 3000.0, 2500.0, settle_periods=60)
+    assert df.status.iloc[-1] == "outside_range" and df.value.iloc[-2] >= 2500.0
+    assert (df.value.diff().iloc[1:-1] < 0).all()  # downward
+    assert meta["converged_points"] == int(df.mu_abs_max.notna().sum())
+    path = io.write_table(df, tmp_path / "branch.parquet", meta)
+    back, meta_back = io.read_table(path)
+    assert len(back) == len(df) and meta_back["parameter"] == "mesh_frequency_Hz"

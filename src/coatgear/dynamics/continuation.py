@@ -448,7 +448,7 @@ def _follow(run, start, n, branch, parent, direction_sign, deadline, parent_pds=
             row["bifurcation_value"] = values[0]
             row["bifurcation_values"] = ";".join(f"{v:.10g}" for v in values)
             for lab, v in zip(labels, values):
-                run.bifurcations.append({"branch": branch, "period": n, "type": lab, "value": v,
+                run.bifurcations.append({"branch": int(branch), "period": int(n), "type": lab, "value": float(v),
                                          "parameter": run.par.name})
         if outside:  # its test functions are evaluated (a crossing just inside the range is located)
             run.rows.append(row)
@@ -605,3 +605,64 @@ def _frame(run, t0):
 def bifurcation_table(df: pd.DataFrame) -> pd.DataFrame:
     """The located bifurcations of a branch table (branch, period, type, value, parameter)."""
     return pd.DataFrame(df.attrs.get("bifurcations", []), columns=["branch", "period", "type", "value", "parameter"])
+
+
+def continue_case(table: pd.DataFrame, geom, params, solver, parameter: str, start: float, stop: float,
+                  settings: ContinuationSettings = ContinuationSettings(), n_periods: int = 1,
+                  settle_periods: int = 200, table_of: Callable[[float], pd.DataFrame] | None = None,
+                  node_values=None) -> tuple[pd.DataFrame, dict]:
+    """One case's continuation from ``start`` towards ``stop``: the entry point for a pipeline sweep.
+
+    ``parameter``: 'mesh_frequency_Hz', 'torque_pinion_Nm' (with ``table_of`` and
+    ``node_values`` the stiffness table follows the torque through interpolated
+    tables, otherwise ``table`` is held fixed) or 'coating_E_GPa' (needs
+    ``table_of(E_GPa)`` and ``node_values``, which must cover [start, stop]).
+    ``params`` is the case at ``start`` for the other quantities (its speed
+    or torque is replaced by ``start``). The orbit search starts from the static
+    state after ``settle_periods`` mesh periods. Returns (branch table,
+    JSON-ready metadata with the bifurcations and cost counters).
+    """
+    from dataclasses import replace as dc_replace
+
+    from .params import pack
+    from .simulate import static_initial_state
+
+    lo, hi = min(start, stop), max(start, stop)
+    direction = 1 if stop >= start else -1
+    z_p = geom.spec.z_pinion
+    if parameter == "mesh_frequency_Hz":
+        params = dc_replace(params, speed_pinion_rad_per_s=2 * np.pi * start / z_p)
+        p, curve = pack(geom, params, solver, table)
+        par = mesh_frequency_parameter(p, curve, bounds_Hz=(lo, hi))
+        k_mean = float(table["k_mesh_N_per_m"].mean())
+    elif parameter == "torque_pinion_Nm":
+        ratio = params.torque_gear_Nm / params.torque_pinion_Nm
+        params = dc_replace(params, torque_pinion_Nm=start, torque_gear_Nm=start * ratio)
+        if table_of is not None:
+            systems = [pack(geom, dc_replace(params, torque_pinion_Nm=v, torque_gear_Nm=v * ratio), solver,
+                            table_of(float(v))) for v in node_values]
+            par = interpolated_parameter("torque_pinion_Nm", np.asarray(node_values, dtype=float), systems, 10.0)
+            par.bounds = (max(lo, par.bounds[0]), min(hi, par.bounds[1]))
+            table = table_of(float(start))
+        else:
+            p, curve = pack(geom, params, solver, table)
+            par = torque_parameter(p, curve, start, bounds_Nm=(lo, hi))
+        k_mean = float(table["k_mesh_N_per_m"].mean())
+    elif parameter == "coating_E_GPa":
+        if table_of is None or node_values is None:
+            raise ValueError("continue_case(coating_E_GPa): give table_of(E_GPa) and node_values")
+        par = coating_modulus_parameter(geom, params, solver, node_values, table_of)
+        par.bounds = (max(lo, par.bounds[0]), min(hi, par.bounds[1]))
+        k_mean = float(table_of(float(start))["k_mesh_N_per_m"].mean())
+    else:
+        raise ValueError(f"continue_case: parameter {parameter!r} is not one of mesh_frequency_Hz, "
+                         f"torque_pinion_Nm, coating_E_GPa")
+    p0, _ = par.system(start)
+    y0 = ob.to_kernel(p0, static_initial_state(p0, k_mean, params))
+    df = continue_orbits(par, start, y0, n_periods, direction=direction, settings=settings,
+                         settle_periods=settle_periods)
+    meta = {"stage": "continuation", "parameter": parameter, "start": float(start), "stop": float(stop),
+            "bifurcations": df.attrs["bifurcations"], "var_integrations": float(df.attrs["var_integrations"]),
+            "state_integrations": float(df.attrs["state_integrations"]),
+            "converged_points": int(df.attrs["converged_points"]), "elapsed_s": float(df.attrs["elapsed_s"])}
+    return df, meta
