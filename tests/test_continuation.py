@@ -263,3 +263,10 @@ def test_continue_case_writes_a_pipeline_table(paper_geometry, builtin_table, tm
     path = io.write_table(df, tmp_path / "branch.parquet", meta)
     back, meta_back = io.read_table(path)
     assert len(back) == len(df) and meta_back["parameter"] == "mesh_frequency_Hz"
+    # the physical phase-0 state restarts the brute-force integrator on the orbit
+    r = df.iloc[len(df) // 2]
+    params = DynamicsParams(speed_pinion_rad_per_s=speed(r.value))
+    y_phys = r[[f"phase0_{n}" for n in P.STATE_NAMES]].to_numpy(dtype=float)
+    _, m = simulate(builtin_table, paper_geometry, params, SolverSettings(rtol=1e-10, span_mesh_periods=1), y0=y_phys)
+    pf = ob.with_mesh_frequency(pack(paper_geometry, params, SolverSettings(rtol=1e-9), builtin_table)[0], r.value)
+    assert np.max(np.abs((np.asarray(m["final_state"]) - y_phys) / ob.state_scale(pf))) < 1e-5

@@ -49,7 +49,7 @@ import pandas as pd
 
 from . import kernel
 from . import orbits as ob
-from .params import P_TMESH
+from .params import P_TMESH, STATE_NAMES
 
 MAX_MULTIPLIERS = 10
 
@@ -318,6 +318,9 @@ def _row(run, branch, parent, n, k, pt, status, p, curve):
     y = pt.z[:10] * run.D
     for i in range(10):
         row[f"y0_{i}"] = float(y[i])
+    # the same state in physical coordinates (u, u̇), ready for simulate(y0=...)
+    for name, v in zip(STATE_NAMES, ob.to_physical(p, y)):
+        row[f"phase0_{name}"] = float(v)
     if run.st.metrics:
         met = ob.orbit_metrics(p, curve, y, n)
         run.state_integrations += n
@@ -526,7 +529,8 @@ def continue_orbits(parameter: ContinuationParameter, value_start: float, y_gues
     - bifurcation ('fold', 'period_doubling', 'neimark_sacker', 'grazing',
       ';'-joined; on the first point past the crossing), bifurcation_value
       (located λ of the first), bifurcation_values;
-    - y0_0 … y0_9 (kernel state at phase 0) and the orbit metrics of
+    - y0_0 … y0_9 (kernel state at phase 0), phase0_<state name> (the same in
+      physical coordinates, for ``simulate(y0=...)``) and the orbit metrics of
       :func:`.orbits.orbit_metrics` (δ, f(δ), W, x_p, y_p mean/min/max, δ's
       harmonic amplitudes, contact fractions).
 
