@@ -210,6 +210,10 @@ def test_orbit_metrics_against_dense_sampling(impacting, paper_geometry, smooth_
     assert met["delta_m_min"] == pytest.approx(d.min(), rel=1e-7)
     assert met["delta_m_max"] >= d.max() and met["delta_m_min"] <= d.min()  # located, not sampled
     assert met["delta_m_mean"] == pytest.approx(d[:-1].mean(), rel=1e-6)
+    fd = one["f_delta_m"].to_numpy()
+    assert met["f_delta_m_max"] == pytest.approx(fd.max(), rel=1e-7)
+    assert met["f_delta_m_min"] == pytest.approx(fd.min(), rel=1e-7)
+    assert met["f_delta_m_mean"] == pytest.approx(fd[:-1].mean(), rel=1e-5)
     w = one["W_N"].to_numpy()
     assert met["W_N_max"] == pytest.approx(w.max(), rel=1e-4)
     assert met["y_p_m_mean"] == pytest.approx(one["y_p_m"].to_numpy()[:-1].mean(), rel=1e-6)

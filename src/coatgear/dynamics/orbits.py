@@ -329,12 +329,10 @@ def orbit_metrics(p: np.ndarray, curve: np.ndarray, y0: np.ndarray, n_periods: i
             _, val = var.refine_extremum(p, ry, rh, rk, int(k), SUB[m], SUB[m + 1], comb)
             lo_v, hi_v = min(lo_v, val), max(hi_v, val)
         out[f"{name}_min"], out[f"{name}_max"] = float(lo_v), float(hi_v)
+    # f(δ) is non-decreasing in δ (Eq. 7), so its extrema are those of δ mapped through it
     b = p[P_B]
     out["f_delta_m_min"] = float(kernel_dead_zone(out["delta_m_min"], b))
     out["f_delta_m_max"] = float(kernel_dead_zone(out["delta_m_max"], b))
-    if np.any(sw[:, :, 0] < b) and out["f_delta_m_max"] > 0 > out["f_delta_m_min"] or np.any(rd[:, 4] == 0):
-        out["f_delta_m_min"] = min(out["f_delta_m_min"], 0.0)
-        out["f_delta_m_max"] = max(out["f_delta_m_max"], 0.0)
     out["delta_m_p2p"] = out["delta_m_max"] - out["delta_m_min"]
     # harmonics of δ at orders j/n of the mesh frequency
     j = np.arange(1, n_harmonics * n_periods + 1)
@@ -343,7 +341,6 @@ def orbit_metrics(p: np.ndarray, curve: np.ndarray, y0: np.ndarray, n_periods: i
     out["delta_harmonic_amp_m"] = (2.0 * np.abs(c)).tolist()
     out["frac_teeth_apart"] = float(np.sum(rh[rd[:, 4] == 0]) / span)
     out["frac_back_contact"] = float(np.sum(rh[rd[:, 4] == -1]) / span)
-    # smallest gap to a contact boundary at a local extremum of δ (grazing test quantity)
     out["n_events"] = fl.n_events
     out["min_event_speed_m_per_s"] = fl.min_event_speed_m_per_s
     out["metrics_status"] = "ok"
