@@ -371,7 +371,7 @@ def _grazing_test(run, n):
     return test
 
 
-def _follow(run, start, n, branch, parent, direction_sign, deadline, parent_pds=()):
+def _follow(run, start, n, branch, parent, deadline, parent_pds=()):
     """Follow one branch from a converged point; returns the located PD points for branch switching."""
     st = run.st
     lo, hi = run.par.bounds
@@ -380,7 +380,6 @@ def _follow(run, start, n, branch, parent, direction_sign, deadline, parent_pds=
     pt = start
     h = st.step
     k = 0
-    s_total = 0.0
     fold_values = []
     pds = []
     while True:
@@ -412,7 +411,6 @@ def _follow(run, start, n, branch, parent, direction_sign, deadline, parent_pds=
             continue
         new.step = h
         k += 1
-        s_total += h
         lam_new = run.lam(new.z)
         p, curve = run.system(new.z)
         outside = not (lo <= lam_new <= hi)
@@ -518,9 +516,11 @@ def continue_orbits(parameter: ContinuationParameter, value_start: float, y_gues
 
     - branch, parent_branch (−1 for the primary), period (n), point, parameter,
       value (λ), mesh_frequency_Hz, status ('converged', 'outside_range',
-      'newton_not_converged', 'integration_failed', 'turning_back',
-      'max_points', 'merged_into_period_<n>', 'time_budget'; a branch's last row
-      says why it ended);
+      'newton_not_converged', 'integration_failed', 'rejected' (the corrector
+      converged but jumped or turned too far even at the smallest step),
+      'turning_back', 'max_points', 'merged_into_period_<n>', 'time_budget'; a
+      branch's last row says why it ended, and a failed step's row has no
+      multipliers);
     - newton_iterations, residual (scaled ‖F‖∞ at the last evaluation), step,
       tangent_dparam, stability ('stable'/'unstable'/'critical'), mu_abs_max,
       n_unstable, mu_<k>_re/_im for all 10 multipliers by decreasing modulus;
@@ -565,7 +565,7 @@ def continue_orbits(parameter: ContinuationParameter, value_start: float, y_gues
         branch = run.n_branches
         run.n_branches += 1
         parent_pds = [b["value"] for b in run.bifurcations if b["branch"] == parent and b["type"] == "period_doubling"]
-        pds = _follow(run, pt, n, branch, parent, direction, deadline, parent_pds)
+        pds = _follow(run, pt, n, branch, parent, deadline, parent_pds)
         if settings.branch_switch:
             for pd_point in pds:
                 if 2 * n > settings.max_period:
