@@ -270,3 +270,51 @@ def test_continue_case_writes_a_pipeline_table(paper_geometry, builtin_table, tm
     _, m = simulate(builtin_table, paper_geometry, params, SolverSettings(rtol=1e-10, span_mesh_periods=1), y0=y_phys)
     pf = ob.with_mesh_frequency(pack(paper_geometry, params, SolverSettings(rtol=1e-9), builtin_table)[0], r.value)
     assert np.max(np.abs((np.asarray(m["final_state"]) - y_phys) / ob.state_scale(pf))) < 1e-5
+
+
+def test_neimark_sacker_where_the_mesh_mode_loses_its_damping(paper_geometry, smooth_table):
+    """Linear case (constant stiffness, μ = 0, teeth in contact): continuing in the mesh damping c_m
+    down through negative values, the complex pair of the mesh mode leaves the unit circle where the
+    mode's eigenvalue (from M, C, K built here) crosses the imaginary axis."""
+    g = paper_geometry
+    params = DynamicsParams(friction_coefficient=0.0, ste_amplitude_m=1e-6, speed_pinion_rad_per_s=speed(2000.0))
+    p, curve0 = pack(g, params, SolverSettings(rtol=1e-10), smooth_table)
+    k = 2.5e8
+    curve = np.zeros_like(curve0)
+    curve[0, :, 0], curve[1, :, 0], curve[2, :, 0] = 0.5 * k, k, 0.5 * k
+    c_hi, c_lo = 2000.0, -4000.0
+    systems = []
+    for c in (c_lo, c_hi):
+        q = p.copy()
+        q[P.P_CM] = c
+        systems.append((q, curve))
+    par = co.interpolated_parameter("mesh_damping_N_s_per_m", np.array([c_lo, c_hi]), systems, 1000.0)
+    p_start, _ = par.system(c_hi)
+    y0 = ob.to_kernel(p_start, static_initial_state(p_start, k, params))
+    df = co.continue_orbits(par, c_hi, y0, 1, direction=-1, settle_periods=20,
+                            settings=co.ContinuationSettings(step_max=0.3, branch_switch=False))
+    ns = [b["value"] for b in df.attrs["bifurcations"] if b["type"] == "neimark_sacker"]
+    assert len(ns) == 1 and (df.n_events.fillna(0) == 0).all()
+
+    m_e = equivalent_torsional_mass_kg(g, params)
+    v = np.array([1.0, -1.0, 1.0])
+    kb, cb = params.support_stiffness_N_per_m, params.support_damping_N_s_per_m
+
+    def max_growth(c_m):
+        mass = np.diag([params.mass_pinion_kg, params.mass_gear_kg, m_e])
+        stiff = kb * np.diag([1.0, 1.0, 0.0]) + k * np.outer(v, v)
+        damp = cb * np.diag([1.0, 1.0, 0.0]) + c_m * np.outer(v, v)
+        a = np.block([[np.zeros((3, 3)), np.eye(3)],
+                      [-np.linalg.solve(mass, stiff), -np.linalg.solve(mass, damp)]])
+        lam = np.linalg.eigvals(a)
+        return np.max(lam[np.abs(lam.imag) > 1.0].real)
+
+    from scipy.optimize import brentq
+    c_star = brentq(max_growth, c_lo, c_hi, xtol=1e-9)
+    assert c_lo < c_star < 0.0
+    assert ns[0] == pytest.approx(c_star, abs=1e-6 * (c_hi - c_lo))
+    pts = df[df.mu_abs_max.notna()]
+    assert (pts[pts.value > c_star + 1].stability == "stable").all()
+    assert (pts[pts.value < c_star - 1].stability == "unstable").all()
+    unstable = pts[pts.value < c_star - 1].iloc[0]
+    assert abs(unstable.mu_1_im) > 1e-3  # a complex pair, not a real multiplier
