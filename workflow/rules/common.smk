@@ -153,7 +153,7 @@ def report_figures():
 def reference_inputs():
     dyn = PLAN.reference.resolved["dynamics"]
     return {"name": PLAN.reference.name, "support_stiffness_N_per_m": dyn["support_stiffness_N_per_m"],
-            "friction_coefficient": dyn["friction_coefficient"]}
+            "friction_coefficient": dyn["friction_coefficient"], "series": PLAN.coating_series()}
 
 
 def check_integrity():

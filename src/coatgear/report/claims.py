@@ -1,32 +1,41 @@
-"""The reproduction report: the paper's claims beside the computed values, figures, provenance.
+"""The paper's claims beside the computed values, each with its numerical resolution and a verdict.
 
 :func:`paper_claims` turns the per-case summaries into one row per claim of Xiao et al.
-(Coatings 2020, §3–5) with a verdict computed from the numbers — 'reproduced', 'partly',
-'not reproduced' or 'not comparable' — and a sentence explaining it.  :mod:`.html` writes them
-into the report.
+(Coatings 2020, §3–5): the computed value with its numerical uncertainty, the resolution
+the verdict rests on, the verdict — 'reproduced', 'partly', 'not reproduced', 'not resolved'
+(the computed difference is within the numerical resolution) or 'not applicable' (the
+configured cases cannot speak to it) — the cases it used, and a sentence explaining it.
 
 Inputs of :func:`paper_claims`
 ------------------------------
-``summary`` — one row per case: the columns of the analysis 'metrics' product
-(:func:`coatgear.analysis.metrics`) plus ``case`` (str) and ``E_c_GPa`` (coating elastic
-modulus; the uncoated case has E_c = E_s = 210 GPa).  The claims read, per case::
+``summary`` — one row per case: the columns of the analysis 'metrics' product plus
+``case`` (str) and ``E_c_GPa`` (coating modulus; the uncoated case has E_c = E_s). A
+metric ``m`` may come with ``m_unc``, its absolute numerical uncertainty (same unit;
+:func:`coatgear.analysis.uncertainty.metric_uncertainty`). The claims read, per case::
 
     x_p_m_mean, x_p_m_min, x_p_m_max, x_p_m_p2p, y_p_m_mean, y_p_m_p2p,
     delta_m_mean, delta_m_min, delta_m_max, f_delta_m_mean, f_delta_m_min, f_delta_m_max,
     W_N_mean, W_N_p2p, nominal_force_N (optional),
     x_p_periodicity, y_p_periodicity, delta_periodicity,
-    delta_m_peak{1,2,3}_order, delta_m_peak{1,2,3}_amp
+    x_p_m_peak{1,2,3}_order, x_p_m_peak{1,2,3}_amp, delta_m_peak{1,2,3}_order, delta_m_peak{1,2,3}_amp
 
 (all SI: m, N; see :data:`METRIC_COLUMNS`, the one place these names live).
-:func:`summary_table` builds it from the metrics products.
 
-``stiffness_summary`` — one row per case: ``case``, ``E_c_GPa``, ``k_mean_N_per_m``
-(mean mesh stiffness over a mesh period), and optionally ``k_min_N_per_m``,
-``k_max_N_per_m``, ``k_p2p_N_per_m``.  :func:`stiffness_summary` builds it from the
-stiffness tables.
+``stiffness_summary`` — one row per case: ``case``, ``E_c_GPa``, ``k_mean_N_per_m`` (mean
+mesh stiffness over a mesh period), optionally ``k_min_N_per_m``, ``k_max_N_per_m``,
+``k_p2p_N_per_m``, each optionally with ``_unc``.
 
-A claim whose inputs are missing (column absent, NaN, fewer than two moduli) gets the
-verdict 'not comparable' with the reason, never an exception.
+Both hold the cases a trend is judged on: the coating series (cases that differ from
+the reference only in E_c, one per modulus; :meth:`coatgear.config.plan.WorkflowPlan.coating_series`).
+A claim whose inputs are absent, or with fewer than two moduli, is 'not applicable' with
+the reason. A NaN where a number is needed is an error (:class:`ClaimInputError`), never a
+verdict.
+
+Resolution
+----------
+A trend step counts only if it exceeds :data:`RESOLUTION_FACTOR` times the sum of the two
+cases' uncertainties. A trend is 'reproduced' only if every step counts and goes the
+claimed way; 'not resolved' if a step does not count and none counts against it.
 """
 
 from __future__ import annotations
@@ -38,8 +47,9 @@ import numpy as np
 import pandas as pd
 
 
-VERDICTS = ("reproduced", "partly", "not reproduced", "not comparable")
-CLAIM_COLUMNS = ("claim", "paper_value", "computed_value", "verdict", "explanation")
+VERDICTS = ("reproduced", "partly", "not reproduced", "not resolved", "not applicable")
+CLAIM_COLUMNS = ("claim", "paper_value", "computed_value", "resolution", "verdict", "explanation", "cases")
+RESOLUTION_FACTOR = 3.0  # a difference counts only above 3x the combined numerical uncertainty
 
 #: Logical quantity -> column of the summary table (analysis 'metrics' product names).
 METRIC_COLUMNS = {
@@ -49,8 +59,7 @@ METRIC_COLUMNS = {
     "f_delta_mean": "f_delta_m_mean", "f_delta_min": "f_delta_m_min", "f_delta_max": "f_delta_m_max",
     "W_mean": "W_N_mean", "W_p2p": "W_N_p2p", "W_nominal": "nominal_force_N",
     "x_p_label": "x_p_periodicity", "y_p_label": "y_p_periodicity", "delta_label": "delta_periodicity",
-    **{f"peak{j}_order": f"delta_m_peak{j}_order" for j in (1, 2, 3)},
-    **{f"peak{j}_amp": f"delta_m_peak{j}_amp" for j in (1, 2, 3)},
+    **{f"{b}_peak{j}_{q}": f"{b}_m_peak{j}_{q}" for b in ("x_p", "delta") for j in (1, 2, 3) for q in ("order", "amp")},
 }
 
 # The paper's numbers (Xiao et al. 2020, §3–4) and the tolerances of the verdicts.
@@ -66,8 +75,12 @@ PROPORTIONAL_ELASTICITY = 0.5  # d ln k / d ln E_c at or above this counts as 'p
 EVEN_INCREMENT_RATIO = 2.0  # max/min increment per doubling of E_c for 'about the same'
 
 
-class NotComparable(Exception):
+class NotApplicable(Exception):
     """A claim cannot be judged from the inputs (the message says why)."""
+
+
+class ClaimInputError(ValueError):
+    """A number a claim needs is NaN: a broken upstream result, not a verdict."""
 
 
 # --------------------------------------------------------------------------- input tables
@@ -95,55 +108,106 @@ def stiffness_summary(tables: Mapping[str, pd.DataFrame], E_c_GPa: Mapping[str, 
 
 # --------------------------------------------------------------------------- small helpers
 def _value(row: pd.Series | Mapping, key: str) -> float:
-    """A finite number of the summary row by logical key (METRIC_COLUMNS); NotComparable if absent."""
+    """A number of the summary row by logical key (METRIC_COLUMNS); NotApplicable if absent."""
     col = METRIC_COLUMNS.get(key, key)
-    if col not in row or row[col] is None or (isinstance(row[col], float) and math.isnan(row[col])):
-        raise NotComparable(f"the summary has no value for '{col}'")
-    return float(row[col])
+    if col not in row or row[col] is None:
+        raise NotApplicable(f"the summary has no value for '{col}'")
+    value = float(row[col])
+    if not math.isfinite(value):
+        raise ClaimInputError(f"case {row.get('case', '?')!r}: '{col}' is {value}")
+    return value
+
+
+def _uncertainty(row, key: str) -> float:
+    """The numerical uncertainty of a metric (``<column>_unc``); NaN if the summary has none."""
+    col = f"{METRIC_COLUMNS.get(key, key)}_unc"
+    return float(row[col]) if col in row and row[col] is not None else math.nan
 
 
 def _label(row, key: str) -> str:
     col = METRIC_COLUMNS[key]
     if col not in row or not isinstance(row[col], str):
-        raise NotComparable(f"the summary has no periodicity label '{col}'")
+        raise NotApplicable(f"the summary has no periodicity label '{col}'")
     return row[col]
 
 
 def _by_modulus(df: pd.DataFrame, column: str, what: str) -> pd.DataFrame:
-    """Rows sorted by E_c (stable), with a finite ``column``; NotComparable below two moduli."""
+    """Rows sorted by E_c; NotApplicable below two moduli, ClaimInputError on a NaN value."""
     col = METRIC_COLUMNS.get(column, column)
     for c in ("E_c_GPa", col):
         if c not in df.columns:
-            raise NotComparable(f"the {what} has no column '{c}'")
-    d = df[np.isfinite(df["E_c_GPa"].astype(float)) & np.isfinite(df[col].astype(float))]
-    d = d.sort_values("E_c_GPa", kind="mergesort")
-    if d["E_c_GPa"].nunique() < 2:
-        raise NotComparable(f"the {what} has fewer than two coating moduli with a value of '{col}'")
+            raise NotApplicable(f"the {what} has no column '{c}'")
+    bad = df[~np.isfinite(df[col].astype(float))]
+    if len(bad):
+        raise ClaimInputError(f"case {bad['case'].iloc[0]!r}: '{col}' is {bad[col].iloc[0]}")
+    d = df.sort_values("E_c_GPa", kind="mergesort")
+    if d["E_c_GPa"].nunique() < 2 or len(d) != d["E_c_GPa"].nunique():
+        raise NotApplicable(f"the coating series has {d['E_c_GPa'].nunique()} distinct moduli; a trend needs two "
+                            f"or more cases differing only in E_c")
     return d
 
 
-def _trend(values: np.ndarray, sign: int) -> str:
-    """'monotone' if every step goes in direction ``sign``, 'overall' if only first→last,
-    'flat' if nothing changes (relative 1e-9), else 'opposite'."""
-    steps = np.diff(values) * sign
-    if np.all(np.abs(np.diff(values)) <= 1e-9 * np.max(np.abs(values))):
-        return "flat"
-    if np.all(steps > 0):
+def _uncertainties(d: pd.DataFrame, col: str) -> np.ndarray:
+    unc = f"{col}_unc"
+    return d[unc].to_numpy(dtype=float) if unc in d.columns else np.full(len(d), np.nan)
+
+
+def _trend(values: np.ndarray, uncertainties: np.ndarray, sign: int) -> str:
+    """'monotone' if every step counts and goes the way of ``sign``; 'unresolved' if a step does
+    not count and none counts against; 'overall' if a step counts against but first→last counts
+    the right way; else 'opposite'. A step counts above RESOLUTION_FACTOR × (u_i + u_i+1); with
+    no uncertainty (NaN) no step counts."""
+    steps = np.diff(values)
+    res = RESOLUTION_FACTOR * (uncertainties[:-1] + uncertainties[1:])
+    counts = np.abs(steps) > res  # False for NaN resolution
+    right = steps * sign > 0
+    if np.all(counts & right):
         return "monotone"
-    return "overall" if (values[-1] - values[0]) * sign > 0 else "opposite"
+    if not np.any(counts & ~right):
+        return "unresolved"
+    whole = (values[-1] - values[0]) * sign
+    return "overall" if whole > RESOLUTION_FACTOR * (uncertainties[0] + uncertainties[-1]) else "opposite"
 
 
-def _fmt_series(d: pd.DataFrame, col: str, scale: float, unit: str, digits: int = 4) -> str:
-    vals = ", ".join(f"{v * scale:.{digits}g}" for v in d[col].astype(float))
+def _resolution_text(d: pd.DataFrame, col: str, scale: float, unit: str) -> str:
+    """The steps of a trend against the resolution each must exceed."""
+    v, u = d[col].to_numpy(dtype=float), _uncertainties(d, col)
+    if not np.all(np.isfinite(u)):
+        return "no numerical uncertainty estimate: no step can count"
+    steps = np.diff(v)
+    res = RESOLUTION_FACTOR * (u[:-1] + u[1:])
+    parts = [f"{s * scale:+.3g} vs ±{r * scale:.2g}" for s, r in zip(steps, res)]
+    return f"steps {', '.join(parts)} {unit} (a step counts above {RESOLUTION_FACTOR:g}× the summed uncertainties)"
+
+
+def _pm(value: float, uncertainty: float, scale: float, digits: int = 5) -> str:
+    if not math.isfinite(uncertainty):
+        return f"{value * scale:.{digits}g}"
+    return f"{value * scale:.{digits}g} ± {uncertainty * scale:.2g}"
+
+
+def _fmt_series(d: pd.DataFrame, col: str, scale: float, unit: str, digits: int = 5) -> str:
+    vals = ", ".join(_pm(v, u, scale, digits) for v, u in zip(d[col].astype(float), _uncertainties(d, col)))
     mods = ", ".join(f"{e:g}" for e in d["E_c_GPa"].astype(float))
     return f"{vals} {unit} at E_c = {mods} GPa"
 
 
-def _result(computed: str, verdict: str, explanation: str) -> dict:
-    """What a judge returns: the computed value, the verdict and the sentence explaining it."""
+def _result(computed: str, verdict: str, explanation: str, resolution: str = "") -> dict:
+    """What a judge returns: the computed value, its resolution, the verdict and the sentence explaining it."""
     if verdict not in VERDICTS:
         raise ValueError(f"verdict {verdict!r} is not one of {VERDICTS}")
-    return {"computed_value": computed, "verdict": verdict, "explanation": explanation}
+    return {"computed_value": computed, "resolution": resolution, "verdict": verdict, "explanation": explanation}
+
+
+def _tolerance_verdict(deviation: float, uncertainty: float, tolerances: tuple, verdicts: tuple) -> str:
+    """Verdict of a level claim: the first tolerance the deviation is within; 'not resolved' if the
+    numerical uncertainty is not well below that tolerance's margin."""
+    for tol, verdict in zip(tolerances, verdicts):
+        if deviation <= tol:
+            margin = tol - deviation
+            return verdict if not math.isfinite(uncertainty) or RESOLUTION_FACTOR * uncertainty < margin else \
+                "not resolved"
+    return verdicts[-1]
 
 
 # --------------------------------------------------------------------------- trend claims
@@ -151,16 +215,19 @@ def _trend_claim(df: pd.DataFrame, column: str, sign: int, scale: float,
                  unit: str, what: str, why: str) -> dict:
     d = _by_modulus(df, column, what)
     col = METRIC_COLUMNS.get(column, column)
-    kind = _trend(d[col].to_numpy(dtype=float), sign)
+    kind = _trend(d[col].to_numpy(dtype=float), _uncertainties(d, col), sign)
     word = "rises" if sign > 0 else "falls"
     verdict, text = {
-        "monotone": ("reproduced", f"It {word} at every step of E_c over the {len(d)} cases."),
+        "monotone": ("reproduced", f"It {word} at every step of E_c over the {len(d)} cases, each step well "
+                                   f"beyond the numerical resolution."),
         "overall": ("partly", f"It {word} from the softest to the stiffest coating but not at every step."),
-        "flat": ("not reproduced", "It does not change with E_c."),
+        "unresolved": ("not resolved", f"Some step of E_c changes it by less than the numerical resolution, so "
+                                       f"whether it {word} there cannot be told from these runs."),
         "opposite": ("not reproduced", f"It does not {word[:-1]} with E_c: the stiffest coating is not "
-                                       f"{'above' if sign > 0 else 'below'} the softest."),
+                                       f"{'above' if sign > 0 else 'below'} the softest beyond the resolution."),
     }[kind]
-    return _result(_fmt_series(d, col, scale, unit), verdict, f"{text} {why}".strip())
+    return _result(_fmt_series(d, col, scale, unit), verdict, f"{text} {why}".strip(),
+                   _resolution_text(d, col, scale, unit))
 
 
 def claim_stiffness_rises(summary, stiff, ref, opts) -> dict:
@@ -168,7 +235,10 @@ def claim_stiffness_rises(summary, stiff, ref, opts) -> dict:
                        "stiffness summary", "Compared on the mean mesh stiffness over a mesh period.")
     if out["verdict"] == "reproduced":
         for col in ("k_min_N_per_m", "k_max_N_per_m"):
-            if col in stiff.columns and _trend(_by_modulus(stiff, col, "stiffness summary")[col].to_numpy(float), +1) != "monotone":
+            if col not in stiff.columns:
+                continue
+            d = _by_modulus(stiff, col, "stiffness summary")
+            if _trend(d[col].to_numpy(float), _uncertainties(d, col), +1) != "monotone":
                 out.update(verdict="partly", explanation=out["explanation"] + f" But {col} does not rise at every step.")
     return out
 
@@ -181,25 +251,32 @@ def claim_increments(summary, stiff, ref, opts) -> dict:
     per_doubling = (k[1:] - k[:-1]) / np.log2(e[1:] / e[:-1])
     computed = ("d ln k/d ln E_c = " + ", ".join(f"{x:.3g}" for x in elasticity)
                 + "; Δk per doubling of E_c = " + ", ".join(f"{x * 1e-6:.3g}" for x in per_doubling) + " ×10⁶ N/m")
+    resolution = _resolution_text(d, "k_mean_N_per_m", 1e-6, "×10⁶ N/m")
+    kind = _trend(k, _uncertainties(d, "k_mean_N_per_m"), +1)
+    if kind == "unresolved":
+        return _result(computed, "not resolved", "A step of the mean stiffness is within the numerical "
+                       "resolution, so the increments cannot be compared.", resolution)
     if np.any(per_doubling <= 0):
         return _result(computed, "not reproduced",
-                      "The mean stiffness does not rise at every step of E_c, so there is no increment to compare.")
+                      "The mean stiffness does not rise at every step of E_c, so there is no increment to compare.",
+                      resolution)
     if np.max(elasticity) >= PROPORTIONAL_ELASTICITY:
         return _result(computed, "not reproduced",
                       f"d ln k/d ln E_c reaches {np.max(elasticity):.3g} (at least {PROPORTIONAL_ELASTICITY:g}) on "
-                      "some interval: the stiffness there grows nearly in proportion to E_c.")
+                      "some interval: the stiffness there grows nearly in proportion to E_c.", resolution)
     if per_doubling.size < 2:
         return _result(computed, "reproduced",
                       "The stiffness grows far more slowly than E_c (the substrate carries most of the "
-                      "compliance); with two moduli the evenness of the increments cannot be checked.")
+                      "compliance); with two moduli the evenness of the increments cannot be checked.", resolution)
     ratio = float(per_doubling.max() / per_doubling.min())
     if ratio <= EVEN_INCREMENT_RATIO:
         return _result(computed, "reproduced",
                       f"The stiffness grows far more slowly than E_c, and the increments per doubling agree "
-                      f"within a factor {ratio:.2g}.")
+                      f"within a factor {ratio:.2g}.", resolution)
     return _result(computed, "partly",
                   f"The stiffness grows far more slowly than E_c, but the increments per doubling differ by a "
-                  f"factor {ratio:.2g} (more than {EVEN_INCREMENT_RATIO:g}), so they are not 'about the same'.")
+                  f"factor {ratio:.2g} (more than {EVEN_INCREMENT_RATIO:g}), so they are not 'about the same'.",
+                  resolution)
 
 
 # --------------------------------------------------------------------------- reference-case claims
@@ -212,25 +289,36 @@ def claim_period_one(summary, stiff, ref, opts) -> dict:
             "partly": "Only some of the coordinates repeat after one mesh period at the Poincaré section.",
             "not reproduced": "None of x_p, y_p, δ repeats after one mesh period at the Poincaré section."}[verdict]
     return _result(computed, verdict,
-                  text + " Labels come from the periodicity classifier (repeat tolerance 1e-3 of the peak-to-peak).")
+                  text + " Labels come from the periodicity classifier, after the settle check.",
+                  "Poincaré points repeat within 1e-3 of the coordinate's peak-to-peak")
+
+
+def _peaks(ref, base: str) -> tuple[list[float], list[float]]:
+    return ([_value(ref, f"{base}_peak{j}_order") for j in (1, 2, 3)],
+            [_value(ref, f"{base}_peak{j}_amp") for j in (1, 2, 3)])
 
 
 def claim_superharmonics(summary, stiff, ref, opts) -> dict:
-    orders = [_value(ref, f"peak{j}_order") for j in (1, 2, 3)]
-    amps = [_value(ref, f"peak{j}_amp") for j in (1, 2, 3)]
+    orders, amps = _peaks(ref, "x_p")
     integer = all(abs(o - round(o)) < 1e-6 and round(o) >= 1 for o in orders)
     top3 = integer and sorted(int(round(o)) for o in orders) == [1, 2, 3]
-    computed = "largest spectral peaks of δ at mesh orders " + ", ".join(f"{o:.3g}" for o in orders) \
-        + " (" + ", ".join(f"{a * 1e6:.3g}" for a in amps) + " µm)"
+    computed = ("largest spectral peaks of x_p at mesh orders " + ", ".join(f"{o:.3g}" for o in orders)
+                + " (" + ", ".join(f"{a * 1e6:.3g}" for a in amps) + " µm)")
+    try:
+        d_orders, d_amps = _peaks(ref, "delta")
+        computed += ("; of δ at " + ", ".join(f"{o:.3g}" for o in d_orders)
+                     + " (" + ", ".join(f"{a * 1e6:.3g}" for a in d_amps) + " µm)")
+    except NotApplicable:
+        pass
     if top3:
-        verdict, text = "reproduced", "The three largest peaks are the mesh frequency and its 2nd and 3rd harmonics."
+        verdict, text = "reproduced", "The three largest peaks of x_p are the mesh frequency and its 2nd and 3rd harmonics."
     elif integer:
-        verdict, text = "partly", "The largest peaks are all superharmonics of the mesh frequency, but not orders 1–3."
+        verdict, text = "partly", "The largest peaks of x_p are all superharmonics of the mesh frequency, but not orders 1–3."
     else:
-        verdict, text = "not reproduced", "A non-integer mesh order (sub-harmonic or non-harmonic content) is among the three largest peaks."
-    return _result(computed, verdict,
-                  text + " Judged on δ, the one coordinate whose peaks the metrics record (the paper states it for x_p "
-                         "and, with orders 1–2, for δ).")
+        verdict, text = "not reproduced", ("A non-integer mesh order (sub-harmonic or non-harmonic content) is among "
+                                           "the three largest peaks of x_p.")
+    return _result(computed, verdict, text + " Judged on x_p, as the paper states it; δ is shown beside it.",
+                   "spectral bins of 1/M mesh orders over the M steady periods; orders are exact for a periodic record")
 
 
 def claim_x_p_symmetric(summary, stiff, ref, opts) -> dict:
@@ -238,7 +326,10 @@ def claim_x_p_symmetric(summary, stiff, ref, opts) -> dict:
     offset = abs(mean) / (0.5 * p2p) if p2p > 0 else math.inf
     force = opts["support_stiffness_N_per_m"] * mean
     mu_w = opts["friction_coefficient"] * _value(ref, "W_mean")
-    computed = f"mean {mean * 1e6:.3g} µm, range {lo * 1e6:.3g} to {hi * 1e6:.3g} µm (|mean| = {offset:.2g} × half p2p)"
+    u_mean = _uncertainty(ref, "x_p_mean")
+    computed = (f"mean {_pm(mean, u_mean, 1e6, 3)} µm, range {lo * 1e6:.3g} to {hi * 1e6:.3g} µm "
+                f"(|mean| = {offset:.2g} × half p2p)")
+    resolution = f"numerical ±{u_mean * 1e6:.2g} µm on the mean; symmetric means |mean| ≤ {SYMMETRY_TOL:g} × half p2p"
     if offset <= SYMMETRY_TOL:
         verdict, text = "reproduced", "x_p oscillates about zero."
     elif lo < 0.0 < hi:
@@ -251,9 +342,9 @@ def claim_x_p_symmetric(summary, stiff, ref, opts) -> dict:
     else:
         why = (f" In our sign-consistent model the friction μλW changes sign at the pitch point but the approach "
                f"and recess arcs differ in length and load, so it has a nonzero mean over a mesh period that the "
-               f"bearing carries ({bound}). The paper's Eq. (4) as printed has inconsistent signs (design notes "
-               f"§3 items 1–2); a model whose friction dissipates need not give a symmetric x_p.")
-    return _result(computed, verdict, text + why)
+               f"bearing carries ({bound}). The paper's Eq. (4) as printed has inconsistent signs (docs/model.md, "
+               f"friction); a model whose friction dissipates need not give a symmetric x_p.")
+    return _result(computed, verdict, text + why, resolution)
 
 
 def claim_y_p_level(summary, stiff, ref, opts) -> dict:
@@ -261,7 +352,9 @@ def claim_y_p_level(summary, stiff, ref, opts) -> dict:
     w = _value(ref, "W_mean")
     kb = opts["support_stiffness_N_per_m"]
     static_um = w / kb * 1e6
-    computed = f"mean y_p = {mean:.3g} µm (static estimate W̄/k_b = {static_um:.3g} µm in magnitude)"
+    u = _uncertainty(ref, "y_p_mean") * 1e6
+    computed = f"mean y_p = {_pm(mean, u, 1.0, 4)} µm (static estimate W̄/k_b = {static_um:.3g} µm in magnitude)"
+    resolution = f"numerical ±{u:.2g} µm; tolerance ±{Y_P_TOL_UM:g} µm"
     if abs(mean - PAPER_Y_P_MEAN_UM) <= Y_P_TOL_UM:
         verdict, text = "reproduced", "The mean LOA displacement matches the paper's level."
     elif abs(abs(mean) - PAPER_Y_P_MEAN_UM) <= Y_P_TOL_UM:
@@ -272,9 +365,9 @@ def claim_y_p_level(summary, stiff, ref, opts) -> dict:
            f"W̄ = {w:.4g} N is {static_um:.3g} µm, negative by our convention (the mesh force pushes the pinion along −y).")
     if abs(static_um - PAPER_Y_P_MEAN_UM) > Y_P_TOL_UM:
         why += (f" A mean of {PAPER_Y_P_MEAN_UM:g} µm would need k_b ≈ {w / (PAPER_Y_P_MEAN_UM * 1e-6):.2g} N/m, so the "
-                f"paper's value is not consistent with its own Table 3 support stiffness (design notes §3 item 6); "
-                f"the paper case keeps the paper's k_b.")
-    return _result(computed, verdict, text + why)
+                f"paper's value is not consistent with its own Table 3 support stiffness (docs/model.md, "
+                f"paper errata); the paper case keeps the paper's k_b.")
+    return _result(computed, verdict, text + why, resolution)
 
 
 def _range_match(lo: float, hi: float) -> str:
@@ -288,7 +381,9 @@ def claim_dte_range(summary, stiff, ref, opts) -> dict:
     f_lo, f_hi = _value(ref, "f_delta_min") * 1e6, _value(ref, "f_delta_max") * 1e6
     d_lo, d_hi = _value(ref, "delta_min") * 1e6, _value(ref, "delta_max") * 1e6
     f_kind, d_kind = _range_match(f_lo, f_hi), _range_match(d_lo, d_hi)
-    computed = f"elastic deflection f(δ): {f_lo:.3g}–{f_hi:.3g} µm; δ = b + f: {d_lo:.3g}–{d_hi:.3g} µm"
+    u = max(_uncertainty(ref, k) for k in ("f_delta_min", "f_delta_max", "delta_min", "delta_max")) * 1e6
+    computed = f"elastic deflection f(δ): {f_lo:.4g}–{f_hi:.4g} µm; δ = b + f: {d_lo:.4g}–{d_hi:.4g} µm"
+    resolution = f"numerical ±{u:.2g} µm at each end; tolerance ±{DTE_TOL_UM:g} µm"
     if "match" in (f_kind, d_kind):
         verdict = "reproduced"
         which = "f(δ)" if f_kind == "match" else "δ"
@@ -299,8 +394,8 @@ def claim_dte_range(summary, stiff, ref, opts) -> dict:
     else:
         verdict, text = "not reproduced", "Neither f(δ) nor δ comes near the paper's range."
     why = (" The paper's numbers fit the elastic mesh deflection F/k(t), not δ, which includes the backlash b "
-           "(2b = 20 µm read from the garbled Table 3; design notes §3 item 5), so both are reported.")
-    return _result(computed, verdict, text + why)
+           "(2b = 20 µm read from the garbled Table 3; docs/model.md), so both are reported.")
+    return _result(computed, verdict, text + why, resolution)
 
 
 def claim_force_level(summary, stiff, ref, opts) -> dict:
@@ -308,9 +403,11 @@ def claim_force_level(summary, stiff, ref, opts) -> dict:
     rel = abs(w - PAPER_W_MEAN_N) / PAPER_W_MEAN_N
     try:
         nominal = f" The static value T_p/r_bp is {_value(ref, 'W_nominal'):.4g} N."
-    except NotComparable:
+    except NotApplicable:
         nominal = ""
-    computed = f"mean W = {w:.4g} N ({rel * 100:.2g} % from 1750 N)"
+    u = _uncertainty(ref, "W_mean")
+    computed = f"mean W = {_pm(w, u, 1.0, 5)} N ({rel * 100:.2g} % from 1750 N)"
+    resolution = f"numerical ±{u:.2g} N; tolerances {W_RTOL_REPRODUCED:.0%} and {W_RTOL_PARTLY:.0%}"
     if rel <= W_RTOL_REPRODUCED:
         verdict = "reproduced"
     elif rel <= W_RTOL_PARTLY:
@@ -321,16 +418,17 @@ def claim_force_level(summary, stiff, ref, opts) -> dict:
             "partly": f"The mean mesh force is within {W_RTOL_PARTLY:.0%} but not {W_RTOL_REPRODUCED:.0%} of the paper's level.",
             "not reproduced": f"The mean mesh force is more than {W_RTOL_PARTLY:.0%} from the paper's level."}[verdict]
     return _result(computed, verdict,
-                  text + nominal + " Friction makes the mean differ slightly from the static value.")
+                  text + nominal + " Friction makes the mean differ slightly from the static value.", resolution)
 
 
 # --------------------------------------------------------------------------- E_c trends of the response
 def _why_not_falling(result: dict, stiff: pd.DataFrame, what: str) -> dict:
     """Add the likely cause when an amplitude does not fall with E_c: the stiffness jumps grow."""
-    if result["verdict"] == "reproduced" or "k_p2p_N_per_m" not in stiff.columns:
+    if result["verdict"] in ("reproduced", "not resolved") or "k_p2p_N_per_m" not in stiff.columns:
         return result
     k = _by_modulus(stiff, "k_p2p_N_per_m", "stiffness_summary")
-    if _trend(k["k_p2p_N_per_m"].to_numpy(dtype=float), +1) not in ("monotone", "overall"):
+    if _trend(k["k_p2p_N_per_m"].to_numpy(dtype=float), _uncertainties(k, "k_p2p_N_per_m"), +1) not in (
+            "monotone", "overall"):
         return result
     result["explanation"] += (
         f" A stiffer coating also raises the peak-to-peak of the mesh stiffness "
@@ -363,6 +461,7 @@ def claim_dte_moves_down(summary, stiff, ref, opts) -> dict:
 
 #: (claim, the paper's value, judge) in report order.  A judge takes
 #: (summary, stiffness_summary, reference row, options) and returns _result(...).
+#: The judges in SERIES_JUDGES read the coating series; the others the reference case.
 CLAIMS: tuple[tuple[str, str, Callable], ...] = (
     ("Mesh stiffness rises with the coating modulus E_c (§3, Fig. 6)", "rises with E_c", claim_stiffness_rises),
     ("Stiffness increments are not proportional to E_c (§3)",
@@ -383,45 +482,63 @@ CLAIMS: tuple[tuple[str, str, Callable], ...] = (
 )
 
 
+SERIES_JUDGES = (claim_stiffness_rises, claim_increments, claim_force_amplitude, claim_x_p_amplitude,
+                 claim_y_p_amplitude, claim_dte_moves_down)
+
+
 def paper_claims(summary: pd.DataFrame, stiffness_summary: pd.DataFrame, reference_case: str, *,
-                 support_stiffness_N_per_m: float = 6.56e7, friction_coefficient: float = 0.067) -> pd.DataFrame:
-    """One row per claim of the paper: claim, paper_value, computed_value, verdict, explanation.
+                 series: Mapping | None = None, support_stiffness_N_per_m: float = 6.56e7,
+                 friction_coefficient: float = 0.067) -> pd.DataFrame:
+    """One row per claim of the paper (columns :data:`CLAIM_COLUMNS`).
 
     ``summary`` and ``stiffness_summary`` are described in the module docstring;
     ``reference_case`` names the summary row of the paper's operating point (the uncoated
-    pair, E_c = E_s) used by the single-case claims.  ``support_stiffness_N_per_m`` (k_b)
-    and ``friction_coefficient`` (μ) only enter the explanations' static estimates.
-    Raises ValueError if ``reference_case`` is not a case of ``summary``.
+    pair, E_c = E_s) used by the single-case claims. ``series`` (``{"cases": [...],
+    "left_out": {name: reason}}``, as planned) selects the rows the E_c trends are judged
+    on; without it every row is taken. ``support_stiffness_N_per_m`` (k_b) and
+    ``friction_coefficient`` (μ) only enter the explanations' static estimates.
+    Raises ValueError if ``reference_case`` is not a case of ``summary``, and
+    :class:`ClaimInputError` where a needed number is NaN.
     """
     if "case" not in summary.columns or reference_case not in set(summary["case"]):
         raise ValueError(f"reference_case={reference_case!r} is not a case of the summary "
                          f"(cases: {list(summary.get('case', []))})")
     ref = summary[summary["case"] == reference_case].iloc[0]
+    members = list(series["cases"]) if series else list(summary["case"])
+    left_out = dict(series.get("left_out", {})) if series else {}
+    in_series = summary[summary["case"].isin(members)]
+    stiff_series = stiffness_summary[stiffness_summary["case"].isin(members)]
+    note = "".join(f" Case {n!r} is left out of the series: {why}." for n, why in sorted(left_out.items()))
     opts = {"support_stiffness_N_per_m": float(support_stiffness_N_per_m),
             "friction_coefficient": float(friction_coefficient)}
     rows = []
     for title, paper_value, judge in CLAIMS:
+        trend = judge in SERIES_JUDGES
         try:
-            result = judge(summary, stiffness_summary, ref, opts)
-        except NotComparable as why:
-            result = _result("—", "not comparable", f"Cannot be judged: {why}.")
-        rows.append({"claim": title, "paper_value": paper_value, **result})
+            result = judge(in_series, stiff_series, ref, opts) if trend else judge(summary, stiffness_summary, ref,
+                                                                                    opts)
+        except NotApplicable as why:
+            result = _result("—", "not applicable", f"Cannot be judged: {why}.")
+        if trend:
+            result["explanation"] += note
+        used = ", ".join(c for c in in_series.sort_values("E_c_GPa", kind="mergesort")["case"]) if trend \
+            else reference_case
+        rows.append({"claim": title, "paper_value": paper_value, **result, "cases": used})
     return pd.DataFrame(rows, columns=list(CLAIM_COLUMNS))
 
 
+#: Summary columns (as the summary stage writes them) -> stiffness_summary columns.
+_STIFFNESS_COLUMNS = {"k_mesh_mean_N_per_m": "k_mean_N_per_m", "k_mesh_min_N_per_m": "k_min_N_per_m",
+                      "k_mesh_max_N_per_m": "k_max_N_per_m", "k_mesh_p2p_N_per_m": "k_p2p_N_per_m"}
 
 
-def claims_from_summary(summary: pd.DataFrame, reference_case: str, support_stiffness_N_per_m: float,
+def claims_from_summary(summary: pd.DataFrame, reference_case: str, series: Mapping, support_stiffness_N_per_m: float,
                         friction_coefficient: float) -> pd.DataFrame:
-    """:func:`paper_claims` from the summary table (one row per case, as the summary stage writes it).
-
-    An ingested table carries no coating model, so only built-in cases (and the
-    reference) speak to the E_c trends.
-    """
-    summary = summary[(summary["stiffness_source"] == "builtin") | (summary["case"] == reference_case)]
-    stiffness = pd.DataFrame({
-        "case": summary["case"], "E_c_GPa": summary["E_c_GPa"], "k_mean_N_per_m": summary["k_mesh_mean_N_per_m"],
-        "k_min_N_per_m": summary["k_mesh_min_N_per_m"], "k_max_N_per_m": summary["k_mesh_max_N_per_m"],
-        "k_p2p_N_per_m": summary["k_mesh_p2p_N_per_m"]})
-    return paper_claims(summary, stiffness, reference_case, support_stiffness_N_per_m=support_stiffness_N_per_m,
-                        friction_coefficient=friction_coefficient)
+    """:func:`paper_claims` from the summary table (one row per case, as the summary stage writes it)."""
+    stiffness = summary[["case", "E_c_GPa"]].copy()
+    for src, dst in _STIFFNESS_COLUMNS.items():
+        stiffness[dst] = summary[src]
+        if f"{src}_unc" in summary.columns:
+            stiffness[f"{dst}_unc"] = summary[f"{src}_unc"]
+    return paper_claims(summary, stiffness, reference_case, series=series,
+                        support_stiffness_N_per_m=support_stiffness_N_per_m, friction_coefficient=friction_coefficient)

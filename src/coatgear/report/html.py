@@ -49,7 +49,8 @@ th,td{border:1px solid #ccc;padding:.3em .5em;vertical-align:top;text-align:left
 th{background:#f2f2f2}
 .verdict{font-weight:bold;white-space:nowrap}
 .reproduced{background:#d9f2d9}.partly{background:#fff0c2}.not-reproduced{background:#f8d0d0}
-.not-comparable{background:#e6e6e6}
+.not-resolved{background:#e3ecf7}.not-applicable{background:#e6e6e6}
+.resolution{font-size:.9em;color:#333}
 figure{margin:1.5em 0}figure img{max-width:100%;height:auto;border:1px solid #eee}
 figcaption{font-size:.9em;color:#333}
 pre{background:#f7f7f7;border:1px solid #ddd;padding:.7em;overflow-x:auto;font-size:.8em}
@@ -70,12 +71,15 @@ def _fmt_cell(v) -> str:
 
 
 def _claims_html(claims: pd.DataFrame) -> str:
-    head = "".join(f"<th>{_e(h)}</th>" for h in ("Claim", "Paper", "Computed", "Verdict", "Explanation"))
+    head = "".join(f"<th>{_e(h)}</th>" for h in ("Claim", "Paper", "Computed", "Resolution", "Verdict",
+                                                  "Explanation", "Cases"))
     rows = []
     for r in claims.itertuples(index=False):
         cls = str(r.verdict).replace(" ", "-")
         rows.append(f'<tr><td>{_e(r.claim)}</td><td>{_e(r.paper_value)}</td><td>{_e(r.computed_value)}</td>'
-                    f'<td class="verdict {_e(cls)}">{_e(r.verdict)}</td><td>{_e(r.explanation)}</td></tr>')
+                    f'<td class="resolution">{_e(r.resolution)}</td>'
+                    f'<td class="verdict {_e(cls)}">{_e(r.verdict)}</td><td>{_e(r.explanation)}</td>'
+                    f'<td>{_e(r.cases)}</td></tr>')
     return f'<table class="claims"><thead><tr>{head}</tr></thead><tbody>\n' + "\n".join(rows) + "\n</tbody></table>"
 
 

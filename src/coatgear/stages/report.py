@@ -17,15 +17,16 @@ def run_report(summary_path: str | Path, figures: Sequence[tuple[str, str]], swe
 
     ``figures``: (PNG path, title) in the order shown; ``sweep_points``: sweep name ->
     its points table; ``reference``: the reference case's ``name``,
-    ``support_stiffness_N_per_m`` and ``friction_coefficient``; ``provenance``: case
-    keys and the resolved config.
+    ``support_stiffness_N_per_m``, ``friction_coefficient`` and the coating ``series``
+    the trends are judged on; ``provenance``: case keys and the resolved config.
     """
     from ..report.claims import claims_from_summary
     from ..report.html import provenance_info, render_report, report_tables
 
     ref, prov = as_params(reference), as_params(provenance)
     summary, _ = io.read_table(summary_path)
-    claims = claims_from_summary(summary, ref["name"], ref["support_stiffness_N_per_m"], ref["friction_coefficient"])
+    claims = claims_from_summary(summary, ref["name"], ref["series"], ref["support_stiffness_N_per_m"],
+                                 ref["friction_coefficient"])
     io.write_table(claims, claims_path, {"stage": "report", "reference_case": ref["name"]})
     counts = claims["verdict"].value_counts().sort_index()
     logger.info("  verdicts: " + ", ".join(f"{v} {n}" for v, n in counts.items()))
