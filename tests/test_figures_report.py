@@ -64,15 +64,33 @@ def tables(geom):
             for case, (_, _, k) in CASES.items()}
 
 
+def with_uncertainty(df: pd.DataFrame, rel: float = 1e-7) -> pd.DataFrame:
+    """Every numeric metric with a small numerical uncertainty ``<col>_unc`` (rel of its magnitude)."""
+    out = df.copy()
+    for col in df.columns:
+        if col not in ("E_c_GPa",) and pd.api.types.is_float_dtype(df[col]):
+            out[f"{col}_unc"] = rel * df[col].abs() + 1e-15
+    return out
+
+
+def x_p_peaks(steady: pd.DataFrame) -> dict:
+    """The three largest spectral peaks of x_p (mesh order, amplitude), computed independently of the claims."""
+    from coatgear.analysis import dominant_peaks
+
+    peaks = dominant_peaks(steady["x_p_m"].to_numpy(), 1.0 / (SPP * F_MESH), F_MESH, n_peaks=3)
+    return {**{f"x_p_m_peak{j + 1}_order": float(peaks["mesh_order"].iloc[j]) for j in range(3)},
+            **{f"x_p_m_peak{j + 1}_amp": float(peaks["amplitude"].iloc[j]) for j in range(3)}}
+
+
 @pytest.fixture(scope="module")
 def summary(products):
-    return report.summary_table({c: p["metrics"] for c, p in products.items()},
-                                {c: v[0] for c, v in CASES.items()})
+    metrics = {c: p["metrics"].assign(**x_p_peaks(p["steady"])) for c, p in products.items()}
+    return with_uncertainty(report.summary_table(metrics, {c: v[0] for c, v in CASES.items()}))
 
 
 @pytest.fixture(scope="module")
 def stiff_summary(tables):
-    return report.stiffness_summary(tables, {c: v[0] for c, v in CASES.items()})
+    return with_uncertainty(report.stiffness_summary(tables, {c: v[0] for c, v in CASES.items()}))
 
 
 def _all_figures(products, tables, out):
@@ -103,7 +121,8 @@ def test_figures_written_and_byte_identical(products, tables, tmp_path):
     svg = (tmp_path / "a" / "fig11.svg").read_text()
     assert "<dc:date>" not in svg
     # no temporary files left behind
-    assert not [p for p in (tmp_path / "a").iterdir() if p.name.startswith(".")]
+    assert not [p for p in (tmp_path / "a").iterdir() if p.name.startswith(".") and p.name != ".checksums"]
+    assert sorted(p.name for p in (tmp_path / "a" / ".checksums").iterdir()) == sorted(f"{p.name}.json" for p in first)
 
 
 def test_four_panel_rejects_unknown_signal(products, tmp_path):
@@ -153,12 +172,48 @@ def test_verdict_flips_with_response_numbers(summary, stiff_summary):
     assert _verdict(claims, "Period-1") == "partly"
 
 
-def test_missing_inputs_are_not_comparable(summary, stiff_summary):
+def test_missing_inputs_are_not_applicable(summary, stiff_summary):
     claims = report.paper_claims(summary.drop(columns=["W_N_p2p"]), stiff_summary.iloc[:1], "uncoated")
-    assert _verdict(claims, "Mesh-force amplitude") == "not comparable"
-    assert _verdict(claims, "Mesh stiffness rises") == "not comparable"
+    assert _verdict(claims, "Mesh-force amplitude") == "not applicable"
+    assert _verdict(claims, "Mesh stiffness rises") == "not applicable"
     with pytest.raises(ValueError, match="reference_case"):
         report.paper_claims(summary, stiff_summary, "nope")
+
+
+def test_a_step_within_the_numerical_resolution_is_not_resolved(summary, stiff_summary):
+    s = summary.copy()
+    s["y_p_m_p2p_unc"] = s["y_p_m_p2p"].abs()  # an uncertainty as large as the value itself
+    claims = report.paper_claims(s, stiff_summary, "uncoated")
+    row = claims[claims["claim"].str.startswith("y_p amplitude")].iloc[0]
+    assert row["verdict"] == "not resolved"
+    assert "steps" in row["resolution"] and "3×" in row["resolution"] and "±" in row["computed_value"]
+    without = report.paper_claims(summary.drop(columns=["y_p_m_p2p_unc"]), stiff_summary, "uncoated")
+    assert _verdict(without, "y_p amplitude") == "not resolved"  # no estimate: no step can count
+    assert _verdict(report.paper_claims(summary, stiff_summary, "uncoated"), "y_p amplitude") == "reproduced"
+
+
+def test_claims_use_the_coating_series_and_ignore_other_cases(summary, stiff_summary):
+    base = report.paper_claims(summary, stiff_summary, "uncoated")
+    twin = summary[summary["case"] == "Ec420"].assign(case="twin", W_N_p2p=1.0, y_p_m_p2p=1.0)
+    fast = summary[summary["case"] == "uncoated"].assign(case="fast", delta_m_mean=1.0, E_c_GPa=300.0)
+    wider = pd.concat([summary, twin, fast], ignore_index=True)
+    stiff = pd.concat([stiff_summary, stiff_summary.iloc[[2]].assign(case="twin"),
+                       stiff_summary.iloc[[1]].assign(case="fast", k_mean_N_per_m=1.0, E_c_GPa=300.0)])
+    series = {"cases": ["Ec105", "uncoated", "Ec420"],
+              "left_out": {"twin": "case 'Ec420' already has E_c = 420 GPa", "fast": "it differs in speed"}}
+    claims = report.paper_claims(wider, stiff, "uncoated", series=series)
+    assert list(claims["verdict"]) == list(base["verdict"])
+    trend = claims[claims["claim"].str.startswith("Mesh stiffness rises")].iloc[0]
+    assert trend["cases"] == "Ec105, uncoated, Ec420" and "'twin' is left out" in trend["explanation"]
+    assert claims[claims["claim"].str.startswith("Period-1")].iloc[0]["cases"] == "uncoated"
+    assert not claims["computed_value"].str.contains("nan").any()
+
+
+def test_nan_in_a_needed_metric_fails_rather_than_judging(summary, stiff_summary):
+    s = summary.copy()
+    s.loc[s["case"] == "Ec105", "W_N_p2p"] = np.nan
+    with pytest.raises(report.ClaimInputError, match="Ec105.*W_N_p2p"):
+        report.paper_claims(s, stiff_summary, "uncoated")
 
 
 def test_report_is_self_contained_escaped_and_deterministic(products, tables, summary, stiff_summary, tmp_path):
