@@ -31,9 +31,10 @@ def run_summary(cases: str | Mapping, out_path: str | Path) -> Path:
     cases = as_params(cases)
     rows = []
     for name, c in cases.items():
-        metrics, _ = io.read_table(c["metrics"])
-        stiffness, _ = io.read_table(c["stiffness"])
-        rows.append(summary_row({"name": name, **c}, metrics, stiffness, iso_reference(c["stiffness_params"])))
+        metrics, m_meta = io.read_table(c["metrics"])
+        stiffness, s_meta = io.read_table(c["stiffness"])
+        rows.append(summary_row({"name": name, **c}, metrics, stiffness, iso_reference(c["stiffness_params"]),
+                                s_meta.get("resolution"), m_meta.get("uncertainty")))
     logger.info(f"  {len(rows)} cases: {', '.join(cases)}")
     return io.write_table(summary_table(rows), out_path,
                           {"stage": "summary", "cases": list(cases), "coatgear_version": __version__})

@@ -132,3 +132,13 @@ def validate_table(df: pd.DataFrame, source: str = "stiffness table", geom: Mesh
     bad = np.flatnonzero(df["k_mesh_N_per_m"].to_numpy() <= 0)
     if bad.size:
         raise StiffnessTableError(f"{source}: k_mesh_N_per_m row {bad[0]} is {df['k_mesh_N_per_m'].iloc[bad[0]]!r}; the mesh stiffness must be positive")
+
+
+def mesh_stiffness_statistics(df: pd.DataFrame) -> dict[str, float]:
+    """Mean, min, max and peak-to-peak of the mesh stiffness over the period (N/m), and the
+    largest value in single-tooth contact (the ISO c′ comparison)."""
+    k = df["k_mesh_N_per_m"].to_numpy(dtype=float)
+    single = df["n_pairs"].to_numpy() == 1
+    return {"k_mesh_mean_N_per_m": float(k.mean()), "k_mesh_min_N_per_m": float(k.min()),
+            "k_mesh_max_N_per_m": float(k.max()), "k_mesh_p2p_N_per_m": float(np.ptp(k)),
+            "k_single_max_N_per_m": float(k[single].max()) if single.any() else float("nan")}
