@@ -8,7 +8,9 @@
 #   cases/{case}/*.parquet                        human-facing copies per configured case
 #   summary.parquet                               one row of metrics per case
 #   figures/*.png, *.svg                          the paper's figures and the sweeps'
+#   store/continuation/{run_key}.parquet          continuation of one case's periodic orbits
 #   sweeps/{sweep}/{points,poincare}.parquet      parameter sweeps, labelled
+#   sweeps/{sweep}/{branches,bifurcations}.parquet  continuation sweeps (method: continuation), labelled
 #   report.html, claims.parquet                   claims vs computed values, figures, provenance
 #   logs/{rule}/...                               one log per job
 import os
@@ -24,6 +26,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/stiffness.smk"
 include: "workflow/rules/dynamics.smk"
 include: "workflow/rules/analysis.smk"
+include: "workflow/rules/continuation.smk"
 include: "workflow/rules/sweeps.smk"
 include: "workflow/rules/report.smk"
 
@@ -37,4 +40,5 @@ rule all:
         "results/report.html",
         "results/claims.parquet",
         sweep_outputs(SWEEPS),
+        continuation_outputs(SWEEPS),
     default_target: True

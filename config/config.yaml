@@ -123,3 +123,19 @@ sweeps_full:
     stop_y: 660.0
     cases: [uncoated]
     batch_size: 60
+  # Periodic orbits by pseudo-arclength continuation (docs/orbits.md): stable and unstable
+  # branches, Floquet multipliers, located folds, period doublings and grazings.
+  speed_continuation:       # about 4 s per case; the brute-force `speed` sweep overlaid
+    method: continuation
+    parameter: mesh_frequency_Hz
+    start: 500.0
+    stop: 10000.0
+    cases: [uncoated, stiff, soft]
+    compare_with: speed
+  coating_bifurcation_map:  # one continuation per coating modulus: where the folds and PDs move with E_c
+    method: continuation
+    parameter: mesh_frequency_Hz
+    start: 500.0
+    stop: 10000.0
+    cases: [uncoated]
+    coating_E_GPa_values: [45.0, 75.0, 105.0, 160.0, 210.0, 260.0, 315.0, 420.0, 525.0, 650.0]

@@ -76,3 +76,4 @@ rule sweeps_full:
     # The full-size sweeps: snakemake -j2 sweeps_full
     input:
         sweep_outputs(SWEEPS_FULL),
+        continuation_outputs(SWEEPS_FULL),

@@ -25,6 +25,8 @@ STAGE_MODULES = {
     "dynamics": "coatgear.stages.dynamics",
     "analysis": "coatgear.stages.analysis",
     "sweep": "coatgear.stages.sweep",
+    "continuation": "coatgear.stages.continuation",
+    "continuation_figures": "coatgear.stages.continuation_figures",
     "summary": "coatgear.stages.summary",
     "figures": "coatgear.stages.figures",
     "report": "coatgear.stages.report",

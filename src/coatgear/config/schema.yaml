@@ -167,10 +167,27 @@ $defs:
       span_mesh_periods: {type: integer, minimum: 20, default: 200}
       transient_mesh_periods: {type: integer, minimum: 0, default: 120}
       samples_per_mesh_period: {type: integer, minimum: 8, default: 64, description: "output samples per mesh period; maxima (dynamic factor) are taken over samples and read a few per cent low in the impact regime at 64"}
-      rtol: {type: number, minimum: 1.0e-13, maximum: 1.0e-3, default: 1.0e-6}
+      rtol: {type: number, minimum: 1.0e-13, maximum: 1.0e-3, default: 1.0e-6, description: "relative tolerance of the integration; a continuation sweep defaults to 1.0e-9 (its Newton tolerance needs it)"}
       lyapunov: {type: boolean, default: false, description: largest Lyapunov exponent per point (doubles the cost)}
       lyapunov_periods: {type: integer, minimum: 10, default: 60}
       batch_size: {type: integer, minimum: 1, default: 25, description: points per job}
-    oneOf:
-      - required: [values]
-      - required: [start, step, stop]
+      method: {enum: [brute_force, continuation], default: brute_force, description: "brute_force: simulate every point of a grid (up and down with `continuation: true`); continuation: pseudo-arclength continuation of the periodic orbits from start to stop, with Floquet stability, located bifurcations and period-doubling branch switching (docs/orbits.md); the keys below marked continuation are for it only"}
+      period: {type: integer, minimum: 1, maximum: 64, default: 1, description: "continuation: period of the orbit sought at start, mesh periods"}
+      max_period: {type: integer, minimum: 1, maximum: 64, default: 8, description: "continuation: longest period followed through period-doubling branch switches, mesh periods"}
+      branch_switch: {type: boolean, default: true, description: "continuation: follow the period-2n branch born at each located period doubling"}
+      settle_mesh_periods: {type: integer, minimum: 0, maximum: 100000, default: 200, description: "continuation: mesh periods integrated from the static state at start before the first orbit is sought"}
+      arclength_step: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.05, description: "continuation: first arclength step, scaled (states over their scales, the parameter over 1 kHz, 10 N m or 100 GPa)"}
+      arclength_step_min: {type: number, exclusiveMinimum: 0, maximum: 10, default: 1.0e-5, description: "continuation: smallest arclength step (scaled); a branch ends where the corrector fails below it"}
+      arclength_step_max: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.1, description: "continuation: largest arclength step (scaled); sets the density of points on smooth stretches"}
+      newton_tol: {type: number, minimum: 1.0e-14, maximum: 1.0e-2, default: 1.0e-7, description: "continuation: the corrector has converged when its scaled Newton step is below this (dimensionless)"}
+      max_newton: {type: integer, minimum: 1, maximum: 50, default: 6, description: "continuation: Newton iterations per corrector before the step is shrunk"}
+      max_points: {type: integer, minimum: 1, maximum: 100000, default: 2000, description: "continuation: points per branch"}
+      nodes: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, description: "continuation: increasing parameter values (GPa, or N m) at which stiffness tables are built and spline-interpolated; required for coating_E_GPa, optional for torque_pinion_Nm (without them the case's table is held fixed); must cover start..stop"}
+      coating_E_GPa_values: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, description: "continuation: coating moduli, GPa; one run per case and value, drawn as a map of the located bifurcations over E_c"}
+      compare_with: {type: string, description: "continuation: a brute-force sweep of the same parameter and a common case, whose up/down points are overlaid on the bifurcation diagram (a sweep in `sweeps` may name only sweeps in `sweeps`)"}
+    if: {properties: {method: {const: continuation}}, required: [method]}
+    then: {required: [start, stop]}
+    else:
+      oneOf:
+        - required: [values]
+        - required: [start, step, stop]

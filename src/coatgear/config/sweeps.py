@@ -174,13 +174,23 @@ def case_marks(spec: dict, plans: dict) -> list:
 def with_defaults(name: str, spec: dict, where: str = "sweeps", limits: dict | None = None) -> dict:
     """A sweep spec with the schema's defaults filled; checks what the schema cannot.
 
-    The number of points is checked against ``limits.max_sweep_points`` before any
+    A continuation sweep (``method: continuation``) gets its own defaults and checks
+    (:func:`.continuation.continuation_defaults`); the checks below are the brute
+    force's. The number of points is checked against ``limits.max_sweep_points`` before any
     point is listed.
     """
     from .limits import sweep_point_count
 
+    from .continuation import CONTINUATION_KEYS, continuation_defaults, is_continuation
+
     props = load_schema()["$defs"]["sweep"]["properties"]
-    out = {k: copy.deepcopy(v["default"]) for k, v in props.items() if "default" in v}
+    if is_continuation(spec):
+        return continuation_defaults(name, spec, props, where, limits)
+    wrong = [k for k in CONTINUATION_KEYS if k in spec]
+    if wrong:
+        raise ConfigError("\n  ".join(f"{where}.{name}.{k}: only for method: continuation" for k in wrong))
+    out = {k: copy.deepcopy(v["default"]) for k, v in props.items()
+           if "default" in v and k not in CONTINUATION_KEYS and k != "method"}
     out.update(copy.deepcopy(spec))
     if "parameter_y" in out and not ("values_y" in out or all(f"{k}_y" in out for k in ("start", "step", "stop"))):
         raise ConfigError(f"{where}.{name}: parameter_y needs values_y or start_y, step_y, stop_y")
@@ -227,16 +237,38 @@ def _check_points(where: str, batches: list, plans: dict, case: str) -> list[str
 class SweepPlan:
     """The sweeps of one config section: specs with defaults, batches by key, chunks by sweep."""
 
-    specs: dict = field(default_factory=dict)  # name -> spec with defaults
+    specs: dict = field(default_factory=dict)  # name -> spec with defaults (brute-force sweeps)
     batches: dict = field(default_factory=dict)  # batch key -> SweepBatch (identical physics shares one)
     chunks: dict = field(default_factory=dict)  # name -> [chunk dicts, in order]
+    # continuation sweeps (method: continuation), kept apart: they have runs, not batches
+    continuation: dict = field(default_factory=dict)  # name -> spec with defaults
+    continuation_jobs: dict = field(default_factory=dict)  # run key -> job (identical physics shares one)
+    continuation_runs: dict = field(default_factory=dict)  # name -> [{key, case, coating_E_GPa}, in order]
 
 
 def plan_sweeps(cfg: dict, plans: dict, section: str = "sweeps") -> SweepPlan:
     """All sweeps of a config section; ConfigError lists every problem."""
     out = SweepPlan()
     problems = []
+    from .continuation import check_compare_with, check_continuation_points, is_continuation, plan_continuation
+
     for name, spec in sorted(cfg.get(section, {}).items()):
+        if is_continuation(spec):
+            try:
+                full = with_defaults(name, spec, section, cfg.get("limits"))
+                jobs, runs = plan_continuation(name, full, plans, section)
+            except ConfigError as exc:
+                problems.append(str(exc))
+                continue
+            errors = check_compare_with(name, full, section, cfg)
+            errors += check_continuation_points(f"{section}.{name}", full, plans)
+            if errors:
+                problems += errors
+                continue
+            out.continuation[name] = full
+            out.continuation_jobs.update(jobs)
+            out.continuation_runs[name] = runs
+            continue
         try:
             full = with_defaults(name, spec, section, cfg.get("limits"))
             sweep_batches, sweep_chunks = plan_sweep(name, full, plans)

@@ -1,13 +1,15 @@
 """The figure catalogue: one row per figure, naming its file stem, its title and its draw function.
 
-Adding a figure is one draw function (in :mod:`.paper` or :mod:`.sweeps`) plus one
+Adding a figure is one draw function (in :mod:`.paper`, :mod:`.sweeps` or :mod:`.continuation`) plus one
 row here; the workflow, the report and ``check_outputs`` read their figure lists
 from this catalogue.
 
 - :data:`CASE_FIGURES` — across the configured cases: ``draw(inputs, stem)`` with
   :class:`CaseFigureInputs`;
 - :data:`SWEEP_FIGURES` — per sweep: ``draw(points, poincare, context, stem)`` with
-  :class:`SweepFigureContext`; ``applies(spec)`` says whether a sweep has it.
+  :class:`SweepFigureContext`; ``applies(spec)`` says whether a sweep has it;
+- :data:`CONTINUATION_FIGURES` — per continuation sweep (``method: continuation``):
+  ``draw(inputs, stem)`` with :class:`ContinuationFigureInputs`.
 """
 
 from __future__ import annotations
@@ -176,9 +178,63 @@ SWEEP_FIGURES = (
 )
 
 
-def sweep_figures(name: str, spec: Mapping) -> list[tuple[SweepFigure, str, str]]:
-    """(figure, file stem, title) of every figure a sweep has."""
+@dataclass(frozen=True)
+class ContinuationFigureInputs:
+    """The tables of a continuation sweep (``method: continuation``) and what its figures label."""
+
+    branches: pd.DataFrame  # results/sweeps/{name}/branches.parquet
+    bifurcations: pd.DataFrame  # results/sweeps/{name}/bifurcations.parquet
+    compare: pd.DataFrame | None = None  # points of the brute-force sweep named by compare_with
+    labels: Mapping[str, str] = field(default_factory=dict)  # case key -> label
+    substrate_E_GPa: float = 210.0
+    case_E_GPa: Mapping[str, float] = field(default_factory=dict)  # configured case label -> E_c
+
+
+@dataclass(frozen=True)
+class ContinuationFigure:
+    kind: str  # file stem: sweep_{name}_{kind}
+    title: str  # with {name}, {x}
+    applies: Callable[[Mapping], bool]
+    draw: Callable[[ContinuationFigureInputs, str], list]
+
+
+def _is_e_map(spec) -> bool:
+    return spec.get("coating_E_GPa_values") is not None
+
+
+def _branches(d: ContinuationFigureInputs, stem):
+    from .continuation import branch_diagram
+
+    return branch_diagram(d.branches, stem, labels=d.labels, compare=d.compare)
+
+
+def _multipliers(d: ContinuationFigureInputs, stem):
+    from .continuation import multiplier_diagram
+
+    return multiplier_diagram(d.branches, stem, labels=d.labels)
+
+
+def _bifurcation_map(d: ContinuationFigureInputs, stem):
+    from .continuation import bifurcation_map
+
+    return bifurcation_map(d.bifurcations, stem, labels=d.labels, substrate_E_GPa=d.substrate_E_GPa,
+                           case_E_GPa=d.case_E_GPa)
+
+
+CONTINUATION_FIGURES = (
+    ContinuationFigure("branches", "Continuation '{name}': periodic orbits (max and min δ) vs {x}, stable solid, "
+                       "unstable dashed, with the located bifurcations", lambda s: not _is_e_map(s), _branches),
+    ContinuationFigure("multipliers", "Continuation '{name}': leading Floquet multiplier |μ| vs {x}",
+                       lambda s: not _is_e_map(s), _multipliers),
+    ContinuationFigure("bifurcation_map", "Continuation '{name}': located folds, period doublings and grazings "
+                       "over coating modulus E_c and {x}", _is_e_map, _bifurcation_map),
+)
+
+
+def sweep_figures(name: str, spec: Mapping) -> list[tuple[SweepFigure | ContinuationFigure, str, str]]:
+    """(figure, file stem, title) of every figure a sweep has (a continuation sweep's from CONTINUATION_FIGURES)."""
     x = spec["parameter"].replace("_", " ")
     y = (spec.get("parameter_y") or "").replace("_", " ")
+    rows = CONTINUATION_FIGURES if spec.get("method") == "continuation" else SWEEP_FIGURES
     return [(f, f"sweep_{name}_{f.kind}", f.title.format(name=name, x=x, y=y))
-            for f in SWEEP_FIGURES if f.applies(spec)]
+            for f in rows if f.applies(spec)]
