@@ -21,6 +21,7 @@ a marker's position between the two points around a located bifurcation.
 
 from __future__ import annotations
 
+import re
 from typing import Mapping
 
 import numpy as np
@@ -42,6 +43,15 @@ BIFURCATION_STYLES = {
 #: Colour of a branch by its period (1, 2, 4, 8, …).
 _PERIOD_COLORS = {1: COLORS[0], 2: COLORS[5], 4: COLORS[6], 8: COLORS[4], 16: COLORS[7]}
 _UM = 1e6
+#: Brute-force points: open grey markers, up and down by shape (the colours belong to periods and bifurcations).
+_BRUTE = {"up": ("^", "sweep up"), "down": ("v", "sweep down"), "none": ("o", "single pass")}
+_BRUTE_COLOR = "0.45"
+_SUBSCRIPT = re.compile(r"(?<![$\\\w])([A-Za-z])_([A-Za-z0-9]{1,3})\b")
+
+
+def typeset(label: str) -> str:
+    """A case label with symbols such as E_c, E_s typeset ($E_c$); a label holding '$' is left as it is."""
+    return label if "$" in label else _SUBSCRIPT.sub(r"$\1_{\2}$", label)
 
 BRANCH_COLUMNS = ("case", "branch", "period", "value", "stability", "mu_abs_max", "delta_m_max", "delta_m_min",
                   "delta_m_p2p", "bifurcation", "bifurcation_values")
@@ -142,9 +152,9 @@ def branch_diagram(branches: pd.DataFrame, stem, *, labels: Mapping[str, str] | 
     all_marks = []
     extra = []
     if nrows == 2:
-        extra = [Line2D([], [], linestyle="none", marker="^", color=COLORS[6], label="brute force, sweep up"),
-                 Line2D([], [], linestyle="none", marker="v", color=COLORS[5], label="brute force, sweep down")]
-
+        shown = [d for d in _BRUTE if (cmp["direction"].astype(str) == d).any()]
+        extra = [Line2D([], [], linestyle="none", marker=_BRUTE[d][0], color=_BRUTE_COLOR, markerfacecolor="none",
+                        markersize=3, label=f"brute force, {_BRUTE[d][1]}") for d in shown]
     def draw(fig, axes):
         for j, case in enumerate(cases):
             rows = pts[pts["case"].astype(str) == case]
@@ -153,7 +163,7 @@ def branch_diagram(branches: pd.DataFrame, stem, *, labels: Mapping[str, str] | 
             marks = _marks(rows, "delta_m_max", _UM)
             all_marks.extend(marks)
             _draw_marks(ax, marks)
-            ax.set_title(labels.get(case, case))
+            ax.set_title(typeset(labels.get(case, case)))
             if j == 0:
                 ax.set_ylabel(r"DTE extrema $\delta_{max}$, $\delta_{min}$ (µm)")
             if nrows == 2:
@@ -161,12 +171,12 @@ def branch_diagram(branches: pd.DataFrame, stem, *, labels: Mapping[str, str] | 
                 _draw_branches(ax2, rows, ("delta_m_p2p",), _UM)
                 _draw_marks(ax2, _marks(rows, "delta_m_p2p", _UM))
                 c = cmp[cmp["case"].astype(str) == case]
-                for direction, marker, color in (("up", "^", COLORS[6]), ("down", "v", COLORS[5]),
-                                                 ("none", "o", COLORS[6])):
+                for direction, (marker, _) in _BRUTE.items():
                     d = c[c["direction"].astype(str) == direction]
                     if len(d):
-                        ax2.plot(d["value"], d["delta_m_p2p"] * _UM, linestyle="none", marker=marker, color=color,
-                                 markersize=2.5, markerfacecolor="none", markeredgewidth=0.6, zorder=4)
+                        ax2.plot(d["value"], d["delta_m_p2p"] * _UM, linestyle="none", marker=marker,
+                                 color=_BRUTE_COLOR, markersize=2.8, markerfacecolor="none", markeredgewidth=0.6,
+                                 zorder=4)
                 if j == 0:
                     ax2.set_ylabel(r"Peak-to-peak DTE $\delta_{pp}$ (µm)")
             for i in range(nrows):
@@ -182,9 +192,11 @@ def branch_diagram(branches: pd.DataFrame, stem, *, labels: Mapping[str, str] | 
 
 
 def multiplier_diagram(branches: pd.DataFrame, stem, *, labels: Mapping[str, str] | None = None) -> list:
-    """The leading Floquet multiplier's modulus |μ|max vs the parameter (log axis, |μ| = 1 marked).
+    """The leading Floquet multiplier's modulus |μ|max vs the parameter, one panel per case.
 
-    One colour per case; stable stretches solid, unstable dashed; period-2n branches thinner.
+    |μ| = 1 (the unit circle) is drawn; stable stretches solid, unstable dashed, coloured by
+    period as in :func:`branch_diagram`, the located bifurcations marked. The axis is
+    logarithmic when |μ| spans more than a factor of 20, else linear.
     """
     _require_columns(branches, BRANCH_COLUMNS, "continuation branches")
     pts = _points(branches)
@@ -193,34 +205,33 @@ def multiplier_diagram(branches: pd.DataFrame, stem, *, labels: Mapping[str, str
     labels = labels or {}
     cases = _case_order(pts)
     parameter = str(pts["parameter"].iloc[0]) if "parameter" in pts else ""
+    mu = pts["mu_abs_max"].to_numpy(float)
+    log = mu.max() / max(mu.min(), 1e-300) > 20.0
     all_marks = []
 
     def draw(fig, axes):
-        ax = axes[0][0]
-        ax.axhline(1.0, color="0.5", linewidth=0.8, zorder=1)
-        for i, case in enumerate(cases):
+        for j, case in enumerate(cases):
+            ax = axes[0][j]
             rows = pts[pts["case"].astype(str) == case]
-            color = line_style(i)["color"]
-            for branch, b in rows.groupby("branch", sort=True):
-                width = 0.9 if int(b["period"].iloc[0]) == int(rows["period"].min()) else 0.6
-                _draw_branches(ax, b, ("mu_abs_max",), 1.0, color=color, width=width)
+            ax.axhline(1.0, color="0.5", linewidth=0.8, zorder=1)
+            _draw_branches(ax, rows, ("mu_abs_max",), 1.0)
             marks = _marks(rows, "mu_abs_max", 1.0)
             all_marks.extend(marks)
             _draw_marks(ax, marks)
-        ax.set_yscale("log")
-        ax.set_xlabel(parameter_label(parameter))
-        ax.set_ylabel(r"Leading Floquet multiplier $|\mu|_{max}$")
-        ax.text(0.01, 1.0, r"$|\mu| = 1$", transform=ax.get_yaxis_transform(), va="bottom", ha="left",
-                fontsize=6.5, color="0.35")
-        cases_h = [Line2D([], [], color=line_style(i)["color"], label=labels.get(c, c)) for i, c in enumerate(cases)]
-        handles = cases_h + [Line2D([], [], color="0.3", linestyle="-", label="stable"),
-                             Line2D([], [], color="0.3", linestyle="--", label="unstable")]
-        kinds = {k for k, _, _ in all_marks}
-        handles += [Line2D([], [], linestyle="none", marker=m, color=c, markerfacecolor="white", label=text)
-                    for k, (m, c, text) in BIFURCATION_STYLES.items() if k in kinds]
-        fig.legend(handles=handles, loc="outside lower center", ncols=4)
+            if log:
+                ax.set_yscale("log")
+            ax.text(0.01, 1.0, r"$|\mu| = 1$", transform=ax.get_yaxis_transform(), va="bottom", ha="left",
+                    fontsize=6.5, color="0.35")
+            ax.set_xlabel(parameter_label(parameter))
+            ax.set_title(typeset(labels.get(case, case)))
+            if j == 0:
+                ax.set_ylabel(r"Leading Floquet multiplier $|\mu|_{max}$")
+            else:
+                ax.sharey(axes[0][0])
+        _legend(fig, pts, all_marks)
 
-    return render(draw, DOUBLE_COLUMN_IN * 0.75, 3.3, stem)
+    width = DOUBLE_COLUMN_IN if len(cases) > 1 else SINGLE_COLUMN_IN
+    return render(draw, width, 2.9, stem, ncols=len(cases))
 
 
 def bifurcation_map(bifurcations: pd.DataFrame, stem, *, labels: Mapping[str, str] | None = None,
@@ -275,10 +286,12 @@ def bifurcation_map(bifurcations: pd.DataFrame, stem, *, labels: Mapping[str, st
             if j == 0:
                 ax.set_ylabel(ylabel)
             if len(cases) > 1:
-                ax.set_title(labels.get(case, case))
+                ax.set_title(typeset(labels.get(case, case)))
         kinds = set(bif["type"])
         handles = [Line2D([], [], linestyle="none", marker=m, color=c, label=text)
                    for k, (m, c, text) in BIFURCATION_STYLES.items() if k in kinds]
+        if any(e != substrate_E_GPa for e in (case_E_GPa or {}).values()):
+            handles.append(Line2D([], [], color="0.8", linewidth=0.6, label="configured coating cases"))
         if (bif["branch"] != 0).any():
             handles.append(Line2D([], [], linestyle="none", marker="o", color="0.3", markerfacecolor="white",
                                   label="on a period-2n branch"))
