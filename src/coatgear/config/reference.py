@@ -28,6 +28,26 @@ _README_SWEEPS = """## Sweeps (`sweeps.<name>`, `sweeps_full.<name>`)
 target `snakemake -j2 sweeps_full`. Give the values either as `values: [...]` or as
 `start`, `step`, `stop` (inclusive). A map adds `parameter_y` with `values_y` or `start_y`,
 `step_y`, `stop_y`.
+
+A sweep is one of two kinds (`method`). **`brute_force`** (the default) simulates every
+point of the grid; with `continuation: true` it runs up and down, each point from the
+previous point's final state. **`continuation`** follows the periodic orbits themselves by
+pseudo-arclength continuation from `start` to `stop` (docs/orbits.md): stable and unstable
+branches, the Floquet multipliers of every point, the located folds, period doublings,
+Neimark–Sacker points and grazings, and the period-2n branches born at period doublings
+(up to `max_period`). It follows `mesh_frequency_Hz`, `torque_pinion_Nm` (with `nodes`, the
+stiffness table follows the torque; without, the case's table is held fixed) or
+`coating_E_GPa` (with `nodes`: built-in stiffness tables at those moduli, spline-interpolated).
+A continuation sweep takes `start`, `stop`, `cases`, `rtol` (default 1e-9 for it) and the keys
+marked *continuation* below, not the brute-force grid and simulation keys (`step`, `values`,
+`parameter_y`…, `continuation`, `span_mesh_periods`, `transient_mesh_periods`,
+`samples_per_mesh_period`, `lyapunov`, `lyapunov_periods`, `batch_size`); a brute-force sweep
+takes none of the *continuation* keys. `coating_E_GPa_values` runs one continuation per case
+and modulus and draws where the bifurcations move with E_c; `compare_with` names a brute-force
+sweep of the same parameter whose up/down points are drawn over the branches. Its outputs:
+`results/sweeps/<name>/branches.parquet` (every branch point, labelled with sweep, case and
+`coating_E_GPa`) and `bifurcations.parquet` (every located bifurcation), and the figures
+`results/figures/sweep_<name>_{branches,multipliers}` (or `_bifurcation_map`).
 """
 
 _README_TAIL = """
@@ -39,6 +59,13 @@ index round(value/step), so moving `start` or `stop` recomputes only the edge ba
 continuation branch depends on the points before it, so changing the start of the upward
 branch (or the top of the downward one) recomputes that branch. A frequency sweep reuses the
 case's stiffness; torque and coating sweeps recompute it per point (about 20 ms).
+
+A continuation sweep is one job per case (and modulus of `coating_E_GPa_values`), stored under
+`results/store/continuation/<key>.parquet`; its key hashes the stiffness parameters at `start`
+(and at the `nodes`), the dynamics parameters at `start`, the continuation settings and the code
+of `coatgear.stages.continuation`, so the same run in two sweeps is computed once, and the
+case's label, its own value of the continued parameter and its brute-force solver settings
+(`span_mesh_periods`, `samples_per_mesh_period`, `initial_state`) rerun nothing.
 
 ## `snakemake --lint`
 
