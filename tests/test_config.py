@@ -82,9 +82,9 @@ def _hashes_after_editing(tmp_path, monkeypatch, relative: str | None) -> dict:
 
 @pytest.mark.parametrize("relative, expected", [
     ("report/claims.py", {"report"}),
-    ("figures/paper.py", {"figures"}),
-    ("dynamics/kernel.py", {"dynamics", "sweep"}),
-    ("stiffness/coating.py", {"stiffness", "sweep"}),
+    ("figures/paper.py", {"figures", "continuation_figures"}),
+    ("dynamics/kernel.py", {"dynamics", "sweep", "continuation"}),
+    ("stiffness/coating.py", {"stiffness", "sweep", "continuation"}),
     ("analysis/spectrum.py", {"analysis", "sweep"}),
     ("_version.py", set(STAGE_MODULES)),  # the version is written into every table
     ("__init__.py", set()),  # the front door shapes no bytes

@@ -43,6 +43,8 @@ BIFURCATION_STYLES = {
 #: Colour of a branch by its period (1, 2, 4, 8, …).
 _PERIOD_COLORS = {1: COLORS[0], 2: COLORS[5], 4: COLORS[6], 8: COLORS[4], 16: COLORS[7]}
 _UM = 1e6
+#: Above this many points in a panel its branch lines are rasterised inside the SVG (file size).
+_RASTER_POINTS = 5000
 #: Brute-force points: open grey markers, up and down by shape (the colours belong to periods and bifurcations).
 _BRUTE = {"up": ("^", "sweep up"), "down": ("v", "sweep down"), "none": ("o", "single pass")}
 _BRUTE_COLOR = "0.45"
@@ -77,13 +79,14 @@ def _segments(rows: pd.DataFrame):
 
 
 def _draw_branches(ax, pts: pd.DataFrame, columns, scale: float, color=None, width: float | None = None) -> None:
+    dense = len(pts) > _RASTER_POINTS
     for (_, period), rows in pts.groupby(["branch", "period"], sort=True):
         rows = rows.sort_values("point", kind="stable") if "point" in rows else rows
         c = color or _period_color(period)
         for stable, seg in _segments(rows):
             for col in columns:
                 ax.plot(seg["value"], seg[col] * scale, color=c, linestyle="-" if stable else "--",
-                        linewidth=width or (0.9 if stable else 0.7))
+                        linewidth=width or (0.9 if stable else 0.7), rasterized=dense)
 
 
 def _marks(pts: pd.DataFrame, column: str, scale: float):
@@ -92,7 +95,8 @@ def _marks(pts: pd.DataFrame, column: str, scale: float):
     for _, rows in pts.groupby("branch", sort=True):
         rows = rows.sort_values("point", kind="stable") if "point" in rows else rows
         x, y = rows["value"].to_numpy(float), rows[column].to_numpy(float) * scale
-        for i, (labels, values) in enumerate(zip(rows["bifurcation"].fillna(""), rows["bifurcation_values"].fillna(""))):
+        found = zip(rows["bifurcation"].fillna(""), rows["bifurcation_values"].fillna(""))
+        for i, (labels, values) in enumerate(found):
             if not labels:
                 continue
             for kind, v in zip(str(labels).split(";"), str(values).split(";")):
@@ -295,7 +299,7 @@ def bifurcation_map(bifurcations: pd.DataFrame, stem, *, labels: Mapping[str, st
         if (bif["branch"] != 0).any():
             handles.append(Line2D([], [], linestyle="none", marker="o", color="0.3", markerfacecolor="white",
                                   label="on a period-2n branch"))
-        fig.legend(handles=handles, loc="outside lower center", ncols=min(len(handles), 5))
+        fig.legend(handles=handles, loc="outside lower center", ncols=min(len(handles), 3 if len(cases) == 1 else 5))
 
     width = DOUBLE_COLUMN_IN * (0.75 if len(cases) == 1 else 1.0)
     return render(draw, width, 3.6, stem, ncols=len(cases))
