@@ -2,6 +2,7 @@
 
 import copy
 import hashlib
+import logging
 
 import numpy as np
 import pandas as pd
@@ -230,3 +231,25 @@ def test_figures_name_a_missing_column(run_tables, tmp_path):
         branch_diagram(branches, tmp_path / "x", compare=pd.DataFrame({"case": [], "value": [], "delta_m_p2p": []}))
     assert not list(tmp_path.glob("x.*"))
     assert np.isfinite(map_bif["value"]).all()
+
+
+def test_a_run_that_finds_no_orbit_writes_its_one_row_and_says_so(tmp_path, caplog):
+    cfg = cfg_with({"c": dict(FM, max_newton=1, newton_tol=1e-14)})
+    sp = plan_sweeps(cfg, plan_cases(cfg))
+    (key, job), = sp.continuation_jobs.items()
+    log = logging.getLogger("coatgear")  # a job run earlier in the session may have stopped its propagation
+    log.addHandler(caplog.handler)
+    try:
+        with caplog.at_level("INFO", logger="coatgear"):
+            meta = run_continuation(job, tmp_path / "r.parquet")
+    finally:
+        log.removeHandler(caplog.handler)
+    df, _ = io.read_table(tmp_path / "r.parquet")
+    assert meta["converged_points"] == 0 and len(df) == 1 and df["status"].iloc[0] == "newton_not_converged"
+    assert "warning: no periodic orbit of period 1 converged at 3500" in caplog.text
+    gather("c", sp.continuation["c"], sp.continuation_runs["c"], {key: tmp_path / "r.parquet"}, tmp_path / "b.parquet",
+           tmp_path / "f.parquet")
+    from coatgear.figures.continuation import branch_diagram
+
+    with pytest.raises(ValueError, match="mu_abs_max"):
+        branch_diagram(io.read_table(tmp_path / "b.parquet")[0], tmp_path / "x")

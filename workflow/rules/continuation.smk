@@ -1,5 +1,7 @@
 # Continuation sweeps (method: continuation): one keyed job per case (and coating modulus), gathered per
 # sweep into branches and bifurcations, and one figure job per sweep. Plan: coatgear.config.continuation.
+import re
+
 from coatgear.config.sweeps import parameter_of
 
 CONT_SPECS = {**SWEEPS.continuation, **SWEEPS_FULL.continuation}  # name -> spec with defaults
@@ -20,7 +22,7 @@ for _name in sorted(CONT_RUNS):
 
 wildcard_constraints:
     ckey="[0-9a-f]{20}",
-    csweep="|".join(sorted(CONT_SPECS)) or "no-continuation-sweeps",
+    csweep="|".join(re.escape(n) for n in sorted(CONT_SPECS)) or "no-continuation-sweeps",
 
 
 def continuation_file(key):

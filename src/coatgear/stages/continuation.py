@@ -66,6 +66,9 @@ def run_continuation(job: str | Mapping, out_path: str | Path, base_dir: Path = 
         logger.info(f"  branch {branch} (period {int(rows['period'].iloc[0])}, from branch "
                     f"{int(rows['parent_branch'].iloc[0])}): {len(ok)} points ({stable} stable), {span}, "
                     f"ended {rows['status'].iloc[-1]}")
+    if meta["converged_points"] == 0:
+        logger.info(f"  warning: no periodic orbit of period {st['period']} converged at {st['start']:g} (status "
+                    f"{df['status'].iloc[-1]}); a longer settle_mesh_periods or another period may find one")
     for b in meta["bifurcations"]:
         logger.info(f"  {b['type']} on branch {b['branch']} (period {b['period']}) at {b['value']:.6g}")
     counts = Counter(b["type"] for b in meta["bifurcations"])
