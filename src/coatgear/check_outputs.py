@@ -72,7 +72,9 @@ def problems(results: Path) -> list[str]:
         if not str(row["explanation"]).strip():
             out.append(f"claim {row['claim']!r}: verdict {row['verdict']!r} has no explanation")
     for sweep_dir in sorted((results / "sweeps").glob("*")) if (results / "sweeps").is_dir() else []:
-        for what in ("points", "poincare"):
+        # a continuation sweep has branch tables, a brute-force one points and Poincaré samples
+        tables = ("branches", "bifurcations") if (sweep_dir / "branches.parquet").exists() else ("points", "poincare")
+        for what in tables:
             if not (sweep_dir / f"{what}.parquet").is_file():
                 out.append(f"sweep {sweep_dir.name!r}: missing {what}.parquet")
         if not list((results / "figures").glob(f"sweep_{sweep_dir.name}_*.png")):

@@ -145,8 +145,9 @@ def case_figure_inputs():
 
 def report_figures():
     figs = [(f"results/figures/{f.stem}.png", f.title) for f in CASE_FIGURES]
-    for name in sorted(SWEEPS.specs):
-        figs += [(f"results/figures/{stem}.png", title) for _, stem, title in sweep_figures(name, SWEEPS.specs[name])]
+    for specs in (SWEEPS.specs, SWEEPS.continuation):  # brute-force and continuation sweeps of `all`
+        for name in sorted(specs):
+            figs += [(f"results/figures/{stem}.png", title) for _, stem, title in sweep_figures(name, specs[name])]
     return figs
 
 

@@ -19,7 +19,7 @@ rule figures:
 rule report:
     input:
         figures=[png for png, _ in report_figures()],
-        sweeps=sweep_outputs(SWEEPS),
+        sweeps=sweep_outputs(SWEEPS) + continuation_outputs(SWEEPS),
         summary="results/summary.parquet",
     output:
         html=report("results/report.html", category="Report"),
