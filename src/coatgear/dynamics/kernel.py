@@ -13,6 +13,16 @@ enters only as the known forcing −ë = ω_e² e(t) of the v equation (one sine
 right-hand side instead of a sine and a cosine). :func:`to_kernel_state` and
 :func:`from_kernel_state` convert at the boundary; everything outside the
 kernel sees u.
+
+Exact per-period statistics (:func:`integrate_stats`): over every accepted step
+of a tracked mesh period the kernel finds the minimum and maximum of each
+metric signal on the step's continuous extension — the order-4 dense output of
+Dormand & Prince (Shampine 1986; Hairer, Nørsett & Wanner, *Solving ODEs I*,
+§II.6) — at the step ends (one-sided limits: the discrete state is the step's
+own) and at the interior stationary points (sign changes of the derivative,
+refined on the polynomial), and integrates the signal and its square over the
+step by Gauss–Legendre quadrature on the same polynomial. Extrema, means and
+RMS are then independent of the output grid.
 """
 
 from __future__ import annotations
@@ -62,6 +72,30 @@ N_WORK = 11  # entries mesh_state fills
 
 # Contact modes of the backlash dead zone, Eq. (7).
 MODE_DRIVE, MODE_APART, MODE_BACK = 1, 0, -1
+
+# --- exact per-period statistics (integrate_stats) --------------------------
+# Metric signals. The first N_POLY are linear in the state, so on a step each is
+# the quartic dense polynomial; f(δ) (Eq. 7) and W (Eq. 5, total normal force)
+# depend on the contact mode and the stiffness as well.
+SIG_XP, SIG_YP, SIG_XG, SIG_YG, SIG_DELTA, SIG_XP_DOT, SIG_YP_DOT, SIG_DELTA_DOT, SIG_F, SIG_W = range(10)
+N_SIG = 10
+N_POLY = 8
+# Columns of one period's row: per signal (min, max, ∫x dt, ∫x² dt), then times.
+ST_MIN, ST_MAX, ST_INT, ST_INT2 = 0, 1, 2, 3
+COL_T_APART = 4 * N_SIG  # s with the teeth apart (mode 0)
+COL_T_BACK = COL_T_APART + 1  # s in back-side contact
+COL_T_DOUBLE = COL_T_APART + 2  # s with two pairs in the contact zone
+COL_T_TRACKED = COL_T_APART + 3  # s integrated (= T_m for a complete period)
+COL_EVENTS = COL_T_APART + 4  # backlash events located in the period
+N_PCOL = COL_T_APART + 5
+# Gauss–Legendre nodes and weights on [0, 1] for the non-polynomial W (the polynomial
+# signals are integrated in closed form from their coefficients).
+GL_X = np.array([0.5 - 0.5 * np.sqrt(0.6), 0.5, 0.5 + 0.5 * np.sqrt(0.6)])
+GL_W = np.array([5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0])
+N_NODES = GL_X.shape[0] + 2  # with the two step ends
+# ∫₀¹ θ^(i+j) dθ = 1/(i+j+1): ∫ p² of p = Σ a_i θ^i is aᵀ H a
+HILBERT5 = 1.0 / (np.arange(5)[:, None] + np.arange(5)[None, :] + 1.0)
+ROOT_ITER = 60
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -224,6 +258,263 @@ def dense_eval(y, h, k_stages, theta, out):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def stiffness_slope_at(curve, p, zone, s_m):
+    """Pair stiffness and its slope dk/ds at s, from the same spline cell as :func:`stiffness_at`."""
+    x = (s_m - p[P_ZORIGIN + zone]) * p[P_INV_DS]
+    n_cells = int(p[P_ZCELLS + zone])
+    i = int(np.floor(x))
+    if i < 0:
+        i = 0
+    elif i > n_cells - 1:
+        i = n_cells - 1
+    f = x - i
+    c0, c1, c2, c3 = curve[zone, i, 0], curve[zone, i, 1], curve[zone, i, 2], curve[zone, i, 3]
+    return c0 + f * (c1 + f * (c2 + f * c3)), (c1 + f * (2.0 * c2 + 3.0 * f * c3)) * p[P_INV_DS]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def poly_val(poly, sig, th):
+    """Value of polynomial signal ``sig`` at θ on the current step (coefficients a0 … a4 in θ)."""
+    return poly[sig, 0] + th * (poly[sig, 1] + th * (poly[sig, 2] + th * (poly[sig, 3] + th * poly[sig, 4])))
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def poly_der(poly, sig, th):
+    """d/dθ of :func:`poly_val`."""
+    return poly[sig, 1] + th * (2.0 * poly[sig, 2] + th * (3.0 * poly[sig, 3] + th * 4.0 * poly[sig, 4]))
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def poly_der2(poly, sig, th):
+    """d²/dθ² of :func:`poly_val`."""
+    return 2.0 * poly[sig, 2] + th * (6.0 * poly[sig, 3] + th * 12.0 * poly[sig, 4])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def force_at(p, curve, poly, th, h, phase_t, in1, mode):
+    """Total normal mesh force W (Eq. 5, as :func:`mesh_state`) and dW/dθ on the dense output.
+
+    δ from the position polynomial, δ̇ from the velocity polynomial (the states the
+    right-hand side would see); the derivative is the exact derivative of this W(θ).
+    """
+    if mode == MODE_APART:
+        return 0.0, 0.0
+    t_mesh = p[P_TMESH]
+    s0 = p[P_SSTART] + (phase_t + th * h / t_mesh) * p[P_PB]
+    if in1 > 0.0:
+        k0, dk0 = stiffness_slope_at(curve, p, ZONE_DOUBLE, s0)
+        k1, dk1 = stiffness_slope_at(curve, p, ZONE_LEAVING, s0 + p[P_PB])
+    else:
+        k0, dk0 = stiffness_slope_at(curve, p, ZONE_SINGLE, s0)
+        k1, dk1 = 0.0, 0.0
+    k_mesh = k0 + k1
+    dk_dth = (dk0 + dk1) * p[P_PB] * h / t_mesh
+    d = poly_val(poly, SIG_DELTA, th)
+    f = d - p[P_B] if mode == MODE_DRIVE else d + p[P_B]
+    cm = p[P_CM]
+    w = k_mesh * f + cm * poly_val(poly, SIG_DELTA_DOT, th)
+    dw = dk_dth * f + k_mesh * poly_der(poly, SIG_DELTA, th) + cm * poly_der(poly, SIG_DELTA_DOT, th)
+    return w, dw
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def poly_stationary(poly, sig, a, b, ga):
+    """Root of d/dθ poly in [a, b] (derivative ga at a, opposite sign at b): safeguarded Newton."""
+    x = 0.5 * (a + b)
+    for _ in range(ROOT_ITER):
+        g = poly_der(poly, sig, x)
+        if g == 0.0:
+            return x
+        if (g > 0.0) == (ga > 0.0):
+            a = x
+        else:
+            b = x
+        g2 = poly_der2(poly, sig, x)
+        x_new = x - g / g2 if g2 != 0.0 else 0.5 * (a + b)
+        if not (a < x_new < b):
+            x_new = 0.5 * (a + b)
+        if abs(x_new - x) < 1e-14 or b - a < 1e-14:
+            return x_new
+        x = x_new
+    return x
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def force_stationary(p, curve, poly, h, phase_t, in1, mode, a, b, ga, gb):
+    """Root of dW/dθ in [a, b] with ga, gb of opposite signs: Illinois regula falsi."""
+    side = 0
+    x = a
+    x_old = b
+    for _ in range(ROOT_ITER):
+        x = b - gb * (b - a) / (gb - ga)
+        if not (a < x < b):
+            x = 0.5 * (a + b)
+        if abs(x - x_old) < 1e-13:
+            return x
+        x_old = x
+        _, gx = force_at(p, curve, poly, x, h, phase_t, in1, mode)
+        if gx == 0.0 or b - a < 1e-13:
+            return x
+        if (gx > 0.0) == (gb > 0.0):
+            b, gb = x, gx
+            if side == -1:
+                ga *= 0.5
+            side = -1
+        else:
+            a, ga = x, gx
+            if side == 1:
+                gb *= 0.5
+            side = 1
+    return x
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _set_poly(poly, sig, a0, comp, i, sign):
+    poly[sig, 0] = a0
+    for j in range(4):
+        poly[sig, 1 + j] = sign * comp[i, j]
+
+
+@njit(cache=True, error_model="numpy")
+def step_stats(h, y, k_stages, p, curve, phase_t, in1, mode, poly, comp, row, w0_known, w0, g0):
+    """Add one accepted step [t, t + h] to a period's statistics row (columns ST_*, COL_*).
+
+    Per signal: min and max over the step's dense output — at both ends, with this
+    step's discrete state (the one-sided limits at breakpoints and events), and at
+    every interior zero of the derivative found as a sign change between the ends
+    and the quadrature nodes — and the integrals ∫x dt, ∫x² dt: in closed form for
+    the signals linear in the state (their dense output is a quartic in θ), by
+    3-point Gauss–Legendre for W. ``phase_t`` is the mesh phase at t on the step's
+    branch (as in :func:`rhs`). ``w0_known``: W and dW/dt at the step start are
+    (w0, g0), the previous step's end values (same discrete state, no jump).
+    Returns W and dW/dt at the step end.
+    """
+    n = y.shape[0]
+    # dense output y(θ) = y + h Σ_s k_s Σ_j P[s, j] θ^(j+1) (Shampine 1986; DP_P[1] = 0)
+    for i in range(n):
+        if i == 7:
+            continue  # ẋ_g: not a metric signal
+        c1 = c2 = c3 = c4 = 0.0
+        for s in range(7):
+            if s == 1:
+                continue
+            ks = k_stages[s, i]
+            c1 += ks * DP_P[s, 0]
+            c2 += ks * DP_P[s, 1]
+            c3 += ks * DP_P[s, 2]
+            c4 += ks * DP_P[s, 3]
+        comp[i, 0] = h * c1
+        comp[i, 1] = h * c2
+        comp[i, 2] = h * c3
+        comp[i, 3] = h * c4
+    _set_poly(poly, SIG_XP, y[0], comp, 0, 1.0)
+    _set_poly(poly, SIG_YP, y[1], comp, 1, 1.0)
+    _set_poly(poly, SIG_XG, y[2], comp, 2, 1.0)
+    _set_poly(poly, SIG_YG, y[3], comp, 3, 1.0)
+    _set_poly(poly, SIG_XP_DOT, y[5], comp, 5, 1.0)
+    _set_poly(poly, SIG_YP_DOT, y[6], comp, 6, 1.0)
+    poly[SIG_DELTA, 0] = y[1] - y[3] + y[4]
+    poly[SIG_DELTA_DOT, 0] = y[6] - y[8] + y[9]
+    for j in range(4):
+        poly[SIG_DELTA, 1 + j] = comp[1, j] - comp[3, j] + comp[4, j]
+        poly[SIG_DELTA_DOT, 1 + j] = comp[6, j] - comp[8, j] + comp[9, j]
+    d_lo = d_hi = 0.0
+    d_i1 = d_i2 = 0.0
+    for sig in range(N_POLY):
+        c = 4 * sig
+        a0 = poly[sig, 0]
+        lo = a0
+        hi = a0
+        v1 = a0 + poly[sig, 1] + poly[sig, 2] + poly[sig, 3] + poly[sig, 4]
+        lo = min(lo, v1)
+        hi = max(hi, v1)
+        # |p(θ) − a0| <= Σ|a_j| on [0, 1]: search the interior only if the step could
+        # reach beyond the period's running extremes (or δ's own, which f(δ) needs)
+        reach = abs(poly[sig, 1]) + abs(poly[sig, 2]) + abs(poly[sig, 3]) + abs(poly[sig, 4])
+        if sig == SIG_DELTA or a0 - reach < row[c + ST_MIN] or a0 + reach > row[c + ST_MAX]:
+            g_prev = poly[sig, 1]
+            th_prev = 0.0
+            for j in range(GL_X.shape[0] + 1):
+                th = GL_X[j] if j < GL_X.shape[0] else 1.0
+                g = poly_der(poly, sig, th)
+                if (g > 0.0 and g_prev < 0.0) or (g < 0.0 and g_prev > 0.0):
+                    x = poly_stationary(poly, sig, th_prev, th, g_prev)
+                    v = poly_val(poly, sig, x)
+                    lo = min(lo, v)
+                    hi = max(hi, v)
+                g_prev, th_prev = g, th
+        # ∫₀¹ p dθ and ∫₀¹ p² dθ of p = Σ a_j θ^j, exactly
+        i1 = 0.0
+        i2 = 0.0
+        for a in range(5):
+            pa = poly[sig, a]
+            i1 += pa * HILBERT5[0, a]
+            acc = 0.5 * pa * HILBERT5[a, a]
+            for b in range(a + 1, 5):
+                acc += poly[sig, b] * HILBERT5[a, b]
+            i2 += 2.0 * pa * acc
+        row[c + ST_MIN] = min(row[c + ST_MIN], lo)
+        row[c + ST_MAX] = max(row[c + ST_MAX], hi)
+        row[c + ST_INT] += h * i1
+        row[c + ST_INT2] += h * i2
+        if sig == SIG_DELTA:
+            d_lo, d_hi, d_i1, d_i2 = lo, hi, i1, i2
+    # f(δ) of Eq. (7): δ ∓ b on the step's contact branch, 0 apart
+    c = 4 * SIG_F
+    if mode == MODE_APART:
+        f_lo = f_hi = f_i1 = f_i2 = 0.0
+    else:
+        sh = -p[P_B] if mode == MODE_DRIVE else p[P_B]
+        f_lo, f_hi = d_lo + sh, d_hi + sh
+        f_i1 = d_i1 + sh
+        f_i2 = d_i2 + 2.0 * sh * d_i1 + sh * sh
+    row[c + ST_MIN] = min(row[c + ST_MIN], f_lo)
+    row[c + ST_MAX] = max(row[c + ST_MAX], f_hi)
+    row[c + ST_INT] += h * f_i1
+    row[c + ST_INT2] += h * f_i2
+    # W: ends, Gauss nodes, interior stationary points between them
+    c = 4 * SIG_W
+    w_end = g_end = 0.0
+    if mode == MODE_APART:
+        w_lo = w_hi = w_i1 = w_i2 = 0.0
+    else:
+        if w0_known:
+            w_prev, g_prev = w0, g0 * h
+        else:
+            w_prev, g_prev = force_at(p, curve, poly, 0.0, h, phase_t, in1, mode)
+        w_lo = w_hi = w_prev
+        th_prev = 0.0
+        w_i1 = w_i2 = 0.0
+        for j in range(GL_X.shape[0] + 1):
+            th = GL_X[j] if j < GL_X.shape[0] else 1.0
+            w, g = force_at(p, curve, poly, th, h, phase_t, in1, mode)
+            w_lo = min(w_lo, w)
+            w_hi = max(w_hi, w)
+            if j < GL_X.shape[0]:
+                w_i1 += GL_W[j] * w
+                w_i2 += GL_W[j] * w * w
+            if (g > 0.0 and g_prev < 0.0) or (g < 0.0 and g_prev > 0.0):
+                x = force_stationary(p, curve, poly, h, phase_t, in1, mode, th_prev, th, g_prev, g)
+                wx, _ = force_at(p, curve, poly, x, h, phase_t, in1, mode)
+                w_lo = min(w_lo, wx)
+                w_hi = max(w_hi, wx)
+            th_prev, g_prev = th, g
+        w_end, g_end = w, g / h
+    row[c + ST_MIN] = min(row[c + ST_MIN], w_lo)
+    row[c + ST_MAX] = max(row[c + ST_MAX], w_hi)
+    row[c + ST_INT] += h * w_i1
+    row[c + ST_INT2] += h * w_i2
+    row[COL_T_TRACKED] += h
+    if mode == MODE_APART:
+        row[COL_T_APART] += h
+    elif mode == MODE_BACK:
+        row[COL_T_BACK] += h
+    if in1 > 0.0:
+        row[COL_T_DOUBLE] += h
+    return w_end, g_end
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def delta_of(t, y, p):
     """δ = y_p − y_g + v (kernel state; t kept for the event-function signature)."""
     return y[1] - y[3] + y[4]
@@ -267,6 +558,23 @@ def integrate(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, mode_ou
     Returns a status code (STATUS_*); counters = (accepted, rejected, rhs
     evaluations, events, last t reached, output samples written).
     """
+    return integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, mode_out, counters,
+                           1 << 62, np.empty((0, N_PCOL)), np.empty((0, N_STATE)))
+
+
+@njit(cache=True, error_model="numpy")
+def integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, mode_out, counters,
+                    stats_from, period_stats, section_out):
+    """:func:`integrate`, plus exact statistics of every mesh period k >= stats_from.
+
+    ``period_stats[k]`` (k < period_stats.shape[0], N_PCOL columns) accumulates
+    :func:`step_stats` over the steps of period k (initialise min to +inf, max to
+    −inf, the rest to 0); every mesh phase 0 is a breakpoint, so steps never
+    straddle a period boundary (p[P_PHI0] must be 0). ``section_out[k]`` receives
+    the kernel state at t = k·T_m (the step end there), k < section_out.shape[0].
+    The integration itself — steps, events, samples — is the same as without
+    statistics.
+    """
     n = N_STATE
     y = y0.copy()
     y_new = np.empty(n)
@@ -299,6 +607,14 @@ def integrate(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, mode_ou
         states_out[0, i] = y[i]
     mode_out[0] = mode
     i_out = 1
+    poly = np.empty((N_POLY, 5))
+    comp = np.zeros((N_STATE, 4))
+    w_known = False
+    w_end = g_end = 0.0
+    if section_out.shape[0] > 0:
+        for i in range(n):
+            section_out[0, i] = y[i]
+    n_stat_rows = period_stats.shape[0]
 
     h = p[P_H0] if p[P_H0] > 0.0 else 1e-3 * t_mesh
     h_min = 1e-12 * t_mesh
@@ -375,6 +691,21 @@ def integrate(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, mode_ou
             t_new = t + h_used
             d_new = delta_of(t_new, y_new, p)
             n_evt += 1
+        # exact statistics of this step on its dense output
+        k_per = int(np.floor((t + 0.5 * h_used) / t_mesh))
+        if k_per >= stats_from and k_per < n_stat_rows:
+            w_end, g_end = step_stats(h_used, y, k_stages, p, curve, phi0 + t / t_mesh - nper, in1, mode, poly,
+                                      comp, period_stats[k_per], w_known, w_end, g_end)
+            # the next step starts from this end with the same discrete state unless it is a breakpoint or event
+            w_known = not hit_bp and new_mode == mode
+            if new_mode != mode:
+                period_stats[k_per, COL_EVENTS] += 1.0
+        else:
+            w_known = False
+        k_end = int(np.floor(t_new / t_mesh + 0.5))
+        if 0 < k_end < section_out.shape[0] and abs(t_new - k_end * t_mesh) <= 1e-9 * t_mesh:
+            for i in range(n):
+                section_out[k_end, i] = y_new[i]
         # outputs in (t, t_new]; the slack keeps the last sample, whose time i·dt_out can
         # round one ulp past t_end = n_periods·T_m
         while i_out < n_out and i_out * dt_out <= t_new + 1e-9 * dt_out:
