@@ -7,12 +7,14 @@ Pure functions on pandas DataFrames with the dynamics-stage column names (SI uni
 
 from ._common import RESPONSE_UNITS, STATE_PAIRS, column_unit
 from .metrics import metrics, signal_stats
-from .periodicity import (classify_periodicity, divergence_rate, find_period, line_fraction,
-                          periodicity_report)
+from .periodicity import (classify_periodicity, combined_label, divergence_rate, find_period,
+                          line_fraction, periodicity_report)
 from .pipeline import PRODUCTS, analyse_response, product_units, write_analysis
 from .spectrum import (amplitude_spectrum, dominant_peaks, harmonic_peaks, spectrum_table,
                        whole_periods)
-from .steady import check_settled, phase_portrait, poincare, poincare_points, trim_transient
+from .steady import (check_settled, check_settled_periods, phase_portrait, poincare, poincare_points,
+                     trim_transient)
+from .summary import analyse, analyse_run, transient_periods_of, window_periods, window_stats
 
 __all__ = [
     "RESPONSE_UNITS", "STATE_PAIRS", "PRODUCTS", "column_unit",
@@ -20,5 +22,6 @@ __all__ = [
     "amplitude_spectrum", "harmonic_peaks", "dominant_peaks", "spectrum_table", "whole_periods",
     "classify_periodicity", "periodicity_report", "find_period", "divergence_rate",
     "line_fraction", "metrics", "signal_stats", "analyse_response", "write_analysis",
-    "product_units",
+    "product_units", "check_settled_periods", "analyse", "analyse_run", "transient_periods_of",
+    "window_periods", "window_stats", "combined_label",
 ]

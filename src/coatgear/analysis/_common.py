@@ -77,7 +77,7 @@ _EXACT_UNITS = {
     "nominal_force_N": "N", "dynamic_factor": "1", "W_mean_over_nominal": "1",
     "frac_teeth_apart": "1", "frac_back_contact": "1", "frac_double_contact": "1",
     "transient_periods_dropped": "mesh periods",
-    "settled": "1", "coordinate": "", "displacement_m": "m", "velocity_m_per_s": "m/s",
+    "settled": "1", "exact_statistics": "1", "backlash_events": "1", "coordinate": "", "displacement_m": "m", "velocity_m_per_s": "m/s",
 }
 # suffix rules go before the prefix rule: 'delta_m_peak1_order' is an order, not metres
 _SUFFIX_UNITS = (("_ok", "1"), ("_periodicity", ""), ("_divergence_per_period", "1/period"),

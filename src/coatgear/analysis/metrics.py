@@ -1,4 +1,9 @@
-"""One-row summary metrics of a steady response (see docs/outputs_analysis.md)."""
+"""One-row summary metrics of a sampled steady response (see docs/outputs.md).
+
+The sampled fallback: with the exact per-period statistics of a run use
+:func:`coatgear.analysis.analyse_run` instead (extrema, means and RMS then do not
+depend on the output grid).
+"""
 
 from __future__ import annotations
 
@@ -34,7 +39,7 @@ def metrics(steady: pd.DataFrame, samples_per_period: int, mesh_frequency_Hz: fl
             ) -> pd.DataFrame:
     """Summary metrics of a whole-period steady record as a one-row DataFrame.
 
-    Column names and units are listed in docs/outputs_analysis.md (units also via
+    Column names and units are listed in docs/outputs.md (units also via
     :func:`coatgear.analysis.column_unit`).
 
     ``nominal_force_N`` is the static normal mesh force (N) the dynamic factor

@@ -264,3 +264,26 @@ def classify_periodicity(poincare_values, amplitude_scale, tol_rel: float = 1e-3
     """
     return periodicity_report(poincare_values, amplitude_scale, tol_rel=tol_rel,
                               max_period=max_period, **kwargs)["label"]
+
+
+LLE_ZERO_PER_PERIOD = 0.01  # |λ| below this per mesh period counts as zero
+
+
+def combined_label(poincare_label: str, lle_per_period: float, lle_zero: float = LLE_ZERO_PER_PERIOD) -> str:
+    """Periodicity from the Poincaré label and the largest Lyapunov exponent together.
+
+    A section that repeats with period n is period-n: the motion is observed to
+    be periodic, and a finite-time exponent above zero there marks a grazing or
+    bifurcation point where the estimate is not meaningful, not chaos. Without a
+    period, a positive exponent (> ``lle_zero`` per mesh period) means chaotic, a
+    clearly negative one a stable orbit not yet reached or of period > 8
+    ('unsettled'), and λ ≈ 0 quasi-periodic. Without an exponent (NaN) the
+    Poincaré label stands. (The same rule as ``coatgear.sweeps.combined_label``.)
+    """
+    if not np.isfinite(lle_per_period) or poincare_label.startswith("period-"):
+        return poincare_label
+    if lle_per_period > lle_zero:
+        return LABEL_CHAOTIC
+    if lle_per_period < -lle_zero:
+        return LABEL_UNSETTLED
+    return LABEL_QUASI

@@ -89,38 +89,56 @@ def check_settled(steady: pd.DataFrame, samples_per_period: int,
     """
     spp = check_samples_per_period(samples_per_period)
     require_columns(steady, list(columns))
-    drift: dict[str, float] = {}
-    settled = True
+    per_period = {}
     for col in columns:
         x = periods_matrix(steady[col].to_numpy(dtype=float), spp)
-        n_per = x.shape[0]
-        p2p_all = float(np.ptp(x)) if x.size else 0.0
-        poinc = x[:, 0]
+        per_period[col] = (x[:, 0], x.mean(axis=1), x.min(axis=1), x.max(axis=1))
+    return check_settled_periods(per_period, tol_rel, aperiodic_tol_rel, abs_floor, max_period)
+
+
+def check_settled_periods(per_period: dict, tol_rel: float = 1e-3, aperiodic_tol_rel: float = 0.05,
+                          abs_floor: float = 1e-12, max_period: int = 8) -> tuple[bool, dict[str, float]]:
+    """The settle check of :func:`check_settled` on per-period statistics.
+
+    ``per_period`` maps a column name to four arrays over the kept mesh periods
+    (one value each, in the column's unit): the Poincaré value at the period's
+    start, the period's mean, minimum and maximum. :func:`check_settled` passes
+    the sampled ones; :func:`coatgear.analysis.analyse_run` the exact ones of the
+    dense output (``dynamics.simulate.run``), so the verdict does not depend on the
+    output grid. Returns ``(settled, drift)`` with the keys of :func:`check_settled`.
+    """
+    drift: dict[str, float] = {}
+    settled = True
+    for col, (poinc, mean, lo, hi) in per_period.items():
+        poinc, mean = np.asarray(poinc, dtype=float), np.asarray(mean, dtype=float)
+        lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+        n_per = poinc.size
+        p2p_all = float(hi.max() - lo.min()) if n_per else 0.0
+        p2p = hi - lo
         # the period is found from the return value *and* the per-period mean and p2p: a
         # sine-phased f/2 component is invisible at t = nT but changes every other period
-        per_stats = np.column_stack([poinc, x.mean(axis=1), np.ptp(x, axis=1)])
+        per_stats = np.column_stack([poinc, mean, p2p])
         period = 0
         if n_per >= 4:
             period, _ = find_period(per_stats[n_per // 2:], p2p_all, tol_rel, abs_floor, max_period)
         step = max(period, 1)
         n_half = (n_per // 2) // step * step
         tol = max(tol_rel * p2p_all, abs_floor)
-        stats = {"mean_drift": x.mean(axis=1), "p2p_drift": np.ptp(x, axis=1),
-                 "poincare_drift": poinc}
+        stats = {"mean_drift": mean, "p2p_drift": p2p, "poincare_drift": poinc}
         ok = n_half >= 2
-        for key, per_period in stats.items():
+        for key, values in stats.items():
             if n_half < 2:
                 shift = np.inf
             elif key == "poincare_drift" and period:
                 # a periodic orbit: successive returns must repeat over the whole record
                 shift = float(np.max(np.abs(poinc[period:] - poinc[:-period])))
             else:
-                shift = halves_shift(per_period, n_half)
+                shift = halves_shift(values, n_half)
             drift[f"{col}_{key}"] = shift
             if period or shift > aperiodic_tol_rel * p2p_all:
                 ok &= shift <= tol
             else:
-                ok &= shift <= tol or not monotone_trend(per_period)
+                ok &= shift <= tol or not monotone_trend(values)
         drift[f"{col}_tol"] = tol
         drift[f"{col}_period"] = period
         drift[f"{col}_ok"] = bool(ok)
