@@ -14,7 +14,8 @@ from .spectrum import (amplitude_spectrum, dominant_peaks, harmonic_peaks, spect
                        whole_periods)
 from .steady import (check_settled, check_settled_periods, phase_portrait, poincare, poincare_points,
                      trim_transient)
-from .summary import analyse, analyse_run, transient_periods_of, window_periods, window_stats
+from .summary import (BOOKKEEPING_COLUMNS, SPECTRAL_COLUMNS, analyse, analyse_run, transient_periods_of,
+                      window_periods, window_stats)
 
 __all__ = [
     "RESPONSE_UNITS", "STATE_PAIRS", "PRODUCTS", "column_unit",
@@ -23,5 +24,5 @@ __all__ = [
     "classify_periodicity", "periodicity_report", "find_period", "divergence_rate",
     "line_fraction", "metrics", "signal_stats", "analyse_response", "write_analysis",
     "product_units", "check_settled_periods", "analyse", "analyse_run", "transient_periods_of",
-    "window_periods", "window_stats", "combined_label",
+    "window_periods", "window_stats", "combined_label", "BOOKKEEPING_COLUMNS", "SPECTRAL_COLUMNS",
 ]
