@@ -181,3 +181,22 @@ def test_means_rms_and_p2p_match_an_independent_tight_reference(paper_geometry, 
                                first)["metrics"].iloc[0]
     assert abs(sampled["W_N_rms"] / ref["W_N_rms"] - 1) > 1e-3
     assert abs(sampled["delta_m_p2p"] / ref["delta_m_p2p"] - 1) > 1e-3
+
+
+@pytest.mark.parametrize("params", [PAPER, IMPACTING], ids=["paper", "impacting"])
+def test_metric_uncertainty_covers_the_actual_error(paper_geometry, smooth_table, params):
+    """The estimate at rtol must cover the difference to a run at rtol/1000 (the 'truth' here)."""
+    from coatgear.analysis import UNCERTAINTY_METRICS, analyse_run, metric_uncertainty
+
+    solver = SolverSettings(span_mesh_periods=40, rtol=1e-6)
+    unc, row, _ = metric_uncertainty(smooth_table, paper_geometry, params, solver, 20, return_rows=True)
+    assert set(unc) == set(UNCERTAINTY_METRICS)
+    truth = run(smooth_table, paper_geometry, params, SolverSettings(span_mesh_periods=40, rtol=1e-9),
+                stats_from_period=20, keep_response=False)
+    ref = analyse_run(truth.periods, truth.section, truth.meta["mesh_frequency_Hz"], truth.meta["nominal_force_N"], 20)
+    for key in UNCERTAINTY_METRICS:
+        assert abs(row[key] - ref[key]) <= unc[key], key
+    # a looser tolerance gives a larger estimate
+    loose = metric_uncertainty(smooth_table, paper_geometry, params, SolverSettings(span_mesh_periods=40, rtol=1e-4), 20)
+    assert loose["delta_m_p2p"] > 10 * unc["delta_m_p2p"]
+    assert unc["delta_m_p2p"] < 1e-4 * row["delta_m_p2p"]

@@ -110,4 +110,4 @@ def test_frf_predicts_the_simulated_linear_response(paper_geometry):
     amp = spec.loc[np.isclose(spec["mesh_order"], 1.0), "amplitude"].iloc[0]
     k_mean = float(table["k_mesh_N_per_m"].mean())
     expected = abs(dte_frf(paper_geometry, params, k_mean, [f_mesh])[0]) * params.ste_amplitude_m
-    assert amp == pytest.approx(expected, rel=1e-3)
+    assert amp == pytest.approx(expected, rel=1e-6)  # measured 2e-9

@@ -14,6 +14,7 @@ from .spectrum import (amplitude_spectrum, dominant_peaks, harmonic_peaks, spect
                        whole_periods)
 from .steady import (check_settled, check_settled_periods, phase_portrait, poincare, poincare_points,
                      trim_transient)
+from .uncertainty import UNCERTAINTY_METRICS, method_bound, metric_uncertainty
 from .summary import (BOOKKEEPING_COLUMNS, SPECTRAL_COLUMNS, analyse, analyse_run, transient_periods_of,
                       window_periods, window_stats)
 
@@ -25,4 +26,5 @@ __all__ = [
     "line_fraction", "metrics", "signal_stats", "analyse_response", "write_analysis",
     "product_units", "check_settled_periods", "analyse", "analyse_run", "transient_periods_of",
     "window_periods", "window_stats", "combined_label", "BOOKKEEPING_COLUMNS", "SPECTRAL_COLUMNS",
+    "UNCERTAINTY_METRICS", "method_bound", "metric_uncertainty",
 ]
