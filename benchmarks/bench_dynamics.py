@@ -5,7 +5,10 @@ Prints, for the paper's operating point with the built-in uncoated stiffness
 compilation, scipy ``solve_ivp`` RK45 with a plain-Python right-hand side at the
 same tolerance over the same span, their ratio, both errors against a tight
 DOP853 reference, and right-hand-side evaluations. Then the full paper span
-(2 s, 800 mesh periods) for coatgear alone.
+(2 s, 800 mesh periods) for coatgear alone: ``simulate`` (no statistics) and
+``run`` with the exact per-period statistics over the last half (what a case's
+analysis window needs) and over all periods. Times are the best of several runs
+(wall clock and process CPU time: the machine may be shared).
 
     python benchmarks/bench_dynamics.py [--periods 40] [--rtol 1e-6] [--synthetic]
 """
@@ -20,7 +23,7 @@ import numpy as np
 from coatgear.dynamics import DynamicsParams, SolverSettings, simulate
 from coatgear.dynamics.params import P_ATOL_V, P_ATOL_X, pack
 from coatgear.dynamics.reference import ReferenceModel
-from coatgear.dynamics.simulate import static_initial_state
+from coatgear.dynamics.simulate import run, static_initial_state
 from coatgear.geometry import GearPairSpec, mesh_geometry
 from coatgear.stiffness.table import table_from_pair_curve
 
@@ -45,6 +48,15 @@ def best_of(n, fn):
         out = fn()
         best = min(best, time.perf_counter() - t0)
     return best, out
+
+
+def best_cpu_of(n, fn):
+    best = np.inf
+    for _ in range(n):
+        t0 = time.process_time()
+        fn()
+        best = min(best, time.process_time() - t0)
+    return best
 
 
 def main():
@@ -91,11 +103,19 @@ def main():
     print(f"{'scipy RK45 (Python)':22s}{t_rk45:12.4f}{rk45_model.rhs_calls:12d}{err_rk45:18.2e}")
     print(f"speed-up: {t_rk45 / t_cg:.0f}x (target >= 250x)")
 
-    full = SolverSettings(rtol=args.rtol)
-    t_full, (resp_full, meta_full) = best_of(3, lambda: simulate(table, geom, params, full))
-    print(f"full paper span ({meta_full['span_mesh_periods']} mesh periods, 2 s): {t_full:.3f} s per case "
+    full = SolverSettings(rtol=args.rtol, samples_per_mesh_period=64)
+    run(table, geom, params, SolverSettings(span_mesh_periods=4), stats_from_period=0)  # compile
+    t_full, (resp_full, meta_full) = best_of(5, lambda: simulate(table, geom, params, full))
+    n_full = meta_full["span_mesh_periods"]
+    print(f"full paper span ({n_full} mesh periods, 2 s): {t_full:.3f} s per case "
           f"(target <= 0.1 s), {meta_full['stats']['accepted_steps']} steps, "
           f"{meta_full['stats']['rhs_evaluations']} RHS evaluations")
+    cpu_plain = best_cpu_of(5, lambda: simulate(table, geom, params, full))
+    for label, first in (("last half", n_full // 2), ("all periods", 0)):
+        t_stats, _ = best_of(5, lambda: run(table, geom, params, full, stats_from_period=first))
+        cpu_stats = best_cpu_of(5, lambda: run(table, geom, params, full, stats_from_period=first))
+        print(f"  with exact statistics over the {label}: {t_stats:.3f} s wall ({t_stats / t_full - 1:+.0%}), "
+              f"CPU {cpu_stats:.3f} s vs {cpu_plain:.3f} s ({cpu_stats / cpu_plain - 1:+.0%})")
 
 
 if __name__ == "__main__":

@@ -376,8 +376,8 @@ def _set_poly(poly, sig, a0, comp, i, sign):
 
 
 @njit(cache=True, error_model="numpy")
-def step_stats(h, y, k_stages, p, curve, phase_t, in1, mode, poly, comp, row, w0_known, w0, g0):
-    """Add one accepted step [t, t + h] to a period's statistics row (columns ST_*, COL_*).
+def step_stats(h, y, k_stages, p, curve, phase_t, in1, mode, poly, comp, stats, k, w0_known, w0, g0):
+    """Add one accepted step [t, t + h] to row k of the period statistics (columns ST_*, COL_*).
 
     Per signal: min and max over the step's dense output — at both ends, with this
     step's discrete state (the one-sided limits at breakpoints and events), and at
@@ -431,7 +431,7 @@ def step_stats(h, y, k_stages, p, curve, phase_t, in1, mode, poly, comp, row, w0
         # |p(θ) − a0| <= Σ|a_j| on [0, 1]: search the interior only if the step could
         # reach beyond the period's running extremes (or δ's own, which f(δ) needs)
         reach = abs(poly[sig, 1]) + abs(poly[sig, 2]) + abs(poly[sig, 3]) + abs(poly[sig, 4])
-        if sig == SIG_DELTA or a0 - reach < row[c + ST_MIN] or a0 + reach > row[c + ST_MAX]:
+        if sig == SIG_DELTA or a0 - reach < stats[k, c + ST_MIN] or a0 + reach > stats[k, c + ST_MAX]:
             g_prev = poly[sig, 1]
             th_prev = 0.0
             for j in range(GL_X.shape[0] + 1):
@@ -453,10 +453,10 @@ def step_stats(h, y, k_stages, p, curve, phase_t, in1, mode, poly, comp, row, w0
             for b in range(a + 1, 5):
                 acc += poly[sig, b] * HILBERT5[a, b]
             i2 += 2.0 * pa * acc
-        row[c + ST_MIN] = min(row[c + ST_MIN], lo)
-        row[c + ST_MAX] = max(row[c + ST_MAX], hi)
-        row[c + ST_INT] += h * i1
-        row[c + ST_INT2] += h * i2
+        stats[k, c + ST_MIN] = min(stats[k, c + ST_MIN], lo)
+        stats[k, c + ST_MAX] = max(stats[k, c + ST_MAX], hi)
+        stats[k, c + ST_INT] += h * i1
+        stats[k, c + ST_INT2] += h * i2
         if sig == SIG_DELTA:
             d_lo, d_hi, d_i1, d_i2 = lo, hi, i1, i2
     # f(δ) of Eq. (7): δ ∓ b on the step's contact branch, 0 apart
@@ -468,10 +468,10 @@ def step_stats(h, y, k_stages, p, curve, phase_t, in1, mode, poly, comp, row, w0
         f_lo, f_hi = d_lo + sh, d_hi + sh
         f_i1 = d_i1 + sh
         f_i2 = d_i2 + 2.0 * sh * d_i1 + sh * sh
-    row[c + ST_MIN] = min(row[c + ST_MIN], f_lo)
-    row[c + ST_MAX] = max(row[c + ST_MAX], f_hi)
-    row[c + ST_INT] += h * f_i1
-    row[c + ST_INT2] += h * f_i2
+    stats[k, c + ST_MIN] = min(stats[k, c + ST_MIN], f_lo)
+    stats[k, c + ST_MAX] = max(stats[k, c + ST_MAX], f_hi)
+    stats[k, c + ST_INT] += h * f_i1
+    stats[k, c + ST_INT2] += h * f_i2
     # W: ends, Gauss nodes, interior stationary points between them
     c = 4 * SIG_W
     w_end = g_end = 0.0
@@ -500,17 +500,17 @@ def step_stats(h, y, k_stages, p, curve, phase_t, in1, mode, poly, comp, row, w0
                 w_hi = max(w_hi, wx)
             th_prev, g_prev = th, g
         w_end, g_end = w, g / h
-    row[c + ST_MIN] = min(row[c + ST_MIN], w_lo)
-    row[c + ST_MAX] = max(row[c + ST_MAX], w_hi)
-    row[c + ST_INT] += h * w_i1
-    row[c + ST_INT2] += h * w_i2
-    row[COL_T_TRACKED] += h
+    stats[k, c + ST_MIN] = min(stats[k, c + ST_MIN], w_lo)
+    stats[k, c + ST_MAX] = max(stats[k, c + ST_MAX], w_hi)
+    stats[k, c + ST_INT] += h * w_i1
+    stats[k, c + ST_INT2] += h * w_i2
+    stats[k, COL_T_TRACKED] += h
     if mode == MODE_APART:
-        row[COL_T_APART] += h
+        stats[k, COL_T_APART] += h
     elif mode == MODE_BACK:
-        row[COL_T_BACK] += h
+        stats[k, COL_T_BACK] += h
     if in1 > 0.0:
-        row[COL_T_DOUBLE] += h
+        stats[k, COL_T_DOUBLE] += h
     return w_end, g_end
 
 
@@ -695,7 +695,7 @@ def integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, m
         k_per = int(np.floor((t + 0.5 * h_used) / t_mesh))
         if k_per >= stats_from and k_per < n_stat_rows:
             w_end, g_end = step_stats(h_used, y, k_stages, p, curve, phi0 + t / t_mesh - nper, in1, mode, poly,
-                                      comp, period_stats[k_per], w_known, w_end, g_end)
+                                      comp, period_stats, k_per, w_known, w_end, g_end)
             # the next step starts from this end with the same discrete state unless it is a breakpoint or event
             w_known = not hit_bp and new_mode == mode
             if new_mode != mode:
