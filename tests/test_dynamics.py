@@ -1,4 +1,4 @@
-"""Verification of the dynamics stage (design notes §3, validation ladder)."""
+"""Verification of the dynamics stage: agreement with scipy, convergence, energy, balance, friction, modes."""
 
 from dataclasses import replace
 

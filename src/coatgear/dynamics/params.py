@@ -83,7 +83,7 @@ P_ZORIGIN, P_ZCELLS = 35, 38  # three slots each
 N_PARAMS = 41
 ZONE_DOUBLE, ZONE_SINGLE, ZONE_LEAVING = 0, 1, 2
 
-# Index of each state in the integrated vector (design notes §3, item 3):
+# Index of each state in the integrated vector (docs/model.md, "The rigid-body mode"):
 # u = r_bp θ_p − r_bg θ_g is the relative torsional coordinate along the LOA.
 STATE_NAMES = ("x_p_m", "y_p_m", "x_g_m", "y_g_m", "u_m",
                "x_p_dot_m_per_s", "y_p_dot_m_per_s", "x_g_dot_m_per_s", "y_g_dot_m_per_s", "u_dot_m_per_s")
