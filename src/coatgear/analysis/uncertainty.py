@@ -19,7 +19,6 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..dynamics.params import P_ATOL_V, P_ATOL_X, P_CM, pack
 from .summary import STAT_COLUMNS, analyse_run, transient_periods_of
 
 #: The metrics an uncertainty is given for: the statistics of every signal, the force ratios and fractions.
@@ -63,6 +62,7 @@ def metric_uncertainty(table, geom, params, solver, transient_periods: int | Non
     window is the periods after ``transient_periods`` (or ``transient_fraction`` of
     the span, rounded up). With ``return_rows`` also the two metric rows.
     """
+    from ..dynamics.params import P_ATOL_V, P_ATOL_X, P_CM, pack
     from ..dynamics.simulate import default_span_mesh_periods
 
     n_total = solver.span_mesh_periods or default_span_mesh_periods(geom, params)
