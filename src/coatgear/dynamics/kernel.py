@@ -635,6 +635,7 @@ def integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, m
             in1, lam0, lam1 = branch_at(p, mid_phase - np.floor(mid_phase))
             def_next = False
             need_f0 = True
+            w_known = False  # a new discrete state: W may jump here
         if need_f0:
             rhs(t, y, p, curve, nper, in1, lam0, lam1, mode, work, f0, 0)
             n_rhs += 1
