@@ -21,8 +21,9 @@ Dormand & Prince (Shampine 1986; Hairer, Nørsett & Wanner, *Solving ODEs I*,
 §II.6) — at the step ends (one-sided limits: the discrete state is the step's
 own) and at the interior stationary points (sign changes of the derivative,
 refined on the polynomial), and integrates the signal and its square over the
-step by Gauss–Legendre quadrature on the same polynomial. Extrema, means and
-RMS are then independent of the output grid.
+step: in closed form on the same polynomial for the signals linear in the state,
+by the step's own 5th-order quadrature of the stage values for the mesh force W.
+Extrema, means and RMS are then independent of the output grid.
 """
 
 from __future__ import annotations
@@ -88,8 +89,8 @@ COL_T_DOUBLE = COL_T_APART + 2  # s with two pairs in the contact zone
 COL_T_TRACKED = COL_T_APART + 3  # s integrated (= T_m for a complete period)
 COL_EVENTS = COL_T_APART + 4  # backlash events located in the period
 N_PCOL = COL_T_APART + 5
-# Gauss–Legendre nodes and weights on [0, 1] for the non-polynomial W (the polynomial
-# signals are integrated in closed form from their coefficients).
+# Interior nodes on [0, 1] (3-point Gauss–Legendre) at which the derivative's sign is
+# checked between the step ends; GL_W is kept for callers that integrate on them.
 GL_X = np.array([0.5 - 0.5 * np.sqrt(0.6), 0.5, 0.5 + 0.5 * np.sqrt(0.6)])
 GL_W = np.array([5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0])
 N_NODES = GL_X.shape[0] + 2  # with the two step ends
@@ -217,6 +218,12 @@ def dp_step(t, y, h, f0, p, curve, nper, in1, lam0, lam1, mode, k_stages, y_new,
 
     Fills the 7 stages and y_new; returns the scaled RMS error norm.
     """
+    return dp_step_w(t, y, h, f0, p, curve, nper, in1, lam0, lam1, mode, k_stages, y_new, ytmp, work, np.empty(7))
+
+
+@njit(cache=True, error_model="numpy")
+def dp_step_w(t, y, h, f0, p, curve, nper, in1, lam0, lam1, mode, k_stages, y_new, ytmp, work, w_stage):
+    """:func:`dp_step`, also recording the total mesh force W of stages 1 … 6 in w_stage[1:7]."""
     n = y.shape[0]
     for i in range(n):
         k_stages[0, i] = f0[0, i]
@@ -227,6 +234,7 @@ def dp_step(t, y, h, f0, p, curve, nper, in1, lam0, lam1, mode, k_stages, y_new,
                 acc += DP_A[s, j] * k_stages[j, i]
             ytmp[i] = y[i] + h * acc
         rhs(t + DP_C[s] * h, ytmp, p, curve, nper, in1, lam0, lam1, mode, work, k_stages, s)
+        w_stage[s] = work[4] + work[5]
         if s == 6:
             for i in range(n):
                 y_new[i] = ytmp[i]
@@ -376,18 +384,20 @@ def _set_poly(poly, sig, a0, comp, i, sign):
 
 
 @njit(cache=True, error_model="numpy")
-def step_stats(h, y, k_stages, p, curve, phase_t, in1, mode, poly, comp, stats, k, w0_known, w0, g0):
+def step_stats(h, y, k_stages, p, curve, phase_t, in1, mode, poly, comp, stats, k, w_stage):
     """Add one accepted step [t, t + h] to row k of the period statistics (columns ST_*, COL_*).
 
     Per signal: min and max over the step's dense output — at both ends, with this
     step's discrete state (the one-sided limits at breakpoints and events), and at
     every interior zero of the derivative found as a sign change between the ends
-    and the quadrature nodes — and the integrals ∫x dt, ∫x² dt: in closed form for
-    the signals linear in the state (their dense output is a quartic in θ), by
-    3-point Gauss–Legendre for W. ``phase_t`` is the mesh phase at t on the step's
-    branch (as in :func:`rhs`). ``w0_known``: W and dW/dt at the step start are
-    (w0, g0), the previous step's end values (same discrete state, no jump).
-    Returns W and dW/dt at the step end.
+    and the Gauss nodes — and the integrals ∫x dt, ∫x² dt. For the signals linear
+    in the state the dense output is a quartic in θ: integrals in closed form. For
+    W (``w_stage``: W at the 7 stages, stage 0 at (t, y)) the integrals are the
+    step's own Dormand–Prince quadrature h Σ b_s W_s, h Σ b_s W_s² — the 5th-order
+    solution of z′ = W, z′ = W² integrated along (so as accurate as the state) —
+    and the extremum search on the dense output runs only where the stage values
+    come within their own spread of the period's running extremes.
+    ``phase_t`` is the mesh phase at t on the step's branch (as in :func:`rhs`).
     """
     n = y.shape[0]
     # dense output y(θ) = y + h Σ_s k_s Σ_j P[s, j] θ^(j+1) (Shampine 1986; DP_P[1] = 0)
@@ -472,34 +482,34 @@ def step_stats(h, y, k_stages, p, curve, phase_t, in1, mode, poly, comp, stats, 
     stats[k, c + ST_MAX] = max(stats[k, c + ST_MAX], f_hi)
     stats[k, c + ST_INT] += h * f_i1
     stats[k, c + ST_INT2] += h * f_i2
-    # W: ends, Gauss nodes, interior stationary points between them
+    # W: integrals from the stages; extrema at the ends (stage 0 and 6 are (t, y) and (t + h, y_new))
+    # and, where the step could reach the running extremes, at interior stationary points
     c = 4 * SIG_W
-    w_end = g_end = 0.0
-    if mode == MODE_APART:
-        w_lo = w_hi = w_i1 = w_i2 = 0.0
-    else:
-        if w0_known:
-            w_prev, g_prev = w0, g0 * h
-        else:
-            w_prev, g_prev = force_at(p, curve, poly, 0.0, h, phase_t, in1, mode)
-        w_lo = w_hi = w_prev
+    w_i1 = w_i2 = 0.0
+    w_slo = w_shi = w_stage[0]
+    for s in range(7):
+        ws = w_stage[s]
+        w_i1 += DP_B[s] * ws
+        w_i2 += DP_B[s] * ws * ws
+        w_slo = min(w_slo, ws)
+        w_shi = max(w_shi, ws)
+    w_lo = min(w_stage[0], w_stage[6])
+    w_hi = max(w_stage[0], w_stage[6])
+    spread = w_shi - w_slo
+    if mode != MODE_APART and (w_slo - spread < stats[k, c + ST_MIN] or w_shi + spread > stats[k, c + ST_MAX]):
+        w_prev, g_prev = force_at(p, curve, poly, 0.0, h, phase_t, in1, mode)
         th_prev = 0.0
-        w_i1 = w_i2 = 0.0
         for j in range(GL_X.shape[0] + 1):
             th = GL_X[j] if j < GL_X.shape[0] else 1.0
             w, g = force_at(p, curve, poly, th, h, phase_t, in1, mode)
             w_lo = min(w_lo, w)
             w_hi = max(w_hi, w)
-            if j < GL_X.shape[0]:
-                w_i1 += GL_W[j] * w
-                w_i2 += GL_W[j] * w * w
             if (g > 0.0 and g_prev < 0.0) or (g < 0.0 and g_prev > 0.0):
                 x = force_stationary(p, curve, poly, h, phase_t, in1, mode, th_prev, th, g_prev, g)
                 wx, _ = force_at(p, curve, poly, x, h, phase_t, in1, mode)
                 w_lo = min(w_lo, wx)
                 w_hi = max(w_hi, wx)
             th_prev, g_prev = th, g
-        w_end, g_end = w, g / h
     stats[k, c + ST_MIN] = min(stats[k, c + ST_MIN], w_lo)
     stats[k, c + ST_MAX] = max(stats[k, c + ST_MAX], w_hi)
     stats[k, c + ST_INT] += h * w_i1
@@ -511,7 +521,6 @@ def step_stats(h, y, k_stages, p, curve, phase_t, in1, mode, poly, comp, stats, 
         stats[k, COL_T_BACK] += h
     if in1 > 0.0:
         stats[k, COL_T_DOUBLE] += h
-    return w_end, g_end
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -609,8 +618,7 @@ def integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, m
     i_out = 1
     poly = np.empty((N_POLY, 5))
     comp = np.zeros((N_STATE, 4))
-    w_known = False
-    w_end = g_end = 0.0
+    w_stage = np.zeros(7)
     if section_out.shape[0] > 0:
         for i in range(n):
             section_out[0, i] = y[i]
@@ -635,9 +643,9 @@ def integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, m
             in1, lam0, lam1 = branch_at(p, mid_phase - np.floor(mid_phase))
             def_next = False
             need_f0 = True
-            w_known = False  # a new discrete state: W may jump here
         if need_f0:
             rhs(t, y, p, curve, nper, in1, lam0, lam1, mode, work, f0, 0)
+            w_stage[0] = work[4] + work[5]
             n_rhs += 1
             need_f0 = False
         if t_bp - t < h_min:
@@ -654,7 +662,7 @@ def integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, m
         if t + h > t_end:
             h = t_end - t
             hit_bp = False
-        err = dp_step(t, y, h, f0, p, curve, nper, in1, lam0, lam1, mode, k_stages, y_new, ytmp, work)
+        err = dp_step_w(t, y, h, f0, p, curve, nper, in1, lam0, lam1, mode, k_stages, y_new, ytmp, work, w_stage)
         n_rhs += 6
         if not np.isfinite(err):
             err = 1e10
@@ -686,7 +694,8 @@ def integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, m
                     break
             h_used = max(hi * h, h_min)
             if h_used < h:
-                dp_step(t, y, h_used, f0, p, curve, nper, in1, lam0, lam1, mode, k_stages, y_new, ytmp, work)
+                dp_step_w(t, y, h_used, f0, p, curve, nper, in1, lam0, lam1, mode, k_stages, y_new, ytmp, work,
+                          w_stage)
                 n_rhs += 6
                 hit_bp = False
             t_new = t + h_used
@@ -695,14 +704,10 @@ def integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, m
         # exact statistics of this step on its dense output
         k_per = int(np.floor((t + 0.5 * h_used) / t_mesh))
         if k_per >= stats_from and k_per < n_stat_rows:
-            w_end, g_end = step_stats(h_used, y, k_stages, p, curve, phi0 + t / t_mesh - nper, in1, mode, poly,
-                                      comp, period_stats, k_per, w_known, w_end, g_end)
-            # the next step starts from this end with the same discrete state unless it is a breakpoint or event
-            w_known = not hit_bp and new_mode == mode
+            step_stats(h_used, y, k_stages, p, curve, phi0 + t / t_mesh - nper, in1, mode, poly, comp,
+                       period_stats, k_per, w_stage)
             if new_mode != mode:
                 period_stats[k_per, COL_EVENTS] += 1.0
-        else:
-            w_known = False
         k_end = int(np.floor(t_new / t_mesh + 0.5))
         if 0 < k_end < section_out.shape[0] and abs(t_new - k_end * t_mesh) <= 1e-9 * t_mesh:
             for i in range(n):
@@ -732,6 +737,7 @@ def integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, m
         elif not hit_bp:
             for i in range(n):
                 f0[0, i] = k_stages[6, i]
+            w_stage[0] = w_stage[6]
         if h_used == h:
             h = max(h * factor, h_free) if h < h_free else h * factor
         # health checks (δ at the end of the step: t_new == t up to the breakpoint snap)
