@@ -116,6 +116,7 @@ def _reference_window(table, geom, params, y0, t_a, t_b, n_sample=400, n_gauss=1
     atol = np.r_[[p[27] * 1e-4] * 5, [p[28] * 1e-4] * 5]
     xg, wg = np.polynomial.legendre.leggauss(n_gauss)
     acc = {c: [0.0, 0.0, np.inf, -np.inf] for c in ("delta_m", "y_p_m", "W_N")}
+    t_min = {}
     t0, y = 0.0, np.asarray(y0, float)
     mode = model.mode_of(0.0, y)
     assert mode == 1
@@ -151,31 +152,50 @@ def _reference_window(table, geom, params, y0, t_a, t_b, n_sample=400, n_gauss=1
                     a, b = ts[max(i - 1, 0)], ts[min(i + 1, n_sample - 1)]
                     res = minimize_scalar(lambda tt: sign * signals(np.array([tt]), sol.sol(tt)[:, None], args)[c][0],
                                           bounds=(a, b), method="bounded", options={"xatol": 1e-14 * (hi - lo)})
+                    t_best = ts[i] if best <= res.fun else res.x
                     best = min(best, res.fun)
+                    if slot == 2 and best < acc[c][2]:
+                        t_min[c] = t_best
                     acc[c][slot] = min(acc[c][slot], best) if slot == 2 else max(acc[c][slot], -best)
         t0, y = t_bp, sol.y[:, -1]
     t_w = t_b - t_a
     out = {}
     for c, (i1, i2, lo, hi) in acc.items():
         mean = i1 / t_w
-        out.update({f"{c}_mean": mean, f"{c}_rms": np.sqrt(i2 / t_w - mean**2), f"{c}_p2p": hi - lo})
+        out.update({f"{c}_mean": mean, f"{c}_rms": np.sqrt(i2 / t_w - mean**2), f"{c}_p2p": hi - lo,
+                    f"{c}_t_min": t_min[c]})
     return out
 
 
-def test_means_rms_and_p2p_match_an_independent_tight_reference(paper_geometry, smooth_table):
+@pytest.fixture(scope="module")
+def builtin_table(paper_geometry):
+    from coatgear.stiffness.builtin import BuiltinStiffnessSettings, Material, builtin_stiffness_table
+
+    return builtin_stiffness_table(paper_geometry, Material(210e9, 0.3), None, 60.0, BuiltinStiffnessSettings())[0]
+
+
+@pytest.mark.parametrize("which", ["smooth", "builtin"])
+def test_means_rms_and_p2p_match_an_independent_tight_reference(paper_geometry, smooth_table, builtin_table, which):
+    """``builtin``: load sharing makes the pair stiffness jump at the contact switches, so W jumps
+    there and its minimum is a one-sided limit at the instant the pair leaves (phase ε − 1, off
+    the sample grid; the stiffness drops there): the reference has it as a segment end."""
+    table = smooth_table if which == "smooth" else builtin_table
     span, first = 6, 3
     solver = SolverSettings(span_mesh_periods=span, rtol=1e-10, samples_per_mesh_period=64)
-    r = run(smooth_table, paper_geometry, PAPER, solver, stats_from_period=first)
+    r = run(table, paper_geometry, PAPER, solver, stats_from_period=first)
     ex = window_stats(window_periods(r.periods, first))
-    p, _ = pack(paper_geometry, PAPER, solver, smooth_table)
-    y0 = static_initial_state(p, float(smooth_table["k_mesh_N_per_m"].mean()), PAPER)
+    p, _ = pack(paper_geometry, PAPER, solver, table)
+    y0 = static_initial_state(p, float(table["k_mesh_N_per_m"].mean()), PAPER)
     t_m = r.meta["mesh_period_s"]
-    ref = _reference_window(smooth_table, paper_geometry, PAPER, y0, first * t_m, span * t_m)
+    ref = _reference_window(table, paper_geometry, PAPER, y0, first * t_m, span * t_m)
     for c in ("delta_m", "y_p_m", "W_N"):
         # measured: 3e-10, 5e-7 (y_p: RMS 5e-8 m about a 2.6e-5 m mean), 2e-9
         assert ex[f"{c}_mean"] == pytest.approx(ref[f"{c}_mean"], rel=1e-8), c
         assert ex[f"{c}_rms"] == pytest.approx(ref[f"{c}_rms"], rel=3e-6), c
         assert ex[f"{c}_p2p"] == pytest.approx(ref[f"{c}_p2p"], rel=1e-7), c
+    if which == "builtin":  # W's minimum is a one-sided limit at the pair's exit, a breakpoint off the grid
+        phase = ref["W_N_t_min"] / t_m % 1.0
+        assert phase == pytest.approx(paper_geometry.contact_ratio - 1.0, abs=1e-9)
     # the sampled statistics of the same run are much further off (the test can tell)
     sampled = analyse_response(r.response, 64, r.meta["mesh_frequency_Hz"], r.meta["nominal_force_N"],
                                first)["metrics"].iloc[0]
