@@ -78,19 +78,29 @@ def window_periods(periods: pd.DataFrame, transient_periods: int, n_periods: int
     return sel
 
 
-def window_stats(periods: pd.DataFrame, columns=STAT_COLUMNS) -> dict[str, float]:
+def _arrays(periods) -> dict[str, np.ndarray]:
+    """Columns of a per-period table as float arrays (one conversion, not one per column)."""
+    if isinstance(periods, dict):
+        return periods
+    values = periods.to_numpy(dtype=float)
+    return {c: values[:, i] for i, c in enumerate(periods.columns)}
+
+
+def window_stats(periods, columns=STAT_COLUMNS) -> dict[str, float]:
     """min, max, p2p, mean and RMS about the mean of each column over the rows given.
 
-    Keys ``{col}_mean``, ``{col}_min``, ``{col}_max``, ``{col}_p2p``, ``{col}_rms`` in
-    the column's unit; exact on the dense output (see the module docstring).
+    ``periods``: rows of the per-period statistics table (DataFrame, or a dict of its
+    columns as arrays). Keys ``{col}_mean``, ``{col}_min``, ``{col}_max``, ``{col}_p2p``,
+    ``{col}_rms`` in the column's unit; exact on the dense output (see the module docstring).
     """
-    t_total = float(periods["t_tracked_s"].sum())
+    a = _arrays(periods)
+    t_total = float(a["t_tracked_s"].sum())
     out: dict[str, float] = {}
     for col in columns:
-        lo = float(periods[f"{col}_min"].min())
-        hi = float(periods[f"{col}_max"].max())
-        mean = float(periods[f"{col}_integral"].sum()) / t_total
-        mean_sq = float(periods[f"{col}_sq_integral"].sum()) / t_total
+        lo = float(a[f"{col}_min"].min())
+        hi = float(a[f"{col}_max"].max())
+        mean = float(a[f"{col}_integral"].sum()) / t_total
+        mean_sq = float(a[f"{col}_sq_integral"].sum()) / t_total
         out[f"{col}_mean"] = mean
         out[f"{col}_min"] = lo
         out[f"{col}_max"] = hi
@@ -135,30 +145,32 @@ def analyse_run(periods: pd.DataFrame, section: pd.DataFrame, mesh_frequency_Hz:
     win = window_periods(periods, transient_periods, n_periods, mesh_frequency_Hz)
     m = len(win)
     d = int(transient_periods)
-    sec = section[(section["n"] >= d) & (section["n"] < d + m)]
-    if len(sec) != m:
+    n_sec = section["n"].to_numpy()
+    sec_rows = (n_sec >= d) & (n_sec < d + m)
+    if int(sec_rows.sum()) != m:
         raise ValueError(f"the Poincaré section lacks periods of {d} … {d + m - 1}")
-    t_total = float(win["t_tracked_s"].sum())
+    sec = _arrays(section[sec_rows])
+    a = _arrays(win)
+    t_total = float(a["t_tracked_s"].sum())
     row: dict = {"samples_per_period": int(samples_per_period) if samples_per_period else 0,
                  "mesh_frequency_Hz": float(mesh_frequency_Hz), "n_periods": m,
                  "transient_periods_dropped": d,
-                 "t_start_s": float(win["t_start_s"].iloc[0]),
-                 "t_end_s": float(win["t_start_s"].iloc[0] + m / mesh_frequency_Hz)}
-    stats = window_stats(win)
+                 "t_start_s": float(a["t_start_s"][0]),
+                 "t_end_s": float(a["t_start_s"][0] + m / mesh_frequency_Hz)}
+    stats = window_stats(a)
     row.update(stats)
     row["nominal_force_N"] = float(nominal_force_N)
     row["dynamic_factor"] = stats["W_N_max"] / nominal_force_N
     row["W_mean_over_nominal"] = stats["W_N_mean"] / nominal_force_N
-    row["frac_teeth_apart"] = float(win["t_apart_s"].sum()) / t_total
-    row["frac_back_contact"] = float(win["t_back_s"].sum()) / t_total
-    row["frac_double_contact"] = float(win["t_double_s"].sum()) / t_total
-    row["backlash_events"] = int(win["backlash_events"].sum())
+    row["frac_teeth_apart"] = float(a["t_apart_s"].sum()) / t_total
+    row["frac_back_contact"] = float(a["t_back_s"].sum()) / t_total
+    row["frac_double_contact"] = float(a["t_double_s"].sum()) / t_total
+    row["backlash_events"] = int(round(a["backlash_events"].sum()))
     row.update(_spectral(steady, m, mesh_frequency_Hz))
 
     settle_cols = tuple(dict.fromkeys(SETTLE_COLUMNS + tuple(STATE_PAIRS[b][0] for b in PERIODICITY_BASES)))
-    t_per = win["t_tracked_s"].to_numpy(dtype=float)
-    per_period = {col: (sec[col].to_numpy(dtype=float), win[f"{col}_integral"].to_numpy(dtype=float) / t_per,
-                        win[f"{col}_min"].to_numpy(dtype=float), win[f"{col}_max"].to_numpy(dtype=float))
+    t_per = a["t_tracked_s"]
+    per_period = {col: (sec[col], a[f"{col}_integral"] / t_per, a[f"{col}_min"], a[f"{col}_max"])
                   for col in settle_cols}
     settled, drift = check_settled_periods(per_period, **(settle_kwargs or {}))
     row["settled"] = bool(settled)
@@ -169,8 +181,8 @@ def analyse_run(periods: pd.DataFrame, section: pd.DataFrame, mesh_frequency_Hz:
         row[f"settle_{col}_ok"] = bool(drift[f"{col}_ok"])
     for base in PERIODICITY_BASES:
         disp, vel = STATE_PAIRS[base]
-        scale = [float(win[f"{c}_max"].max() - win[f"{c}_min"].min()) for c in (disp, vel)]
-        rep = periodicity_report(sec[[disp, vel]].to_numpy(dtype=float), scale, **(periodicity_kwargs or {}))
+        scale = [float(a[f"{c}_max"].max() - a[f"{c}_min"].min()) for c in (disp, vel)]
+        rep = periodicity_report(np.column_stack([sec[disp], sec[vel]]), scale, **(periodicity_kwargs or {}))
         ok = drift[f"{disp}_ok"]
         row[f"{base}_periodicity"] = rep["label"] if ok else LABEL_UNSETTLED
         row[f"{base}_period"] = int(rep["period"])
