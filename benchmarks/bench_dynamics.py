@@ -22,7 +22,14 @@ import numpy as np
 
 from coatgear.dynamics import DynamicsParams, SolverSettings, simulate
 from coatgear.dynamics.params import P_ATOL_V, P_ATOL_X, pack
-from coatgear.dynamics.reference import ReferenceModel
+try:
+    from coatgear.dynamics.reference import ReferenceModel
+except ImportError:  # moved next to the tests
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+    from reference_integrator import ReferenceModel
 from coatgear.dynamics.simulate import run, static_initial_state
 from coatgear.geometry import GearPairSpec, mesh_geometry
 from coatgear.stiffness.table import table_from_pair_curve

@@ -15,7 +15,10 @@ from scipy.optimize import minimize_scalar
 from coatgear.analysis import analyse, analyse_response, window_periods, window_stats
 from coatgear.dynamics import DynamicsParams, SolverSettings
 from coatgear.dynamics.params import pack
-from coatgear.dynamics.reference import ReferenceModel
+try:  # the reference integrator lives with the tests on main, in the package before
+    from reference_integrator import ReferenceModel
+except ImportError:
+    from coatgear.dynamics.reference import ReferenceModel
 from coatgear.dynamics.simulate import PERIOD_SIGNALS, run, static_initial_state
 
 PAPER = DynamicsParams()
