@@ -58,6 +58,7 @@ def test_case_and_sweep_point_give_the_same_row(paper_geometry, smooth_table, pa
         compared += 1
     assert compared > 60
     assert case["samples_per_period"] == 64 and sweep["samples_per_period"] == 0
+    assert case["x_p_m_peak1_amp"] > 0 and np.isfinite(case["x_p_m_h2_amp"])  # spectral columns of x_p too
     if label:
         assert case["delta_periodicity"] == label and case["settled"]
     else:

@@ -223,3 +223,5 @@ def test_metric_uncertainty_covers_the_actual_error(paper_geometry, smooth_table
     loose = metric_uncertainty(smooth_table, paper_geometry, params, SolverSettings(span_mesh_periods=40, rtol=1e-4), 20)
     assert loose["delta_m_p2p"] > 10 * unc["delta_m_p2p"]
     assert unc["delta_m_p2p"] < 1e-4 * row["delta_m_p2p"]
+    from coatgear.analysis import uncertainty_columns
+    assert uncertainty_columns(unc)["y_p_m_p2p_unc"] == unc["y_p_m_p2p"]

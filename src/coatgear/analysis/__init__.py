@@ -14,9 +14,9 @@ from .spectrum import (amplitude_spectrum, dominant_peaks, harmonic_peaks, spect
                        whole_periods)
 from .steady import (check_settled, check_settled_periods, phase_portrait, poincare, poincare_points,
                      trim_transient)
-from .uncertainty import UNCERTAINTY_METRICS, method_bound, metric_uncertainty
-from .summary import (BOOKKEEPING_COLUMNS, SPECTRAL_COLUMNS, analyse, analyse_run, transient_periods_of,
-                      window_periods, window_stats)
+from .uncertainty import UNCERTAINTY_METRICS, method_bound, metric_uncertainty, uncertainty_columns
+from .summary import (BOOKKEEPING_COLUMNS, SPECTRAL_COLUMNS, SPECTRAL_SIGNALS, analyse, analyse_run,
+                      spectral_metrics, transient_periods_of, window_periods, window_stats)
 
 __all__ = [
     "RESPONSE_UNITS", "STATE_PAIRS", "PRODUCTS", "column_unit",
@@ -26,5 +26,6 @@ __all__ = [
     "line_fraction", "metrics", "signal_stats", "analyse_response", "write_analysis",
     "product_units", "check_settled_periods", "analyse", "analyse_run", "transient_periods_of",
     "window_periods", "window_stats", "combined_label", "BOOKKEEPING_COLUMNS", "SPECTRAL_COLUMNS",
-    "UNCERTAINTY_METRICS", "method_bound", "metric_uncertainty",
+    "UNCERTAINTY_METRICS", "method_bound", "metric_uncertainty", "uncertainty_columns",
+    "SPECTRAL_SIGNALS", "spectral_metrics",
 ]

@@ -12,7 +12,7 @@ import pandas as pd
 
 from ._common import STATE_PAIRS, check_samples_per_period, grid_dt, require_columns
 from .periodicity import LABEL_UNSETTLED, periodicity_report
-from .spectrum import _rfft_amplitude, dominant_peaks, whole_periods
+from .spectrum import whole_periods
 from .steady import SETTLE_COLUMNS, check_settled, poincare, poincare_points
 
 STAT_COLUMNS = ("x_p_m", "y_p_m", "x_g_m", "y_g_m", "delta_m", "f_delta_m", "W_N")
@@ -76,16 +76,10 @@ def metrics(steady: pd.DataFrame, samples_per_period: int, mesh_frequency_Hz: fl
     put("frac_back_contact", float(np.mean(state == -1)))
     put("frac_double_contact", float(np.mean(steady["n_pairs"].to_numpy() == 2)))
 
-    delta = steady["delta_m"].to_numpy(dtype=float)
-    amp, _ = _rfft_amplitude(delta)
-    for k in range(1, N_HARMONICS + 1):
-        bin_k = k * n_periods  # exact bin of mesh order k: the record is M whole periods
-        put(f"delta_m_h{k}_amp", float(amp[bin_k]) if bin_k < amp.size else np.nan)
-    peaks = dominant_peaks(delta, dt, mesh_frequency_Hz, n_peaks=3)
-    for j in range(3):
-        have = j < len(peaks)
-        put(f"delta_m_peak{j + 1}_order", float(peaks["mesh_order"].iloc[j]) if have else np.nan)
-        put(f"delta_m_peak{j + 1}_amp", float(peaks["amplitude"].iloc[j]) if have else np.nan)
+    from .summary import spectral_metrics
+
+    for name, value in spectral_metrics(steady, n_periods, mesh_frequency_Hz).items():
+        put(name, value)
 
     settle_cols = tuple(dict.fromkeys(SETTLE_COLUMNS + tuple(STATE_PAIRS[b][0] for b in PERIODICITY_BASES)))
     settled, drift = check_settled(steady, spp, columns=settle_cols, **(settle_kwargs or {}))

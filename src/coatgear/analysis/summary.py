@@ -42,9 +42,12 @@ N_HARMONICS = 3
 #: Columns of the row that describe the record, not the physics (they differ between
 #: a case and a sweep point with the same physics: grid, what was kept).
 BOOKKEEPING_COLUMNS = ("samples_per_period", "transient_periods_dropped")
+#: Signals whose harmonics and dominant spectral peaks are reported (δ; x_p for the
+#: superharmonics of the bearing motion the paper discusses).
+SPECTRAL_SIGNALS = ("delta_m", "x_p_m")
 #: Spectral columns: from the sampled record; NaN without one.
-SPECTRAL_COLUMNS = tuple(f"delta_m_h{k}_amp" for k in range(1, N_HARMONICS + 1)) + tuple(
-    f"delta_m_peak{j}_{q}" for j in range(1, 4) for q in ("order", "amp"))
+SPECTRAL_COLUMNS = tuple(f"{c}_h{k}_amp" for c in SPECTRAL_SIGNALS for k in range(1, N_HARMONICS + 1)) + tuple(
+    f"{c}_peak{j}_{q}" for c in SPECTRAL_SIGNALS for j in range(1, 4) for q in ("order", "amp"))
 
 
 def window_periods(periods: pd.DataFrame, transient_periods: int, n_periods: int | None = None,
@@ -109,23 +112,31 @@ def window_stats(periods, columns=STAT_COLUMNS) -> dict[str, float]:
     return out
 
 
-def _spectral(steady: pd.DataFrame | None, n_periods: int, mesh_frequency_Hz: float) -> dict[str, float]:
-    """Harmonic amplitudes of δ at orders 1…3 (exact bins) and its 3 largest peaks, from samples."""
-    out = {c: np.nan for c in SPECTRAL_COLUMNS}
+def spectral_metrics(steady: pd.DataFrame | None, n_periods: int, mesh_frequency_Hz: float,
+                     signals=SPECTRAL_SIGNALS) -> dict[str, float]:
+    """Harmonic amplitudes at mesh orders 1…3 (exact bins) and the 3 largest spectral peaks
+    (any order, sub-harmonics included) of each signal, from the sampled steady record.
+
+    ``{c}_h{k}_amp`` (unit of c), ``{c}_peak{j}_order`` (1), ``{c}_peak{j}_amp`` (unit of c);
+    NaN without a record or where fewer peaks stand above 1e-6 of the largest.
+    """
+    out = {f"{c}_h{k}_amp": np.nan for c in signals for k in range(1, N_HARMONICS + 1)}
+    out.update({f"{c}_peak{j}_{q}": np.nan for c in signals for j in range(1, 4) for q in ("order", "amp")})
     if steady is None:
         return out
     dt = grid_dt(steady["t_s"].to_numpy(dtype=float))
     if whole_periods(len(steady), dt, mesh_frequency_Hz) != n_periods:
         raise ValueError("the steady record does not span the statistics window")
-    delta = steady["delta_m"].to_numpy(dtype=float)
-    amp, _ = _rfft_amplitude(delta)
-    for k in range(1, N_HARMONICS + 1):
-        bin_k = k * n_periods  # exact bin of mesh order k: the record is M whole periods
-        out[f"delta_m_h{k}_amp"] = float(amp[bin_k]) if bin_k < amp.size else np.nan
-    peaks = dominant_peaks(delta, dt, mesh_frequency_Hz, n_peaks=3)
-    for j in range(min(3, len(peaks))):
-        out[f"delta_m_peak{j + 1}_order"] = float(peaks["mesh_order"].iloc[j])
-        out[f"delta_m_peak{j + 1}_amp"] = float(peaks["amplitude"].iloc[j])
+    for c in signals:
+        x = steady[c].to_numpy(dtype=float)
+        amp, _ = _rfft_amplitude(x)
+        for k in range(1, N_HARMONICS + 1):
+            bin_k = k * n_periods  # exact bin of mesh order k: the record is M whole periods
+            out[f"{c}_h{k}_amp"] = float(amp[bin_k]) if bin_k < amp.size else np.nan
+        peaks = dominant_peaks(x, dt, mesh_frequency_Hz, n_peaks=3)
+        for j in range(min(3, len(peaks))):
+            out[f"{c}_peak{j + 1}_order"] = float(peaks["mesh_order"].iloc[j])
+            out[f"{c}_peak{j + 1}_amp"] = float(peaks["amplitude"].iloc[j])
     return out
 
 
@@ -139,7 +150,7 @@ def analyse_run(periods: pd.DataFrame, section: pd.DataFrame, mesh_frequency_Hz:
     ``n_periods`` = M defaults to every tracked period from the transient's end.
     ``steady`` (the sampled record of exactly those periods, e.g. from
     :func:`~coatgear.analysis.steady.trim_transient`) only feeds the spectral
-    columns (:data:`SPECTRAL_COLUMNS`, NaN without it); ``samples_per_period`` is
+    columns (:data:`SPECTRAL_COLUMNS`: harmonics and peaks of δ and x_p, NaN without it); ``samples_per_period`` is
     reported (0 if not given). Column names and units: docs/outputs.md, metrics.
     """
     win = window_periods(periods, transient_periods, n_periods, mesh_frequency_Hz)
@@ -166,7 +177,7 @@ def analyse_run(periods: pd.DataFrame, section: pd.DataFrame, mesh_frequency_Hz:
     row["frac_back_contact"] = float(a["t_back_s"].sum()) / t_total
     row["frac_double_contact"] = float(a["t_double_s"].sum()) / t_total
     row["backlash_events"] = int(round(a["backlash_events"].sum()))
-    row.update(_spectral(steady, m, mesh_frequency_Hz))
+    row.update(spectral_metrics(steady, m, mesh_frequency_Hz))
 
     settle_cols = tuple(dict.fromkeys(SETTLE_COLUMNS + tuple(STATE_PAIRS[b][0] for b in PERIODICITY_BASES)))
     t_per = a["t_tracked_s"]

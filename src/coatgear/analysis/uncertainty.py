@@ -80,3 +80,8 @@ def metric_uncertainty(table, geom, params, solver, transient_periods: int | Non
         bound = method_bound(key, a, solver.rtol, atol_m, atol_N, w0)
         out[key] = abs(a - b) + bound
     return (out, row, fine) if return_rows else out
+
+
+def uncertainty_columns(uncertainty: dict) -> dict:
+    """{metric: u} → {``<metric>_unc``: u}: the summary/claims convention (an absolute value, the metric's unit)."""
+    return {f"{k}_unc": float(v) for k, v in uncertainty.items()}
