@@ -209,7 +209,8 @@ def test_means_rms_and_p2p_match_an_independent_tight_reference(paper_geometry, 
 @pytest.mark.parametrize("params", [PAPER, IMPACTING], ids=["paper", "impacting"])
 def test_metric_uncertainty_covers_the_actual_error(paper_geometry, smooth_table, params):
     """The estimate at rtol must cover the difference to a run at rtol/1000 (the 'truth' here)."""
-    from coatgear.analysis import UNCERTAINTY_METRICS, analyse_run, metric_uncertainty
+    from coatgear.analysis import analyse_run
+    from coatgear.analysis.uncertainty import UNCERTAINTY_METRICS, metric_uncertainty, uncertainty_columns
 
     solver = SolverSettings(span_mesh_periods=40, rtol=1e-6)
     unc, row, _ = metric_uncertainty(smooth_table, paper_geometry, params, solver, 20, return_rows=True)
@@ -223,5 +224,4 @@ def test_metric_uncertainty_covers_the_actual_error(paper_geometry, smooth_table
     loose = metric_uncertainty(smooth_table, paper_geometry, params, SolverSettings(span_mesh_periods=40, rtol=1e-4), 20)
     assert loose["delta_m_p2p"] > 10 * unc["delta_m_p2p"]
     assert unc["delta_m_p2p"] < 1e-4 * row["delta_m_p2p"]
-    from coatgear.analysis import uncertainty_columns
     assert uncertainty_columns(unc)["y_p_m_p2p_unc"] == unc["y_p_m_p2p"]

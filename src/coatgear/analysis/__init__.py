@@ -3,6 +3,9 @@
 Transient trimming, stationarity check, Poincaré sections, amplitude spectra over whole
 mesh periods, phase-portrait data, periodicity classification and summary metrics.
 Pure functions on pandas DataFrames with the dynamics-stage column names (SI units).
+The numerical uncertainty of the metrics, which re-runs the dynamics, is in
+:mod:`coatgear.analysis.uncertainty` (imported by name: not re-exported here, so
+the analysis code does not depend on the dynamics code).
 """
 
 from ._common import RESPONSE_UNITS, STATE_PAIRS, column_unit
@@ -14,7 +17,6 @@ from .spectrum import (amplitude_spectrum, dominant_peaks, harmonic_peaks, spect
                        whole_periods)
 from .steady import (check_settled, check_settled_periods, phase_portrait, poincare, poincare_points,
                      trim_transient)
-from .uncertainty import UNCERTAINTY_METRICS, method_bound, metric_uncertainty, uncertainty_columns
 from .summary import (BOOKKEEPING_COLUMNS, SPECTRAL_COLUMNS, SPECTRAL_SIGNALS, analyse, analyse_run,
                       spectral_metrics, transient_periods_of, window_periods, window_stats)
 
@@ -26,6 +28,5 @@ __all__ = [
     "line_fraction", "metrics", "signal_stats", "analyse_response", "write_analysis",
     "product_units", "check_settled_periods", "analyse", "analyse_run", "transient_periods_of",
     "window_periods", "window_stats", "combined_label", "BOOKKEEPING_COLUMNS", "SPECTRAL_COLUMNS",
-    "UNCERTAINTY_METRICS", "method_bound", "metric_uncertainty", "uncertainty_columns",
     "SPECTRAL_SIGNALS", "spectral_metrics",
 ]
