@@ -13,6 +13,17 @@ enters only as the known forcing −ë = ω_e² e(t) of the v equation (one sine
 right-hand side instead of a sine and a cosine). :func:`to_kernel_state` and
 :func:`from_kernel_state` convert at the boundary; everything outside the
 kernel sees u.
+
+Exact per-period statistics (:func:`integrate_stats`): over every accepted step
+of a tracked mesh period the kernel finds the minimum and maximum of each
+metric signal on the step's continuous extension — the order-4 dense output of
+Dormand & Prince (Shampine 1986; Hairer, Nørsett & Wanner, *Solving ODEs I*,
+§II.6) — at the step ends (one-sided limits: the discrete state is the step's
+own) and at the interior stationary points (sign changes of the derivative,
+refined on the polynomial), and integrates the signal and its square over the
+step: in closed form on the same polynomial for the signals linear in the state,
+by the step's own 5th-order quadrature of the stage values for the mesh force W.
+Extrema, means and RMS are then independent of the output grid.
 """
 
 from __future__ import annotations
@@ -62,6 +73,30 @@ N_WORK = 11  # entries mesh_state fills
 
 # Contact modes of the backlash dead zone, Eq. (7).
 MODE_DRIVE, MODE_APART, MODE_BACK = 1, 0, -1
+
+# --- exact per-period statistics (integrate_stats) --------------------------
+# Metric signals. The first N_POLY are linear in the state, so on a step each is
+# the quartic dense polynomial; f(δ) (Eq. 7) and W (Eq. 5, total normal force)
+# depend on the contact mode and the stiffness as well.
+SIG_XP, SIG_YP, SIG_XG, SIG_YG, SIG_DELTA, SIG_XP_DOT, SIG_YP_DOT, SIG_DELTA_DOT, SIG_F, SIG_W = range(10)
+N_SIG = 10
+N_POLY = 8
+# Columns of one period's row: per signal (min, max, ∫x dt, ∫x² dt), then times.
+ST_MIN, ST_MAX, ST_INT, ST_INT2 = 0, 1, 2, 3
+COL_T_APART = 4 * N_SIG  # s with the teeth apart (mode 0)
+COL_T_BACK = COL_T_APART + 1  # s in back-side contact
+COL_T_DOUBLE = COL_T_APART + 2  # s with two pairs in the contact zone
+COL_T_TRACKED = COL_T_APART + 3  # s integrated (= T_m for a complete period)
+COL_EVENTS = COL_T_APART + 4  # backlash events located in the period
+N_PCOL = COL_T_APART + 5
+# Interior nodes on [0, 1] (3-point Gauss–Legendre) at which the derivative's sign is
+# checked between the step ends; GL_W is kept for callers that integrate on them.
+GL_X = np.array([0.5 - 0.5 * np.sqrt(0.6), 0.5, 0.5 + 0.5 * np.sqrt(0.6)])
+GL_W = np.array([5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0])
+N_NODES = GL_X.shape[0] + 2  # with the two step ends
+# ∫₀¹ θ^(i+j) dθ = 1/(i+j+1): ∫ p² of p = Σ a_i θ^i is aᵀ H a
+HILBERT5 = 1.0 / (np.arange(5)[:, None] + np.arange(5)[None, :] + 1.0)
+ROOT_ITER = 60
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -183,6 +218,12 @@ def dp_step(t, y, h, f0, p, curve, nper, in1, lam0, lam1, mode, k_stages, y_new,
 
     Fills the 7 stages and y_new; returns the scaled RMS error norm.
     """
+    return dp_step_w(t, y, h, f0, p, curve, nper, in1, lam0, lam1, mode, k_stages, y_new, ytmp, work, np.empty(7))
+
+
+@njit(cache=True, error_model="numpy")
+def dp_step_w(t, y, h, f0, p, curve, nper, in1, lam0, lam1, mode, k_stages, y_new, ytmp, work, w_stage):
+    """:func:`dp_step`, also recording the total mesh force W of stages 1 … 6 in w_stage[1:7]."""
     n = y.shape[0]
     for i in range(n):
         k_stages[0, i] = f0[0, i]
@@ -193,6 +234,7 @@ def dp_step(t, y, h, f0, p, curve, nper, in1, lam0, lam1, mode, k_stages, y_new,
                 acc += DP_A[s, j] * k_stages[j, i]
             ytmp[i] = y[i] + h * acc
         rhs(t + DP_C[s] * h, ytmp, p, curve, nper, in1, lam0, lam1, mode, work, k_stages, s)
+        w_stage[s] = work[4] + work[5]
         if s == 6:
             for i in range(n):
                 y_new[i] = ytmp[i]
@@ -221,6 +263,264 @@ def dense_eval(y, h, k_stages, theta, out):
         for s in range(7):
             acc += k_stages[s, i] * (DP_P[s, 0] * q0 + DP_P[s, 1] * q1 + DP_P[s, 2] * q2 + DP_P[s, 3] * q3)
         out[i] = y[i] + h * acc
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def stiffness_slope_at(curve, p, zone, s_m):
+    """Pair stiffness and its slope dk/ds at s, from the same spline cell as :func:`stiffness_at`."""
+    x = (s_m - p[P_ZORIGIN + zone]) * p[P_INV_DS]
+    n_cells = int(p[P_ZCELLS + zone])
+    i = int(np.floor(x))
+    if i < 0:
+        i = 0
+    elif i > n_cells - 1:
+        i = n_cells - 1
+    f = x - i
+    c0, c1, c2, c3 = curve[zone, i, 0], curve[zone, i, 1], curve[zone, i, 2], curve[zone, i, 3]
+    return c0 + f * (c1 + f * (c2 + f * c3)), (c1 + f * (2.0 * c2 + 3.0 * f * c3)) * p[P_INV_DS]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def poly_val(poly, sig, th):
+    """Value of polynomial signal ``sig`` at θ on the current step (coefficients a0 … a4 in θ)."""
+    return poly[sig, 0] + th * (poly[sig, 1] + th * (poly[sig, 2] + th * (poly[sig, 3] + th * poly[sig, 4])))
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def poly_der(poly, sig, th):
+    """d/dθ of :func:`poly_val`."""
+    return poly[sig, 1] + th * (2.0 * poly[sig, 2] + th * (3.0 * poly[sig, 3] + th * 4.0 * poly[sig, 4]))
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def poly_der2(poly, sig, th):
+    """d²/dθ² of :func:`poly_val`."""
+    return 2.0 * poly[sig, 2] + th * (6.0 * poly[sig, 3] + th * 12.0 * poly[sig, 4])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def force_at(p, curve, poly, th, h, phase_t, in1, mode):
+    """Total normal mesh force W (Eq. 5, as :func:`mesh_state`) and dW/dθ on the dense output.
+
+    δ from the position polynomial, δ̇ from the velocity polynomial (the states the
+    right-hand side would see); the derivative is the exact derivative of this W(θ).
+    """
+    if mode == MODE_APART:
+        return 0.0, 0.0
+    t_mesh = p[P_TMESH]
+    s0 = p[P_SSTART] + (phase_t + th * h / t_mesh) * p[P_PB]
+    if in1 > 0.0:
+        k0, dk0 = stiffness_slope_at(curve, p, ZONE_DOUBLE, s0)
+        k1, dk1 = stiffness_slope_at(curve, p, ZONE_LEAVING, s0 + p[P_PB])
+    else:
+        k0, dk0 = stiffness_slope_at(curve, p, ZONE_SINGLE, s0)
+        k1, dk1 = 0.0, 0.0
+    k_mesh = k0 + k1
+    dk_dth = (dk0 + dk1) * p[P_PB] * h / t_mesh
+    d = poly_val(poly, SIG_DELTA, th)
+    f = d - p[P_B] if mode == MODE_DRIVE else d + p[P_B]
+    cm = p[P_CM]
+    w = k_mesh * f + cm * poly_val(poly, SIG_DELTA_DOT, th)
+    dw = dk_dth * f + k_mesh * poly_der(poly, SIG_DELTA, th) + cm * poly_der(poly, SIG_DELTA_DOT, th)
+    return w, dw
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def poly_stationary(poly, sig, a, b, ga):
+    """Root of d/dθ poly in [a, b] (derivative ga at a, opposite sign at b): safeguarded Newton."""
+    x = 0.5 * (a + b)
+    for _ in range(ROOT_ITER):
+        g = poly_der(poly, sig, x)
+        if g == 0.0:
+            return x
+        if (g > 0.0) == (ga > 0.0):
+            a = x
+        else:
+            b = x
+        g2 = poly_der2(poly, sig, x)
+        x_new = x - g / g2 if g2 != 0.0 else 0.5 * (a + b)
+        if not (a < x_new < b):
+            x_new = 0.5 * (a + b)
+        if abs(x_new - x) < 1e-14 or b - a < 1e-14:
+            return x_new
+        x = x_new
+    return x
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def force_stationary(p, curve, poly, h, phase_t, in1, mode, a, b, ga, gb):
+    """Root of dW/dθ in [a, b] with ga, gb of opposite signs: Illinois regula falsi."""
+    side = 0
+    x = a
+    x_old = b
+    for _ in range(ROOT_ITER):
+        x = b - gb * (b - a) / (gb - ga)
+        if not (a < x < b):
+            x = 0.5 * (a + b)
+        if abs(x - x_old) < 1e-13:
+            return x
+        x_old = x
+        _, gx = force_at(p, curve, poly, x, h, phase_t, in1, mode)
+        if gx == 0.0 or b - a < 1e-13:
+            return x
+        if (gx > 0.0) == (gb > 0.0):
+            b, gb = x, gx
+            if side == -1:
+                ga *= 0.5
+            side = -1
+        else:
+            a, ga = x, gx
+            if side == 1:
+                gb *= 0.5
+            side = 1
+    return x
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _set_poly(poly, sig, a0, comp, i, sign):
+    poly[sig, 0] = a0
+    for j in range(4):
+        poly[sig, 1 + j] = sign * comp[i, j]
+
+
+@njit(cache=True, error_model="numpy")
+def step_stats(h, y, k_stages, p, curve, phase_t, in1, mode, poly, comp, stats, k, w_stage):
+    """Add one accepted step [t, t + h] to row k of the period statistics (columns ST_*, COL_*).
+
+    Per signal: min and max over the step's dense output — at both ends, with this
+    step's discrete state (the one-sided limits at breakpoints and events), and at
+    every interior zero of the derivative found as a sign change between the ends
+    and the Gauss nodes — and the integrals ∫x dt, ∫x² dt. For the signals linear
+    in the state the dense output is a quartic in θ: integrals in closed form. For
+    W (``w_stage``: W at the 7 stages, stage 0 at (t, y)) the integrals are the
+    step's own Dormand–Prince quadrature h Σ b_s W_s, h Σ b_s W_s² — the 5th-order
+    solution of z′ = W, z′ = W² integrated along (so as accurate as the state) —
+    and the extremum search on the dense output runs only where the stage values
+    come within their own spread of the period's running extremes.
+    ``phase_t`` is the mesh phase at t on the step's branch (as in :func:`rhs`).
+    """
+    n = y.shape[0]
+    # dense output y(θ) = y + h Σ_s k_s Σ_j P[s, j] θ^(j+1) (Shampine 1986; DP_P[1] = 0)
+    for i in range(n):
+        if i == 7:
+            continue  # ẋ_g: not a metric signal
+        c1 = c2 = c3 = c4 = 0.0
+        for s in range(7):
+            if s == 1:
+                continue
+            ks = k_stages[s, i]
+            c1 += ks * DP_P[s, 0]
+            c2 += ks * DP_P[s, 1]
+            c3 += ks * DP_P[s, 2]
+            c4 += ks * DP_P[s, 3]
+        comp[i, 0] = h * c1
+        comp[i, 1] = h * c2
+        comp[i, 2] = h * c3
+        comp[i, 3] = h * c4
+    _set_poly(poly, SIG_XP, y[0], comp, 0, 1.0)
+    _set_poly(poly, SIG_YP, y[1], comp, 1, 1.0)
+    _set_poly(poly, SIG_XG, y[2], comp, 2, 1.0)
+    _set_poly(poly, SIG_YG, y[3], comp, 3, 1.0)
+    _set_poly(poly, SIG_XP_DOT, y[5], comp, 5, 1.0)
+    _set_poly(poly, SIG_YP_DOT, y[6], comp, 6, 1.0)
+    poly[SIG_DELTA, 0] = y[1] - y[3] + y[4]
+    poly[SIG_DELTA_DOT, 0] = y[6] - y[8] + y[9]
+    for j in range(4):
+        poly[SIG_DELTA, 1 + j] = comp[1, j] - comp[3, j] + comp[4, j]
+        poly[SIG_DELTA_DOT, 1 + j] = comp[6, j] - comp[8, j] + comp[9, j]
+    d_lo = d_hi = 0.0
+    d_i1 = d_i2 = 0.0
+    for sig in range(N_POLY):
+        c = 4 * sig
+        a0 = poly[sig, 0]
+        lo = a0
+        hi = a0
+        v1 = a0 + poly[sig, 1] + poly[sig, 2] + poly[sig, 3] + poly[sig, 4]
+        lo = min(lo, v1)
+        hi = max(hi, v1)
+        # |p(θ) − a0| <= Σ|a_j| on [0, 1]: search the interior only if the step could
+        # reach beyond the period's running extremes (or δ's own, which f(δ) needs)
+        reach = abs(poly[sig, 1]) + abs(poly[sig, 2]) + abs(poly[sig, 3]) + abs(poly[sig, 4])
+        if sig == SIG_DELTA or a0 - reach < stats[k, c + ST_MIN] or a0 + reach > stats[k, c + ST_MAX]:
+            g_prev = poly[sig, 1]
+            th_prev = 0.0
+            for j in range(GL_X.shape[0] + 1):
+                th = GL_X[j] if j < GL_X.shape[0] else 1.0
+                g = poly_der(poly, sig, th)
+                if (g > 0.0 and g_prev < 0.0) or (g < 0.0 and g_prev > 0.0):
+                    x = poly_stationary(poly, sig, th_prev, th, g_prev)
+                    v = poly_val(poly, sig, x)
+                    lo = min(lo, v)
+                    hi = max(hi, v)
+                g_prev, th_prev = g, th
+        # ∫₀¹ p dθ and ∫₀¹ p² dθ of p = Σ a_j θ^j, exactly
+        i1 = 0.0
+        i2 = 0.0
+        for a in range(5):
+            pa = poly[sig, a]
+            i1 += pa * HILBERT5[0, a]
+            acc = 0.5 * pa * HILBERT5[a, a]
+            for b in range(a + 1, 5):
+                acc += poly[sig, b] * HILBERT5[a, b]
+            i2 += 2.0 * pa * acc
+        stats[k, c + ST_MIN] = min(stats[k, c + ST_MIN], lo)
+        stats[k, c + ST_MAX] = max(stats[k, c + ST_MAX], hi)
+        stats[k, c + ST_INT] += h * i1
+        stats[k, c + ST_INT2] += h * i2
+        if sig == SIG_DELTA:
+            d_lo, d_hi, d_i1, d_i2 = lo, hi, i1, i2
+    # f(δ) of Eq. (7): δ ∓ b on the step's contact branch, 0 apart
+    c = 4 * SIG_F
+    if mode == MODE_APART:
+        f_lo = f_hi = f_i1 = f_i2 = 0.0
+    else:
+        sh = -p[P_B] if mode == MODE_DRIVE else p[P_B]
+        f_lo, f_hi = d_lo + sh, d_hi + sh
+        f_i1 = d_i1 + sh
+        f_i2 = d_i2 + 2.0 * sh * d_i1 + sh * sh
+    stats[k, c + ST_MIN] = min(stats[k, c + ST_MIN], f_lo)
+    stats[k, c + ST_MAX] = max(stats[k, c + ST_MAX], f_hi)
+    stats[k, c + ST_INT] += h * f_i1
+    stats[k, c + ST_INT2] += h * f_i2
+    # W: integrals from the stages; extrema at the ends (stage 0 and 6 are (t, y) and (t + h, y_new))
+    # and, where the step could reach the running extremes, at interior stationary points
+    c = 4 * SIG_W
+    w_i1 = w_i2 = 0.0
+    w_slo = w_shi = w_stage[0]
+    for s in range(7):
+        ws = w_stage[s]
+        w_i1 += DP_B[s] * ws
+        w_i2 += DP_B[s] * ws * ws
+        w_slo = min(w_slo, ws)
+        w_shi = max(w_shi, ws)
+    w_lo = min(w_stage[0], w_stage[6])
+    w_hi = max(w_stage[0], w_stage[6])
+    spread = w_shi - w_slo
+    if mode != MODE_APART and (w_slo - spread < stats[k, c + ST_MIN] or w_shi + spread > stats[k, c + ST_MAX]):
+        w_prev, g_prev = force_at(p, curve, poly, 0.0, h, phase_t, in1, mode)
+        th_prev = 0.0
+        for j in range(GL_X.shape[0] + 1):
+            th = GL_X[j] if j < GL_X.shape[0] else 1.0
+            w, g = force_at(p, curve, poly, th, h, phase_t, in1, mode)
+            w_lo = min(w_lo, w)
+            w_hi = max(w_hi, w)
+            if (g > 0.0 and g_prev < 0.0) or (g < 0.0 and g_prev > 0.0):
+                x = force_stationary(p, curve, poly, h, phase_t, in1, mode, th_prev, th, g_prev, g)
+                wx, _ = force_at(p, curve, poly, x, h, phase_t, in1, mode)
+                w_lo = min(w_lo, wx)
+                w_hi = max(w_hi, wx)
+            th_prev, g_prev = th, g
+    stats[k, c + ST_MIN] = min(stats[k, c + ST_MIN], w_lo)
+    stats[k, c + ST_MAX] = max(stats[k, c + ST_MAX], w_hi)
+    stats[k, c + ST_INT] += h * w_i1
+    stats[k, c + ST_INT2] += h * w_i2
+    stats[k, COL_T_TRACKED] += h
+    if mode == MODE_APART:
+        stats[k, COL_T_APART] += h
+    elif mode == MODE_BACK:
+        stats[k, COL_T_BACK] += h
+    if in1 > 0.0:
+        stats[k, COL_T_DOUBLE] += h
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -267,6 +567,23 @@ def integrate(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, mode_ou
     Returns a status code (STATUS_*); counters = (accepted, rejected, rhs
     evaluations, events, last t reached, output samples written).
     """
+    return integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, mode_out, counters,
+                           1 << 62, np.empty((0, N_PCOL)), np.empty((0, N_STATE)))
+
+
+@njit(cache=True, error_model="numpy")
+def integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, mode_out, counters,
+                    stats_from, period_stats, section_out):
+    """:func:`integrate`, plus exact statistics of every mesh period k >= stats_from.
+
+    ``period_stats[k]`` (k < period_stats.shape[0], N_PCOL columns) accumulates
+    :func:`step_stats` over the steps of period k (initialise min to +inf, max to
+    −inf, the rest to 0); every mesh phase 0 is a breakpoint, so steps never
+    straddle a period boundary (p[P_PHI0] must be 0). ``section_out[k]`` receives
+    the kernel state at t = k·T_m (the step end there), k < section_out.shape[0].
+    The integration itself — steps, events, samples — is the same as without
+    statistics.
+    """
     n = N_STATE
     y = y0.copy()
     y_new = np.empty(n)
@@ -299,6 +616,13 @@ def integrate(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, mode_ou
         states_out[0, i] = y[i]
     mode_out[0] = mode
     i_out = 1
+    poly = np.empty((N_POLY, 5))
+    comp = np.zeros((N_STATE, 4))
+    w_stage = np.zeros(7)
+    if section_out.shape[0] > 0:
+        for i in range(n):
+            section_out[0, i] = y[i]
+    n_stat_rows = period_stats.shape[0]
 
     h = p[P_H0] if p[P_H0] > 0.0 else 1e-3 * t_mesh
     h_min = 1e-12 * t_mesh
@@ -321,6 +645,7 @@ def integrate(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, mode_ou
             need_f0 = True
         if need_f0:
             rhs(t, y, p, curve, nper, in1, lam0, lam1, mode, work, f0, 0)
+            w_stage[0] = work[4] + work[5]
             n_rhs += 1
             need_f0 = False
         if t_bp - t < h_min:
@@ -337,7 +662,7 @@ def integrate(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, mode_ou
         if t + h > t_end:
             h = t_end - t
             hit_bp = False
-        err = dp_step(t, y, h, f0, p, curve, nper, in1, lam0, lam1, mode, k_stages, y_new, ytmp, work)
+        err = dp_step_w(t, y, h, f0, p, curve, nper, in1, lam0, lam1, mode, k_stages, y_new, ytmp, work, w_stage)
         n_rhs += 6
         if not np.isfinite(err):
             err = 1e10
@@ -369,12 +694,24 @@ def integrate(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, mode_ou
                     break
             h_used = max(hi * h, h_min)
             if h_used < h:
-                dp_step(t, y, h_used, f0, p, curve, nper, in1, lam0, lam1, mode, k_stages, y_new, ytmp, work)
+                dp_step_w(t, y, h_used, f0, p, curve, nper, in1, lam0, lam1, mode, k_stages, y_new, ytmp, work,
+                          w_stage)
                 n_rhs += 6
                 hit_bp = False
             t_new = t + h_used
             d_new = delta_of(t_new, y_new, p)
             n_evt += 1
+        # exact statistics of this step on its dense output
+        k_per = int(np.floor((t + 0.5 * h_used) / t_mesh))
+        if k_per >= stats_from and k_per < n_stat_rows:
+            step_stats(h_used, y, k_stages, p, curve, phi0 + t / t_mesh - nper, in1, mode, poly, comp,
+                       period_stats, k_per, w_stage)
+            if new_mode != mode:
+                period_stats[k_per, COL_EVENTS] += 1.0
+        k_end = int(np.floor(t_new / t_mesh + 0.5))
+        if 0 < k_end < section_out.shape[0] and abs(t_new - k_end * t_mesh) <= 1e-9 * t_mesh:
+            for i in range(n):
+                section_out[k_end, i] = y_new[i]
         # outputs in (t, t_new]; the slack keeps the last sample, whose time i·dt_out can
         # round one ulp past t_end = n_periods·T_m
         while i_out < n_out and i_out * dt_out <= t_new + 1e-9 * dt_out:
@@ -400,6 +737,7 @@ def integrate(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, mode_ou
         elif not hit_bp:
             for i in range(n):
                 f0[0, i] = k_stages[6, i]
+            w_stage[0] = w_stage[6]
         if h_used == h:
             h = max(h * factor, h_free) if h < h_free else h * factor
         # health checks (δ at the end of the step: t_new == t up to the breakpoint snap)
