@@ -83,7 +83,7 @@ def _hashes_after_editing(tmp_path, monkeypatch, relative: str | None) -> dict:
 @pytest.mark.parametrize("relative, expected", [
     ("report/claims.py", {"report"}),
     ("figures/paper.py", {"figures", "continuation_figures"}),
-    ("dynamics/kernel.py", {"dynamics", "sweep", "continuation"}),
+    ("dynamics/kernel.py", {"dynamics", "analysis", "sweep", "continuation"}),  # analysis re-runs at rtol/10
     ("stiffness/coating.py", {"stiffness", "sweep", "continuation"}),
     ("analysis/spectrum.py", {"analysis", "sweep"}),
     ("_version.py", set(STAGE_MODULES)),  # the version is written into every table

@@ -11,7 +11,11 @@ from pathlib import Path
 import pytest
 
 from coatgear.config import plan_workflow, validate_config
-from coatgear.io import canonical_json, read_metadata
+from coatgear.io import canonical_json, read_metadata, read_table
+
+
+def read_table_columns(path) -> list[str]:
+    return list(read_table(path)[0].columns)
 from coatgear.stages.job import run_job
 
 CONFIG = {"solver": {"span_mesh_periods": 12, "samples_per_mesh_period": 16}, "stiffness": {"n_phase": 200},
@@ -32,7 +36,7 @@ def _run_isolated(code: str, cwd: Path) -> set[str]:
     return set(json.loads(out.stdout.strip().splitlines()[-1]))
 
 
-def test_stiffness_analysis_summary_jobs_import_neither_numba_nor_matplotlib(plan, tmp_path):
+def test_jobs_import_only_what_they_run(plan, tmp_path):
     case = plan.cases["uncoated"]
     spec = {"stiffness": canonical_json(case.stiffness_params), "dynamics": canonical_json(case.dynamics_params),
             "analysis": canonical_json(case.analysis_params)}
@@ -40,13 +44,17 @@ def test_stiffness_analysis_summary_jobs_import_neither_numba_nor_matplotlib(pla
                       f"run_stiffness({spec['stiffness']!r}, 'k', 'stiffness.parquet')")
     mods = _run_isolated(stiffness_code, tmp_path)
     assert "numba" not in mods and "matplotlib" not in mods and "scipy" not in mods
+    runs = {p: f"{p}.parquet" for p in ("response", "periods", "section")}
     mods = _run_isolated(f"from coatgear.stages.dynamics import run_dynamics\n"
-                         f"run_dynamics({spec['dynamics']!r}, 'd', 'stiffness.parquet', 'response.parquet')", tmp_path)
+                         f"run_dynamics({spec['dynamics']!r}, 'd', 'stiffness.parquet', {runs!r})", tmp_path)
     assert "numba" in mods and "matplotlib" not in mods
     outputs = {p: f"{p}.parquet" for p in ("steady", "poincare", "spectrum", "metrics")}
+    inputs = {**runs, "stiffness": "stiffness.parquet"}
     mods = _run_isolated(f"from coatgear.stages.analysis import run_analysis\n"
-                         f"run_analysis({spec['analysis']!r}, 'a', 'response.parquet', {outputs!r})", tmp_path)
-    assert "numba" not in mods and "matplotlib" not in mods
+                         f"run_analysis({spec['analysis']!r}, 'a', {inputs!r}, {outputs!r})", tmp_path)
+    assert "matplotlib" not in mods  # it re-runs the dynamics at rtol/10 for the uncertainty: numba is used
+    metrics = read_table_columns(tmp_path / "metrics.parquet")
+    assert "delta_m_p2p_unc" in metrics and "y_p_m_p2p_unc" in metrics
     summary_cases = {"uncoated": {"label": "u", "E_c_GPa": 210.0, "ingested": False, "thickness_um": 55.0,
                                   "stiffness_params": case.stiffness_params, "metrics": "metrics.parquet",
                                   "stiffness": "stiffness.parquet", "keys": {"stiffness": "k"}}}

@@ -8,7 +8,8 @@ import pytest
 from coatgear import io
 from coatgear.config import ConfigError, plan_cases, validate_config
 from coatgear.config.sweeps import apply_parameter, plan_sweep, plan_sweeps, sweep_values, with_defaults
-from coatgear.stages.sweep import combined_label, gather, run_batch
+from coatgear.analysis import combined_label
+from coatgear.stages.sweep import gather, run_batch
 
 
 def plan_all(cfg, plans):

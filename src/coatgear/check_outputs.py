@@ -43,7 +43,7 @@ def integrity_problems(results: Path) -> list[str]:
             continue
         rel = f.relative_to(results).parts
         if rel[0] == "store" and f.suffix == ".parquet":
-            key = rel[2] if rel[1] in ("analysis", "sweep") else f.stem
+            key = rel[2] if rel[1] in ("analysis", "dynamics", "sweep") else f.stem
             if read_metadata(f).get("key") != key:
                 out.append(f"{f}: its metadata key {read_metadata(f).get('key')!r} is not its content key {key!r}")
     return out
@@ -85,7 +85,7 @@ def problems(results: Path) -> list[str]:
         return out + [f"summary table cannot be read: {exc}"]
     if summary is not None:
         for case in summary["case"]:
-            for what in ("stiffness", "response", "steady", "poincare", "spectrum", "metrics"):
+            for what in ("stiffness", "response", "periods", "steady", "poincare", "spectrum", "metrics"):
                 if not (results / "cases" / case / f"{what}.parquet").is_file():
                     out.append(f"case {case!r}: missing {what}.parquet")
     else:

@@ -1,6 +1,6 @@
 rule analyse:
     input:
-        response=response_of_analysis,
+        unpack(inputs_of_analysis),
     output:
         **{p: f"results/store/analysis/{{akey}}/{p}.parquet" for p in PRODUCTS},
     params:

@@ -31,8 +31,9 @@ SWEEPS_FULL = PLAN.sweeps["sweeps_full"]
 ALL_SWEEP_SPECS = {**SWEEPS.specs, **SWEEPS_FULL.specs}
 ALL_BATCHES = {**SWEEPS.batches, **SWEEPS_FULL.batches}
 ALL_CHUNKS = {**SWEEPS.chunks, **SWEEPS_FULL.chunks}
+DYNAMICS_PRODUCTS = ("response", "periods", "section")
 PRODUCTS = ("steady", "poincare", "spectrum", "metrics")
-CASE_FILES = ("stiffness", "response") + PRODUCTS
+CASE_FILES = ("stiffness", "response", "periods") + PRODUCTS
 NUMBA_STAMP = f"results/store/numba/{source_hash('dynamics')}.done"
 
 
@@ -67,8 +68,8 @@ def store_path(case, what):
     p = CASES[case]
     if what == "stiffness":
         return f"results/store/stiffness/{p.stiffness_key}.parquet"
-    if what == "response":
-        return f"results/store/response/{p.dynamics_key}.parquet"
+    if what in DYNAMICS_PRODUCTS:
+        return f"results/store/dynamics/{p.dynamics_key}/{what}.parquet"
     return f"results/store/analysis/{p.analysis_key}/{what}.parquet"
 
 
@@ -78,7 +79,7 @@ def case_files():
 
 def store_files():
     """Every keyed store file of the cases and of the small sweeps (targets too: a deleted one is rebuilt)."""
-    files = {store_path(c, w) for c in CASES for w in CASE_FILES}
+    files = {store_path(c, w) for c in CASES for w in CASE_FILES + DYNAMICS_PRODUCTS}
     files |= {batch_file(b, w) for name in SWEEPS.specs for b in batches_of(name) for w in ("points", "poincare")}
     return sorted(files)
 
@@ -91,8 +92,11 @@ def stiffness_of_dynamics(wildcards):
     return f"results/store/stiffness/{PLAN.dynamics[wildcards.dkey]['stiffness_key']}.parquet"
 
 
-def response_of_analysis(wildcards):
-    return f"results/store/response/{PLAN.analysis[wildcards.akey]['dynamics_key']}.parquet"
+def inputs_of_analysis(wildcards):
+    dkey = PLAN.analysis[wildcards.akey]["dynamics_key"]
+    skey = PLAN.dynamics[dkey]["stiffness_key"]
+    return {**{w: f"results/store/dynamics/{dkey}/{w}.parquet" for w in DYNAMICS_PRODUCTS},
+            "stiffness": f"results/store/stiffness/{skey}.parquet"}
 
 
 def batch_file(key, what):

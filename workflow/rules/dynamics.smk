@@ -15,7 +15,7 @@ rule simulate:
         stiffness=stiffness_of_dynamics,
         numba=NUMBA_STAMP,
     output:
-        response="results/store/response/{dkey}.parquet",
+        **{w: f"results/store/dynamics/{{dkey}}/{w}.parquet" for w in DYNAMICS_PRODUCTS},
     params:
         spec=lambda wc: canonical(PLAN.dynamics[wc.dkey]),
         cases=lambda wc: names_of(wc.dkey),

@@ -90,6 +90,8 @@ def column_unit(name: str) -> str:
     Derived columns inherit the unit of the response column they start with
     (``delta_m_p2p`` → m, ``W_N_amp`` → N, ``settle_y_p_m_tol`` → m).
     """
+    if name.endswith("_unc"):  # a numerical uncertainty has its metric's unit
+        return column_unit(name.removesuffix("_unc"))
     if name in _EXACT_UNITS:
         return _EXACT_UNITS[name]
     if name in RESPONSE_UNITS:

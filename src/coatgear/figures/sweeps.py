@@ -88,7 +88,12 @@ _DIRECTION_TEXT = {"up": "sweep up", "down": "sweep down", "none": "single pass"
 _DIRECTION_ORDER = {"up": 0, "down": 1, "none": 2}
 
 #: Natural-frequency columns and their label subscripts.
-_FNAT_COLUMNS = (("f_nat_1_Hz", "1"), ("f_nat_2_Hz", "2"), ("f_nat_3_Hz", "3"))
+#: (column, label) of the linearised frequencies drawn on a mesh-frequency axis. The damped modes
+#: are the resonances of the damped system (with the paper's support damping only the mesh mode
+#: oscillates); their 1/2 and 1/3 mark the superharmonic resonances. The undamped frequencies
+#: are drawn for reference only, without fractions.
+_DAMPED_COLUMNS = (("f_damped_1_Hz", "d"), ("f_damped_2_Hz", "d2"))
+_FNAT_COLUMNS = (("f_nat_1_Hz", "n1"), ("f_nat_2_Hz", "n2"), ("f_nat_3_Hz", "n3"))
 #: Above this many dots the bifurcation cloud is rasterised inside the SVG (file size).
 _RASTER_DOTS = 20000
 
@@ -157,10 +162,10 @@ def _series_style(case_i: int, direction: str, n_cases: int) -> dict:
             "marker": _DIRECTION_MARKER.get(direction, "o")}
 
 
-def _natural_frequencies(points: pd.DataFrame) -> list[tuple[float, str]]:
-    """(median f_nat_k in Hz, subscript) of the natural-frequency columns present and finite."""
+def _natural_frequencies(points: pd.DataFrame, columns=_FNAT_COLUMNS) -> list[tuple[float, str]]:
+    """(median frequency in Hz, subscript) of the frequency columns present and finite."""
     out = []
-    for col, sub in _FNAT_COLUMNS:
+    for col, sub in columns:
         if col in points.columns:
             f = pd.to_numeric(points[col], errors="coerce").to_numpy(dtype=float)
             f = f[np.isfinite(f) & (f > 0)]
@@ -171,7 +176,8 @@ def _natural_frequencies(points: pd.DataFrame) -> list[tuple[float, str]]:
 
 def _resonance_lines(axes, points: pd.DataFrame, parameter: str, x_range: tuple[float, float],
                      label_ax=None) -> bool:
-    """Vertical lines at f_nat_k (dashed) and f_nat_k/2, f_nat_k/3 (dotted, lighter).
+    """Vertical lines at the damped modes f_d (dashed) and f_d/2, f_d/3 (dotted), and at the
+    undamped f_nk (dash-dot, light, no fractions).
 
     Only for mesh-frequency sweeps and only lines inside ``x_range``; ``label_ax`` gets the
     text labels above its top spine (a label too close to one already placed is skipped).
@@ -183,15 +189,19 @@ def _resonance_lines(axes, points: pd.DataFrame, parameter: str, x_range: tuple[
     span = hi - lo if hi > lo else max(abs(hi), 1.0)
     lines = []
     for order in (1, 2, 3):  # fundamentals first: they win the label space
-        for f, sub in _natural_frequencies(points):
+        for f, sub in _natural_frequencies(points, _DAMPED_COLUMNS):
             x = f / order
             if lo <= x <= hi:
-                text = f"$f_{{n{sub}}}$" if order == 1 else f"$f_{{n{sub}}}/{order}$"
+                text = f"$f_{{{sub}}}$" if order == 1 else f"$f_{{{sub}}}/{order}$"
                 lines.append((x, order, text))
+    for f, sub in _natural_frequencies(points):
+        if lo <= f <= hi:
+            lines.append((f, 0, f"$f_{{{sub}}}$"))
     placed: list[float] = []
     for x, order, text in lines:
-        style = ({"color": "0.3", "linestyle": "--", "linewidth": 0.7} if order == 1 else
-                 {"color": "0.6", "linestyle": ":", "linewidth": 0.7})
+        style = {0: {"color": "0.7", "linestyle": "-.", "linewidth": 0.6},
+                 1: {"color": "0.3", "linestyle": "--", "linewidth": 0.7}}.get(
+            order, {"color": "0.6", "linestyle": ":", "linewidth": 0.7})
         for ax in axes:
             ax.axvline(x, zorder=0.8, **style)
         if label_ax is not None and all(abs(x - p) > 0.045 * span for p in placed):
@@ -203,8 +213,9 @@ def _resonance_lines(axes, points: pd.DataFrame, parameter: str, x_range: tuple[
 
 def _resonance_legend_proxies(ax) -> None:
     """Legend entries for the resonance lines (no data drawn)."""
-    ax.plot([], [], color="0.3", linestyle="--", linewidth=0.7, label=r"Natural frequency $f_{nk}$ (linearised)")
-    ax.plot([], [], color="0.6", linestyle=":", linewidth=0.7, label=r"Superharmonic $f_{nk}/2$, $f_{nk}/3$")
+    ax.plot([], [], color="0.3", linestyle="--", linewidth=0.7, label=r"Damped mode $f_d$ (linearised, mean $k$)")
+    ax.plot([], [], color="0.6", linestyle=":", linewidth=0.7, label=r"Superharmonic $f_d/2$, $f_d/3$")
+    ax.plot([], [], color="0.7", linestyle="-.", linewidth=0.6, label=r"Undamped $f_{nk}$")
 
 
 def _titles(ax, letter: str | None, text: str | None, raised: bool) -> None:

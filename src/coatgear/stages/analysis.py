@@ -1,4 +1,4 @@
-"""Analysis stage: steady state, Poincaré section, spectrum and metrics of one response."""
+"""Analysis stage: steady state, Poincaré section, spectrum and metrics of one run, with their uncertainty."""
 
 from __future__ import annotations
 
@@ -6,20 +6,43 @@ from pathlib import Path
 from typing import Mapping
 
 from .. import io
+from ..config.convert import gear_pair_spec
+from ..config.convert_dynamics import dynamics_params, solver_settings
+from ..geometry import mesh_geometry
 from ._spec import as_params
 from .job import logger
 
 
-def run_analysis(spec: str | Mapping, key: str, response_path: str | Path, out_paths: Mapping[str, str | Path]) -> dict:
+def run_analysis(spec: str | Mapping, key: str, inputs: Mapping[str, str | Path],
+                 out_paths: Mapping[str, str | Path]) -> dict:
+    """The analysis products of one run and the numerical uncertainty of every metric.
+
+    ``inputs`` names the run's ``response``, ``periods`` and ``section`` tables and its
+    ``stiffness`` table. Metrics are exact on the dense output (independent of the
+    output grid); each metric ``m`` gets ``m_unc``, its change at a tenth of the
+    tolerance plus the local-error level (:func:`coatgear.analysis.uncertainty.metric_uncertainty`),
+    for which the run is repeated once at rtol/10.
+    """
     from ..analysis import analyse_response, write_analysis
+    from ..analysis.uncertainty import metric_uncertainty, uncertainty_columns
 
     params = as_params(spec)
-    response, r_meta = io.read_table(response_path)
+    response, r_meta = io.read_table(inputs["response"])
+    periods, _ = io.read_table(inputs["periods"])
+    section, _ = io.read_table(inputs["section"])
+    fraction = params["analysis"]["transient_fraction"]
     products = analyse_response(response, r_meta["samples_per_mesh_period"], r_meta["mesh_frequency_Hz"],
-                                r_meta["nominal_force_N"],
-                                transient_fraction=params["analysis"]["transient_fraction"])
-    m = products["metrics"].iloc[0]
-    logger.info(f"  {len(products['steady'])} steady samples; delta mean {m['delta_m_mean']:.6g} m, "
-                f"p2p {m['delta_m_p2p']:.6g} m; periodicity {m['delta_periodicity']}, settled {m['settled']}")
+                                r_meta["nominal_force_N"], transient_fraction=fraction, periods=periods,
+                                section=section)
+    row = products["metrics"].iloc[0].to_dict()
+    dyn = r_meta["params_resolved"]
+    table, _ = io.read_table(inputs["stiffness"])
+    uncertainty = metric_uncertainty(table, mesh_geometry(gear_pair_spec(dyn["gear_pair"])),
+                                     dynamics_params(dyn["operating"], dyn["dynamics"]),
+                                     solver_settings(dyn["solver"]), transient_fraction=fraction, row=row)
+    products["metrics"] = products["metrics"].assign(**uncertainty_columns(uncertainty))
+    logger.info(f"  {row['n_periods']} steady periods; delta mean {row['delta_m_mean']:.6g} "
+                f"± {uncertainty['delta_m_mean']:.2g} m, p2p {row['delta_m_p2p']:.6g} ± {uncertainty['delta_m_p2p']:.2g} m; "
+                f"periodicity {row['delta_periodicity']}, settled {row['settled']}")
     meta = {"stage": "analysis", "key": key, "params": params, "dynamics_key": r_meta["key"]}
     return write_analysis(products, {k: Path(v) for k, v in out_paths.items()}, meta)

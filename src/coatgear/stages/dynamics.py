@@ -13,20 +13,26 @@ from ._spec import as_params
 from .job import logger
 
 
-def run_dynamics(spec: str | Mapping, key: str, stiffness_path: str | Path, out_path: str | Path,
-                 cases: str = "") -> Path:
-    """Integrate the 6-DOF model of one dynamics spec over its stiffness table; write the response.
+DYNAMICS_PRODUCTS = ("response", "periods", "section")
 
-    ``cases`` (names sharing this key) only names the run in error messages: the
-    file itself carries no case name, since several cases may share it.
+
+def run_dynamics(spec: str | Mapping, key: str, stiffness_path: str | Path, out_paths: Mapping[str, str | Path],
+                 cases: str = "") -> dict:
+    """Integrate the 6-DOF model of one dynamics spec over its stiffness table; write its three tables.
+
+    ``out_paths`` names the files of ``response`` (sampled), ``periods`` (exact
+    statistics of every mesh period on the dense output) and ``section`` (the state
+    at every t = n T_m). ``cases`` (names sharing this key) only names the run in
+    error messages: the files carry no case name, since several cases may share them.
     """
-    from ..dynamics import simulate
+    from ..dynamics.simulate import period_units, run
 
     params = as_params(spec)
     table, s_meta = io.read_table(stiffness_path)
     geom = mesh_geometry(gear_pair_spec(params["gear_pair"]))
-    response, meta = simulate(table, geom, dynamics_params(params["operating"], params["dynamics"]),
-                              solver_settings(params["solver"]), case=cases or key)
+    result = run(table, geom, dynamics_params(params["operating"], params["dynamics"]),
+                 solver_settings(params["solver"]), case=cases or key, stats_from_period=0)
+    meta = dict(result.meta)
     meta.update({"key": key, "params_resolved": params, "stiffness_key": s_meta.get("key")})
     meta.pop("case")
     st = meta["stats"]
@@ -34,7 +40,10 @@ def run_dynamics(spec: str | Mapping, key: str, stiffness_path: str | Path, out_
                 f"{meta['samples_per_mesh_period']} samples per period, rtol {params['solver']['rtol']:g}")
     logger.info(f"  solver: {st['accepted_steps']} accepted steps, {st['rejected_steps']} rejected, "
                 f"{st['rhs_evaluations']} RHS evaluations, {st['backlash_events']} backlash events")
-    return io.write_table(response, out_path, meta)
+    tables = {"response": result.response, "periods": result.periods, "section": result.section}
+    units = {"response": meta["units"], "periods": period_units(), "section": meta["units"]}
+    return {name: io.write_table(tables[name], out_paths[name], {**meta, "product": name, "units": units[name]})
+            for name in DYNAMICS_PRODUCTS}
 
 
 def warm_numba() -> None:

@@ -23,69 +23,55 @@ from ..config.plan import content_hash
 from ..geometry import mesh_geometry
 from .job import logger
 
-LLE_ZERO_PER_PERIOD = 0.01  # |λ| below this per mesh period counts as zero
-
-
-def combined_label(poincare_label: str, lle_per_period: float) -> str:
-    """Periodicity from the Poincaré section and the largest Lyapunov exponent together.
-
-    A section that repeats with period n is period-n: the motion is observed to
-    be periodic, and a finite-time exponent above zero there marks a grazing or
-    bifurcation point where the estimate is not meaningful, not chaos. Without a
-    period, a positive exponent (> 0.01 per mesh period) means chaotic, a clearly
-    negative one a stable orbit not yet reached or of period > 8 ('unsettled'),
-    and λ ≈ 0 quasi-periodic. Without an exponent (NaN) the Poincaré label stands.
-    """
-    if not np.isfinite(lle_per_period) or poincare_label.startswith("period-"):
-        return poincare_label
-    if lle_per_period > LLE_ZERO_PER_PERIOD:
-        return "chaotic"
-    if lle_per_period < -LLE_ZERO_PER_PERIOD:
-        return "unsettled"
-    return "quasi-periodic"
+N_DAMPED = 2  # oscillatory damped modes reported per point (the paper's pair has one)
 
 
 def run_point(table: pd.DataFrame, geom, point: dict, y0: np.ndarray | None) -> tuple[dict, pd.DataFrame, np.ndarray]:
-    """Simulate one sweep point; return (metrics row, Poincaré rows, final state)."""
-    from ..analysis import classify_periodicity, poincare, trim_transient
-    from ..dynamics import simulate
-    from ..dynamics.linear import natural_frequencies_Hz
+    """Simulate one sweep point; return (metrics row, Poincaré rows, final state).
+
+    The metrics are the cases' (:func:`coatgear.analysis.analyse`, exact on the dense
+    output) over the periods after ``transient_mesh_periods``, plus the periodicity
+    combined with the largest Lyapunov exponent, and the linearised natural
+    frequencies (undamped, and the damped system's oscillatory modes).
+    """
+    from ..analysis import analyse, combined_label
+    from ..dynamics.linear import damped_modes, natural_frequencies_Hz
     from ..dynamics.lyapunov import gear_lyapunov
     from ..dynamics.params import pack
+    from ..dynamics.simulate import run
 
     st, dyn = point["settings"], point["dynamics"]
     params = dynamics_params(dyn["operating"], dyn["dynamics"])
     solver = solver_settings(dyn["solver"])
-    resp, meta = simulate(table, geom, params, solver, case=f"sweep point {point['key']}", y0=y0)
-    spp = solver.samples_per_mesh_period
-    steady = trim_transient(resp, spp, st["transient_mesh_periods"])
-    section = poincare(steady, spp)
-    d, dd = steady["delta_m"].to_numpy(), steady["delta_dot_m_per_s"].to_numpy()
-    w = steady["W_N"].to_numpy()
-    values = section[["delta_m", "delta_dot_m_per_s"]].to_numpy()
-    label = classify_periodicity(values, [max(np.ptp(d), 1e-15), max(np.ptp(dd), 1e-15)])
-    final = np.asarray(meta["final_state"])
+    d = st["transient_mesh_periods"]
+    result = run(table, geom, params, solver, case=f"sweep point {point['key']}", y0=y0, stats_from_period=d,
+                 keep_response=False)
+    metrics = analyse(result, d)
+    final = np.asarray(result.meta["final_state"])
     lle = np.nan
     if st["lyapunov"]:
         p, curve = pack(geom, params, solver, table)
         lle = gear_lyapunov(p, curve, final, st["lyapunov_periods"]).exponent_per_interval
-    poincare_label, label = label, combined_label(label, lle)
+    poincare_label = metrics["delta_periodicity"]
+    label = combined_label(poincare_label, lle)
     k_mean = float(table["k_mesh_N_per_m"].mean())
     f_nat = natural_frequencies_Hz(geom, params, k_mean)
-    period = int(label.split("-")[1]) if label.startswith("period-") else 0
+    oscillatory = [m for m in damped_modes(geom, params, k_mean) if m.oscillatory][:N_DAMPED]
+    damped = {}
+    for i in range(N_DAMPED):
+        mode = oscillatory[i] if i < len(oscillatory) else None
+        damped[f"f_damped_{i + 1}_Hz"] = float(mode.frequency_Hz) if mode else float("nan")
+        damped[f"zeta_damped_{i + 1}"] = float(mode.damping_ratio) if mode else float("nan")
     row = {
-        "point_key": point["key"],
-        "mesh_frequency_Hz": meta["mesh_frequency_Hz"], "speed_pinion_rad_per_s": params.speed_pinion_rad_per_s,
-        "delta_m_mean": float(d.mean()), "delta_m_p2p": float(np.ptp(d)), "delta_m_rms": float(np.std(d)),
-        "W_N_max": float(w.max()), "dynamic_factor": float(w.max() / meta["nominal_force_N"]),
-        "frac_teeth_apart": float(np.mean(steady["contact_state"].to_numpy() == 0)),
-        "frac_back_contact": float(np.mean(steady["contact_state"].to_numpy() == -1)),
-        "periodicity": label, "periodicity_poincare": poincare_label, "period": period,
-        "lle_per_period": float(lle),
-        "lle_per_s": float(lle * meta["mesh_frequency_Hz"]), "k_mesh_mean_N_per_m": k_mean,
-        **{f"f_nat_{i + 1}_Hz": float(f) for i, f in enumerate(f_nat)},
+        "point_key": point["key"], **metrics, "speed_pinion_rad_per_s": params.speed_pinion_rad_per_s,
+        "periodicity": label, "periodicity_poincare": poincare_label,
+        "period": int(label.split("-")[1]) if label.startswith("period-") else 0,
+        "lle_per_period": float(lle), "lle_per_s": float(lle * result.meta["mesh_frequency_Hz"]),
+        "k_mesh_mean_N_per_m": k_mean, **{f"f_nat_{i + 1}_Hz": float(f) for i, f in enumerate(f_nat)}, **damped,
         **{f"final_state_{i}": float(v) for i, v in enumerate(final)},
     }
+    n = result.section["n"]
+    section = result.section[(n >= d) & (n < result.meta["span_mesh_periods"])]  # the last row is the end state
     sec = pd.DataFrame({"point_key": point["key"], "n": section["n"].to_numpy(),
                         "delta_m": section["delta_m"].to_numpy(),
                         "delta_dot_m_per_s": section["delta_dot_m_per_s"].to_numpy()})
