@@ -43,7 +43,10 @@ def _jsonable(value: Any) -> Any:
 
 def canonical_json(value: Any) -> str:
     """Sorted, compact JSON: the same mapping always gives the same string."""
-    return json.dumps(_jsonable(value), sort_keys=True, separators=(",", ":"), allow_nan=True)
+    try:  # plain config data (str keys, builtin values) needs no conversion: the common, fast case
+        return json.dumps(value, sort_keys=True, separators=(",", ":"), allow_nan=True)
+    except TypeError:
+        return json.dumps(_jsonable(value), sort_keys=True, separators=(",", ":"), allow_nan=True)
 
 
 FILE_MODE = 0o644  # mkstemp creates 0600; outputs are meant to be shared
