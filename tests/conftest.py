@@ -43,3 +43,9 @@ def synthetic_table(geom, k_base=2.0e8, k_bump=1.2e8, n_phase=360, constant=Fals
 @pytest.fixture(scope="session")
 def smooth_table(paper_geometry):
     return synthetic_table(paper_geometry)
+
+
+@pytest.fixture(scope="session")
+def numba_cache(tmp_path_factory):
+    """One numba cache for every Snakemake run of the session: the kernels compile once."""
+    return str(tmp_path_factory.mktemp("numba_cache"))

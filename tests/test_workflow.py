@@ -33,11 +33,6 @@ SMALL_CONFIG = {
 STAGES = ("stiffness", "simulate", "analyse")
 
 
-@pytest.fixture(scope="session")
-def numba_cache(tmp_path_factory):
-    return str(tmp_path_factory.mktemp("numba_cache"))
-
-
 def write_config(workdir: Path, config: dict) -> None:
     (workdir / "config").mkdir(parents=True, exist_ok=True)
     (workdir / "config" / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=True))
@@ -187,8 +182,8 @@ def test_killed_run_completes_identically(base_run, numba_cache, tmp_path):
     write_config(tmp_path, SMALL_CONFIG)
     proc = snakemake(tmp_path, numba_cache, "-j2", "all", popen=True)
     deadline = time.time() + 120
-    store = tmp_path / "results" / "store" / "response"
-    while time.time() < deadline and not (store.exists() and any(store.glob("*.parquet"))):
+    store = tmp_path / "results" / "store" / "dynamics"
+    while time.time() < deadline and not (store.exists() and any(store.glob("*/response.parquet"))):
         time.sleep(0.05)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
@@ -224,7 +219,7 @@ def test_diverging_case_fails_alone_with_keep_going(numba_cache, tmp_path):
     assert re.search(r"case 'wild'.*max_abs_delta_m", proc.stderr)
     for case in ("soft", "uncoated"):
         assert (tmp_path / "results" / "cases" / case / "metrics.parquet").exists()
-    assert not list((tmp_path / "results" / "store" / "response").glob("*.part"))
+    assert not list((tmp_path / "results" / "store" / "dynamics").rglob("*.part"))
 
 
 def test_bad_stiffness_table_names_file_and_value(numba_cache, tmp_path):
@@ -269,7 +264,8 @@ def test_damaged_outputs_are_detected_and_restored_byte_identically(base_run, nu
     wd = tmp_path / "wd"
     shutil.copytree(base_run, wd, symlinks=True)
     res = wd / "results"
-    targets = [next((res / "store" / "stiffness").glob("*.parquet")), next((res / "store" / "response").glob("*.parquet")),
+    targets = [next((res / "store" / "stiffness").glob("*.parquet")),
+               next((res / "store" / "dynamics").glob("*/response.parquet")),
                next((res / "store" / "analysis").glob("*/metrics.parquet")), res / "cases" / "soft" / "steady.parquet",
                res / "summary.parquet", res / "figures" / "fig12_delta_by_case.png", res / "report.html"]
     kinds = ("edit", "truncate", "delete")

@@ -1,8 +1,8 @@
 """End to end: a continuation sweep (and a small E_c map) run through Snakemake on a reduced range.
 
-The numba cache lives in pytest's cache folder (``.pytest_cache``), so the kernels
-compile once per checkout rather than once per session; the workflow runs only the
-continuation sweeps' targets (and the brute-force sweep they are compared with).
+The numba cache is the session's (``numba_cache`` in conftest.py, shared with the other
+workflow tests); the workflow runs only the continuation sweeps' targets (and the
+brute-force sweep they are compared with).
 """
 
 from __future__ import annotations
@@ -54,11 +54,11 @@ def job_counts(text: str) -> dict[str, int]:
 
 
 @pytest.mark.slow
-def test_continuation_sweep_runs_through_the_workflow(tmp_path, request):
+def test_continuation_sweep_runs_through_the_workflow(tmp_path, numba_cache):
     from coatgear import io
     from coatgear.figures.catalog import FIGURE_FORMATS
 
-    cache = Path(request.config.cache.mkdir("coatgear_numba"))
+    cache = Path(numba_cache)
     (tmp_path / "config").mkdir()
     (tmp_path / "config" / "config.yaml").write_text(yaml.safe_dump(CONFIG, sort_keys=True))
     planned = job_counts(snakemake(tmp_path, cache, "-n", "-j1", "all"))

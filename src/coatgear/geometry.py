@@ -2,7 +2,7 @@
 
 Positions of a contact point are measured along the line of action (LOA) as
 ``s``: the distance from the pinion's tangency point N_p, which equals the
-pinion's involute radius of curvature at the contact point (design notes §3).
+pinion's involute radius of curvature at the contact point (docs/model.md).
 The gear's radius of curvature is ``N_pN_g - s``.  A tooth pair enters contact at
 ``s_start`` (gear tip on the LOA), leaves it at ``s_end`` (pinion tip), and the
 pitch point is ``s_pitch = r_bp tan(alpha_w)``.

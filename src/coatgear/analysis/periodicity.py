@@ -278,7 +278,7 @@ def combined_label(poincare_label: str, lle_per_period: float, lle_zero: float =
     period, a positive exponent (> ``lle_zero`` per mesh period) means chaotic, a
     clearly negative one a stable orbit not yet reached or of period > 8
     ('unsettled'), and λ ≈ 0 quasi-periodic. Without an exponent (NaN) the
-    Poincaré label stands. (The same rule as ``coatgear.sweeps.combined_label``.)
+    Poincaré label stands. (Sweep points label themselves with it.)
     """
     if not np.isfinite(lle_per_period) or poincare_label.startswith("period-"):
         return poincare_label

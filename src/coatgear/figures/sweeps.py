@@ -213,7 +213,7 @@ def _resonance_lines(axes, points: pd.DataFrame, parameter: str, x_range: tuple[
 
 def _resonance_legend_proxies(ax) -> None:
     """Legend entries for the resonance lines (no data drawn)."""
-    ax.plot([], [], color="0.3", linestyle="--", linewidth=0.7, label=r"Damped mode $f_d$ (linearised, mean $k$)")
+    ax.plot([], [], color="0.3", linestyle="--", linewidth=0.7, label=r"Damped mode $f_d$ (linearised)")
     ax.plot([], [], color="0.6", linestyle=":", linewidth=0.7, label=r"Superharmonic $f_d/2$, $f_d/3$")
     ax.plot([], [], color="0.7", linestyle="-.", linewidth=0.6, label=r"Undamped $f_{nk}$")
 
@@ -369,9 +369,9 @@ def frequency_response(points: pd.DataFrame, stem, *, labels: Mapping[str, str] 
         for ax in axs[:-1]:
             ax.tick_params(labelbottom=False)
         axs[-1].set_xlabel(parameter_label(parameter))
-        legend_below(fig, axs[0], ncols=2)
+        legend_below(fig, axs[0], ncols=1)  # single column: two columns of these labels overflow it
 
-    return render(draw, SINGLE_COLUMN_IN, 5.6, stem, nrows=3)
+    return render(draw, SINGLE_COLUMN_IN, 6.4, stem, nrows=3)
 
 
 # --------------------------------------------------------------------------- 3. periodicity map

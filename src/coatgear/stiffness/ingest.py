@@ -222,7 +222,7 @@ def angle_offset_for_position(geom: MeshGeometry, s_m: float, unit: str = "deg")
     """``angle_offset`` of a table whose zero is the instant the entering pair is at LOA position ``s_m``.
 
     The pinion turns by (s − s_start)/r_bp while a contact point advances from s_start to s
-    (design notes §3), e.g. ``s_m = geom.s_pitch_m`` for a table starting at the pitch point.
+    (docs/model.md), e.g. ``s_m = geom.s_pitch_m`` for a table starting at the pitch point.
     """
     theta = (s_m - geom.s_start_m) / geom.base_radius_pinion_m
     if unit == "rad":
