@@ -20,6 +20,7 @@ configfile: "config/config.yaml"
 
 
 os.environ.setdefault("NUMBA_CACHE_DIR", os.path.abspath(".cache/numba"))
+os.environ.setdefault("COATGEAR_CACHE_DIR", os.path.abspath(".cache/coatgear"))  # parsed imports of the code hash
 
 
 include: "workflow/rules/common.smk"

@@ -71,13 +71,14 @@ def _hashes_after_editing(tmp_path, monkeypatch, relative: str | None) -> dict:
     if relative:
         f = copy_dir / relative
         f.write_text(f.read_text() + "\n# changed\n")
-    codehash.source_hash.cache_clear()
-    codehash.direct_imports.cache_clear()
+    caches = (codehash.source_hash, codehash.direct_imports, codehash.module_file)
+    for c in caches:
+        c.cache_clear()
     try:
         return {s: source_hash(s) for s in STAGE_MODULES}
     finally:
-        codehash.source_hash.cache_clear()
-        codehash.direct_imports.cache_clear()
+        for c in caches:
+            c.cache_clear()
 
 
 @pytest.mark.parametrize("relative, expected", [
@@ -101,6 +102,18 @@ def test_code_hash_excludes_the_test_oracle_and_the_example_writer():
     assert "coatgear.stages.stiffness" in closure and "coatgear.dynamics.kernel" in closure
     assert not any("reference" in m and "dynamics" in m for m in closure)
     assert "coatgear.stiffness.example_table" not in closure
+
+
+def test_import_cache_gives_the_same_hashes(tmp_path, monkeypatch):
+    expected = {s: source_hash(s) for s in STAGE_MODULES}
+    monkeypatch.setenv("COATGEAR_CACHE_DIR", str(tmp_path))
+    monkeypatch.setattr(codehash, "_CACHE", None)
+    for _ in range(2):  # the first run fills the cache on disk, the second reads it
+        for c in (codehash.source_hash, codehash.direct_imports):
+            c.cache_clear()
+        assert {s: source_hash(s) for s in STAGE_MODULES} == expected
+        monkeypatch.setattr(codehash, "_CACHE", None)
+    assert (tmp_path / "imports-v1.json").is_file()
 
 
 def test_schema_is_package_data():

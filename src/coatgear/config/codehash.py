@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import ast
 import hashlib
+import json
+import os
 from functools import lru_cache
 from pathlib import Path
 
@@ -33,6 +35,7 @@ STAGE_MODULES = {
 }
 
 
+@lru_cache(maxsize=None)
 def module_file(module: str) -> Path | None:
     """The source file of a coatgear module (a package's ``__init__.py``), or None."""
     if module != PACKAGE and not module.startswith(PACKAGE + "."):
@@ -52,21 +55,80 @@ def _resolve(module: str, level: int, current: str, is_package: bool) -> str:
     return ".".join(base + ([module] if module else []))
 
 
+def _parsed_imports(module: str, source: bytes) -> list:
+    """(level, module, names) of every import statement of a module's source, from its syntax tree."""
+    out = []
+    for node in ast.walk(ast.parse(source, module)):
+        if isinstance(node, ast.Import):
+            out.append([0, None, [a.name for a in node.names]])
+        elif isinstance(node, ast.ImportFrom):
+            out.append([node.level, node.module or "", [a.name for a in node.names]])
+    return out
+
+
+class _ImportCache:
+    """Parsed import statements by the sha256 of a module's source, kept in ``$COATGEAR_CACHE_DIR``.
+
+    Parsing every module's syntax tree costs about half a second per Snakemake start;
+    the cache makes a no-op rerun pay it only for modules that changed. Without the
+    variable (library use), or if the folder is not writable, nothing is stored.
+    """
+
+    def __init__(self):
+        folder = os.environ.get("COATGEAR_CACHE_DIR")
+        self.path = Path(folder) / "imports-v1.json" if folder else None
+        self.entries, self.dirty = {}, False
+        if self.path is not None and self.path.is_file():
+            try:
+                self.entries = json.loads(self.path.read_text())
+            except (OSError, ValueError):
+                self.entries = {}
+
+    def imports(self, module: str, source: bytes) -> list:
+        key = hashlib.sha256(source).hexdigest()
+        if key not in self.entries:
+            self.entries[key] = _parsed_imports(module, source)
+            self.dirty = True
+        return self.entries[key]
+
+    def save(self) -> None:
+        if self.path is None or not self.dirty:
+            return
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            tmp = self.path.with_suffix(f".{os.getpid()}.tmp")
+            tmp.write_text(json.dumps(self.entries, sort_keys=True))
+            os.replace(tmp, self.path)
+            self.dirty = False
+        except OSError:
+            pass
+
+
+_CACHE = None
+
+
+def _cache() -> _ImportCache:
+    global _CACHE
+    if _CACHE is None:
+        _CACHE = _ImportCache()
+    return _CACHE
+
+
 @lru_cache(maxsize=None)
 def direct_imports(module: str) -> frozenset[str]:
     """The coatgear modules one module imports (a submodule wins over its package)."""
     path = module_file(module)
-    tree = ast.parse(path.read_text(), str(path))
+    statements = _cache().imports(module, path.read_bytes())
     is_package = path.name == "__init__.py"
     found = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            found.update(alias.name for alias in node.names)
-        elif isinstance(node, ast.ImportFrom):
-            target = _resolve(node.module or "", node.level, module, is_package)
-            for alias in node.names:
-                sub = f"{target}.{alias.name}"
-                found.add(sub if module_file(sub) else target)
+    for level, base, names in statements:
+        if base is None:
+            found.update(names)
+            continue
+        target = _resolve(base, level, module, is_package)
+        for name in names:
+            sub = f"{target}.{name}"
+            found.add(sub if module_file(sub) else target)
     return frozenset(m for m in found if module_file(m) is not None and m != module)
 
 
@@ -78,6 +140,7 @@ def import_closure(module: str) -> list[str]:
         if m not in seen:
             seen.add(m)
             todo.extend(direct_imports(m))
+    _cache().save()
     return sorted(seen)
 
 
