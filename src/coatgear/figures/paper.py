@@ -84,8 +84,14 @@ def _draw_time(ax, steady, cols, period_s, n_periods, ylab) -> None:
     ax.set_ylabel(f"{ylab} (µm)")
 
 
-def _draw_phase(ax, steady, cols, ylab, vlab) -> None:
-    ax.plot(steady[cols["disp"]] * 1e6, steady[cols["vel"]] * 1e3, color=COLORS[2], linewidth=0.4)
+PHASE_PERIODS = 32  # mesh periods of the phase portrait: every orbit up to period 8 closes 4 times
+RASTER_POINTS = 20_000  # a line with more points is rasterised inside the SVG
+
+
+def _draw_phase(ax, steady, cols, ylab, vlab, period_s) -> None:
+    win = last_periods(steady, PHASE_PERIODS, period_s)
+    ax.plot(win[cols["disp"]] * 1e6, win[cols["vel"]] * 1e3, color=COLORS[2], linewidth=0.4,
+            rasterized=len(win) > RASTER_POINTS)
     ax.set_xlabel(f"{ylab} (µm)")
     ax.set_ylabel(f"{vlab} (mm/s)")
 
@@ -122,7 +128,7 @@ def four_panel(steady: pd.DataFrame, poincare: pd.DataFrame, spectrum: pd.DataFr
     """Paper Figs. 7, 9, 11: (a) time history, (b) phase portrait, (c) Poincaré map, (d) spectrum.
 
     ``signal`` is 'x_p', 'y_p' or 'delta' (also 'x_g', 'y_g').  (a) shows the last
-    ``window_periods`` mesh periods, (b) the whole steady record, (c) the stroboscopic
+    ``window_periods`` mesh periods, (b) the last :data:`PHASE_PERIODS`, (c) the stroboscopic
     samples at whole mesh periods, (d) the zero-to-peak amplitude up to ``max_order``.
     """
     cols = signal_columns(signal)
@@ -134,7 +140,7 @@ def four_panel(steady: pd.DataFrame, poincare: pd.DataFrame, spectrum: pd.DataFr
 
     def draw(fig, axes):
         _draw_time(axes[0, 0], steady, cols, period_s, window_periods, ylab)
-        _draw_phase(axes[0, 1], steady, cols, ylab, vlab)
+        _draw_phase(axes[0, 1], steady, cols, ylab, vlab, period_s)
         _draw_poincare(axes[1, 0], poincare, cols, ylab, vlab)
         # same window as the phase portrait: a period-1 section is one point, not a zoom on round-off
         axes[1, 0].set_xlim(axes[0, 1].get_xlim())
