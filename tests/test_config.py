@@ -227,3 +227,14 @@ def test_numbers_are_normalised_so_format_does_not_change_keys(cfg):
     c["solver"]["samples_per_mesh_period"] = 256.0
     a, b = plan_cases(validate_config(c))["soft"], plan_cases(cfg)["soft"]
     assert a.dynamics_key == b.dynamics_key
+
+
+def test_stiffness_key_covers_only_the_selected_models_settings(cfg):
+    c = copy.deepcopy(cfg)
+    c["stiffness"]["fe"] = {"n_positions": 80}  # not used by the built-in model
+    assert plan_cases(validate_config(c))["soft"].stiffness_key == plan_cases(cfg)["soft"].stiffness_key
+    c["cases"]["soft"]["stiffness"] = {"model": "fe"}
+    fe = plan_cases(validate_config(c))["soft"]
+    assert fe.stiffness_key != plan_cases(cfg)["soft"].stiffness_key
+    assert fe.stiffness_params["stiffness"] == {"model": "fe", "plane": "strain",
+                                                "fe": validate_config(c)["stiffness"]["fe"]}

@@ -38,13 +38,22 @@ def is_uncoated(resolved: dict) -> bool:
     return c["thickness_um"] == 0 or (c["E_GPa"] == s["E_GPa"] and c["poisson"] == s["poisson"])
 
 
+def _model_settings(stiffness: dict, ingested: bool) -> dict:
+    """The ``stiffness`` settings the selected model (and an ingested table's resampling) uses."""
+    keep = {"builtin": ("model", "n_phase", "plane"), "fe": ("model", "plane", "fe")}[stiffness["model"]]
+    if ingested:
+        keep += ("n_phase",)
+    return {k: stiffness[k] for k in keep}
+
+
 def stiffness_params_of(resolved: dict, table_ref: dict | None) -> dict:
-    """The stiffness stage's inputs of a resolved case (an uncoated pair ignores the coating's thickness)."""
+    """The stiffness stage's inputs of a resolved case: only what the selected model uses
+    (an uncoated pair ignores the coating's thickness, the built-in model the FE settings)."""
     return {
         "gear_pair": resolved["gear_pair"], "substrate": resolved["substrate"],
         "coating": None if is_uncoated(resolved) else resolved["coating"],
-        "stiffness": resolved["stiffness"], "torque_pinion_Nm": resolved["operating"]["torque_pinion_Nm"],
-        "table": table_ref,
+        "stiffness": _model_settings(resolved["stiffness"], table_ref is not None),
+        "torque_pinion_Nm": resolved["operating"]["torque_pinion_Nm"], "table": table_ref,
     }
 
 

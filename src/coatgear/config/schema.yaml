@@ -51,8 +51,21 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      n_phase: {type: integer, minimum: 200, maximum: 20000, default: 360, description: mesh phases per mesh period}
+      model: {enum: [builtin, fe], default: builtin, description: "builtin: the analytical potential-energy model; fe: the 2-D finite-element model (docs/fe.md; about 20 s per table)"}
+      n_phase: {type: integer, minimum: 200, maximum: 20000, default: 360, description: mesh phases per mesh period (built-in model and ingested tables)}
       plane: {enum: [strain, stress], default: strain, description: plane strain or plane stress for the tooth slices}
+      fe:
+        type: object
+        description: Settings of the FE model (stiffness.model = fe).
+        additionalProperties: false
+        default: {}
+        properties:
+          n_positions: {type: integer, minimum: 8, maximum: 400, default: 40, description: mesh positions per mesh period (the paper used 20)}
+          element_order: {enum: [1, 2], default: 2, description: polynomial order of the displacement}
+          teeth_per_gear: {type: integer, minimum: 3, maximum: 9, default: 4, description: modelled teeth per gear on the full 360 degree rim}
+          contact_size_um: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 12.0, description: "element size on the active flank band, um"}
+          elements_through_layer: {type: integer, minimum: 1, maximum: 20, default: 3, description: elements through the coating under the contact band}
+          max_elements: {type: integer, minimum: 1000, default: 400000, description: refuse a band mesh larger than this}
   stiffness_table:
     description: "Bring your own stiffness table instead of the built-in model (see docs/ingest.md); null = built-in."
     oneOf:

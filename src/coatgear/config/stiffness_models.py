@@ -37,8 +37,25 @@ def _builtin_model(params: dict, geom):
                                    params["torque_pinion_Nm"], builtin_settings(params["stiffness"]))
 
 
+def fe_settings(d: dict, plane: str):
+    """``stiffness.fe`` section → :class:`coatgear.stiffness.fe.FEStiffnessSettings` (µm → m)."""
+    from ..stiffness.fe import FEStiffnessSettings
+
+    return FEStiffnessSettings(n_positions=d["n_positions"], plane=plane, element_order=d["element_order"],
+                               teeth_per_gear=d["teeth_per_gear"], contact_size_m=d["contact_size_um"] * 1e-6,
+                               elements_through_layer=d["elements_through_layer"], max_elements=d["max_elements"])
+
+
+def _fe_model(params: dict, geom):
+    from ..stiffness.fe import fe_stiffness_table
+
+    return fe_stiffness_table(geom, substrate_material(params["substrate"]), coating_layer(params["coating"]),
+                              params["torque_pinion_Nm"], fe_settings(params["stiffness"]["fe"],
+                                                                      params["stiffness"]["plane"]))
+
+
 # Stiffness models a case can select (``stiffness.model``): name -> (params, geometry) -> (table, metadata).
-STIFFNESS_MODELS = {"builtin": _builtin_model}
+STIFFNESS_MODELS = {"builtin": _builtin_model, "fe": _fe_model}
 
 
 def stiffness_table(params: dict, base_dir: Path = Path(".")):
@@ -49,7 +66,7 @@ def stiffness_table(params: dict, base_dir: Path = Path(".")):
     from ..geometry import mesh_geometry
 
     geom = mesh_geometry(gear_pair_spec(params["gear_pair"]))
-    model = params["stiffness"].get("model", "builtin")
+    model = params["stiffness"]["model"]
     table, meta = STIFFNESS_MODELS[model](params, geom)
     if params["table"] is None:
         return table, {"source": model, "model": meta}

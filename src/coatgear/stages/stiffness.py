@@ -14,12 +14,13 @@ from .job import logger
 def phase_resolution(params: Mapping, table, base_dir: Path = Path(".")) -> dict[str, float]:
     """Numerical uncertainty of the table's statistics: their change when ``n_phase`` is doubled.
 
-    An ingested table is data: its own resolution is the file's, not ours (NaN).
+    An ingested table is data: its own resolution is the file's, not ours (NaN). The FE
+    model's is its mesh convergence (docs/fe.md), not a second table here (NaN).
     """
     from ..stiffness.table import mesh_stiffness_statistics
 
     coarse = mesh_stiffness_statistics(table)
-    if params["table"] is not None:
+    if params["table"] is not None or params["stiffness"]["model"] != "builtin":
         return {f"{k}_unc": float("nan") for k in coarse}
     finer = dict(params, stiffness={**params["stiffness"], "n_phase": 2 * params["stiffness"]["n_phase"]})
     fine = mesh_stiffness_statistics(stiffness_table(finer, base_dir)[0])
