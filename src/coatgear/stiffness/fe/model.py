@@ -1,0 +1,445 @@
+"""FE time-varying mesh stiffness of a (coated) spur pair: the public entry ``fe_stiffness_table``.
+
+Set-up (the paper's measurement, Xiao et al. 2020 §3, in 2-D): each gear is a sector of
+``teeth_per_gear`` teeth with its rim down to the bore, meshed once for the whole position
+set (the active flank band of the two loaded teeth is refined for every contact position of
+the mesh period).  The gear's bore is clamped; the pinion's bore is a rigid, kinematic
+coupling that can only rotate (clamped in the body frame plus a rigid rotation θ_p of the
+whole pinion, which is exact for small displacements).  T_p acts on that coupling.  Per
+position, each tooth pair's contact is solved by :mod:`.contact` with the compliance of
+both bodies' flank nodes (one sparse factorisation per body, reused for all positions).
+
+Measured stiffness (paper Eq. (1) convention, rectilinear along the line of action):
+``k_mesh = (T_p / r_bp) / (r_bp θ_p)`` and per pair ``k_j = F_j / (r_bp θ_p)`` with
+``F_j = (Σ_{k∈j} p_k w_k arm_k) / r_bp`` the torque-equivalent normal force of pair j, so
+Σ_j k_j = k_mesh exactly.  θ_p includes everything between the pinion bore and the gear
+bore: tooth bending and shear, rim/body and fillet-foundation deflection of both gears, the
+contact (Hertzian) flattening and the coating.  Nothing is subtracted.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from functools import lru_cache
+import time
+
+import numpy as np
+import pandas as pd
+
+from ...geometry import MeshGeometry
+from ...tooth_profile import ToothOutline, pair_outlines
+from ..builtin import Coating, Material
+from ..table import pair_positions_m, phase_grid, table_from_pairs
+from .assemble import ElasticBody, boundary_facets_near, elastic_body, facet_traction_operator
+from .contact import interpolation_matrix, solve_contact
+from .mesh import LAYER, SUBSTRATE, SectorMeshSizes, TriMesh, mesh_sector
+from .sector import gear_sector, involute_points, outward_normal_right_flank, rotate_cw
+from .settings import FEModelError, FEStiffnessSettings
+
+MODEL_NAME = "coatgear.fe_2d_influence_contact"
+MODEL_VERSION = "1"
+
+
+# --------------------------------------------------------------------------- Hertz estimates
+
+
+def hertz_half_width_m(line_load_N_per_m: float, radius_1_m: float, radius_2_m: float, E1, nu1, E2, nu2) -> float:
+    """Plane-strain Hertz line contact half-width a = √(4 w R / (π E*)) (Johnson 1985, eq. 4.43)."""
+    R = 1.0 / (1.0 / radius_1_m + 1.0 / radius_2_m)
+    Estar = 1.0 / ((1 - nu1**2) / E1 + (1 - nu2**2) / E2)
+    return float(np.sqrt(4.0 * line_load_N_per_m * R / (np.pi * Estar)))
+
+
+# --------------------------------------------------------------------------- per-body model
+
+
+@dataclass(eq=False)
+class FlankGrid:
+    """Contact-grid nodes on one loaded tooth's involute, uniform in the arc length ℓ = ρ²/(2 r_b)."""
+
+    tooth: int
+    ell_m: np.ndarray
+    spacing_m: float
+    hat_integral_m: np.ndarray
+    offset: int  # first row in the body's compliance matrix
+
+
+@dataclass(eq=False)
+class BodyModel:
+    name: str
+    outline: ToothOutline
+    body: ElasticBody
+    grids: dict[int, FlankGrid]
+    compliance_m_per_Pa: np.ndarray  # mean normal approach at node k per unit nodal pressure at l
+    n_elements: int
+    timings_s: dict
+
+    def tooth_frame_to_body(self, tooth: int, xy: np.ndarray) -> np.ndarray:
+        return rotate_cw(np.atleast_2d(xy), tooth * 2 * np.pi / self.outline.z)
+
+
+def _ell(outline: ToothOutline, roll_m):
+    return np.asarray(roll_m) ** 2 / (2.0 * outline.base_radius_m)
+
+
+def _roll(outline: ToothOutline, ell_m):
+    return np.sqrt(2.0 * outline.base_radius_m * np.asarray(ell_m))
+
+
+def _active_roll_ranges(geom: MeshGeometry, name: str) -> dict[int, tuple[float, float]]:
+    """Roll-length ranges of contact on the two loaded teeth over one mesh period."""
+    s0, s1, s2 = geom.s_start_m, geom.s_start_m + geom.base_pitch_m, geom.s_end_m
+    if name == "pinion":  # pair 1 is on the clockwise neighbour (+1): it entered one period earlier
+        return {0: (s0, s1), 1: (min(s1, s2), s2)}
+    L = geom.loa_length_m
+    return {0: (L - s1, L - s0), -1: (L - s2, L - min(s1, s2))}
+
+
+def _layer_materials(substrate: Material, coating: Coating | None, coated: bool):
+    if coating is None or not coated:
+        return {SUBSTRATE: (substrate.youngs_modulus_Pa, substrate.poisson_ratio),
+                LAYER: (substrate.youngs_modulus_Pa, substrate.poisson_ratio)}
+    return {SUBSTRATE: (substrate.youngs_modulus_Pa, substrate.poisson_ratio),
+            LAYER: (coating.youngs_modulus_Pa, coating.poisson_ratio)}
+
+
+def _mesh_sizes(settings: FEStiffnessSettings, thickness_m: float) -> SectorMeshSizes:
+    near = min(settings.contact_size_m, thickness_m / settings.elements_through_layer)
+    far = min(thickness_m * settings.layer_far_size_factor / settings.elements_through_layer, settings.tooth_size_m)
+    return SectorMeshSizes(settings.contact_size_m, near, far, settings.tooth_size_m, settings.rim_size_m,
+                           settings.growth_rate)
+
+
+@lru_cache(maxsize=8)
+def _cached_mesh(spec, name: str, thickness_m: float, n_teeth: int, bands: tuple, sizes: SectorMeshSizes) -> TriMesh:
+    outline = pair_outlines(spec)[0 if name == "pinion" else 1]
+    sector = gear_sector(outline, n_teeth, thickness_m, {k: [tuple(b)] for k, b in bands})
+    return mesh_sector(sector, sizes)
+
+
+def _flank_facets(body: ElasticBody, outline: ToothOutline, tooth: int, ell_lo: float, ell_hi: float,
+                  tol_m: float = 0.2e-6) -> np.ndarray:
+    """Boundary facets on the right-flank involute of ``tooth`` with ℓ in [ell_lo, ell_hi]."""
+    bf = body.mesh.boundary_facets()
+    v = body.mesh.facets[:, bf]
+    ok = np.ones(len(bf), dtype=bool)
+    for end in (0, 1):
+        xy = rotate_cw(body.mesh.p[:, v[end]].T, -tooth * 2 * np.pi / outline.z)
+        R = np.hypot(xy[:, 0], xy[:, 1])
+        on_inv = (xy[:, 0] > 0) & (R >= outline.form_radius_m * (1 - 1e-9)) & (R <= outline.tip_radius_m * (1 + 1e-9))
+        psi = outline.involute_half_angle_rad(np.maximum(R, outline.base_radius_m))
+        on_inv &= np.abs(np.arctan2(xy[:, 0], xy[:, 1]) - psi) * R < tol_m
+        ell = (R**2 - outline.base_radius_m**2) / (2 * outline.base_radius_m)
+        ok &= on_inv & (ell >= ell_lo - 1e-12) & (ell <= ell_hi + 1e-12)
+    return bf[ok]
+
+
+def _hat_weights(outline: ToothOutline, tooth: int, grid_ell: np.ndarray, spacing: float):
+    """weight_fn for facet_traction_operator: hat_k(ℓ(x)) × inward normal at x (body frame)."""
+    beta = tooth * 2 * np.pi / outline.z
+    rb = outline.base_radius_m
+
+    def weight(points):
+        xy = rotate_cw(points, -beta)
+        R2 = np.sum(xy**2, axis=1)
+        roll = np.sqrt(np.maximum(R2 - rb**2, 0.0))
+        ell = roll**2 / (2 * rb)
+        _, tang = involute_points(outline, roll)
+        inward = rotate_cw(-outward_normal_right_flank(tang), beta)
+        hat = np.clip(1.0 - np.abs(ell[None, :] - grid_ell[:, None]) / spacing, 0.0, None)
+        return hat[:, :, None] * inward[None, :, :]
+
+    return weight
+
+
+def _flank_compliance(body: ElasticBody, grids: dict[int, FlankGrid], ops: dict, chunk: int = 96) -> np.ndarray:
+    """C = diag(1/∫φ) G K⁻¹ Gᵀ for all grid nodes of the body (one solve per node, chunked)."""
+    import scipy.sparse as sp
+
+    G = sp.vstack([ops[k] for k in grids]).tocsr()
+    n = G.shape[0]
+    C = np.zeros((n, n))
+    GT = G.T.tocsc()
+    for c0 in range(0, n, chunk):
+        U = body.solve(GT[:, c0:c0 + chunk].toarray())
+        C[:, c0:c0 + chunk] = G @ U
+    C = 0.5 * (C + C.T)
+    m = np.concatenate([g.hat_integral_m for g in grids.values()])
+    return C / m[:, None]
+
+
+def build_body(geom: MeshGeometry, name: str, substrate: Material, coating: Coating | None,
+               settings: FEStiffnessSettings, spacing_m: float, margin_m: float) -> BodyModel:
+    """Mesh, assemble, factorise one gear and compute its flank-node compliance matrix."""
+    t0 = time.perf_counter()
+    outline = pair_outlines(geom)[0 if name == "pinion" else 1]
+    coated = settings.coat_pinion if name == "pinion" else settings.coat_gear
+    thickness = coating.thickness_m if coating is not None else settings.uncoated_layer_thickness_m
+    _check_layer(thickness, settings)
+    ell_form = float(_ell(outline, np.sqrt(max(outline.form_radius_m**2 - outline.base_radius_m**2, 0.0))))
+    ell_tip = float(_ell(outline, np.sqrt(outline.tip_radius_m**2 - outline.base_radius_m**2)))
+    ranges = {}
+    for tooth, (r_lo, r_hi) in _active_roll_ranges(geom, name).items():
+        lo = max(float(_ell(outline, r_lo)) - margin_m, ell_form)
+        hi = min(float(_ell(outline, r_hi)) + margin_m, ell_tip)
+        ranges[tooth] = (lo, hi)
+    bands = tuple(sorted((k, (float(_roll(outline, lo)), float(_roll(outline, hi)))) for k, (lo, hi) in ranges.items()))
+    sizes = _mesh_sizes(settings, thickness)
+    trimesh = _cached_mesh(geom.spec, name, float(thickness), settings.teeth_per_gear, bands, sizes)
+    t1 = time.perf_counter()
+    r_bore = outline.bore_radius_m
+    sag = 2.0 * settings.rim_size_m**2 / (8.0 * r_bore) + 1e-9  # chord sag of bore facets (midpoints inside)
+    body = elastic_body(trimesh, _layer_materials(substrate, coating, coated), settings.plane, settings.element_order,
+                        clamped=lambda x: np.abs(np.hypot(x[0], x[1]) - r_bore) < sag)
+    t2 = time.perf_counter()
+    grids, ops, offset = {}, {}, 0
+    for tooth, (lo, hi) in ranges.items():
+        n = max(3, int(np.ceil((hi - lo) / spacing_m)) + 1)
+        ell = np.linspace(lo, hi, n)
+        h = float(ell[1] - ell[0])
+        hat_int = np.full(n, h)
+        hat_int[[0, -1]] = 0.5 * h
+        grids[tooth] = FlankGrid(tooth, ell, h, hat_int, offset)
+        offset += n
+        facets = _flank_facets(body, outline, tooth, lo, hi)
+        if facets.size == 0:
+            raise FEModelError(f"{name}: no mesh facets found on the loaded flank of tooth {tooth}")
+        ops[tooth] = facet_traction_operator(body, facets, _hat_weights(outline, tooth, ell, h))
+    C = _flank_compliance(body, grids, ops)
+    t3 = time.perf_counter()
+    return BodyModel(name, outline, body, grids, C, trimesh.n_elements,
+                     {"mesh_s": t1 - t0, "assemble_factorise_s": t2 - t1, "compliance_s": t3 - t2,
+                      "n_dofs": body.n_dofs, "n_grid_nodes": offset})
+
+
+def _check_layer(thickness_m: float, settings: FEStiffnessSettings):
+    if not np.isfinite(thickness_m) or thickness_m <= 0:
+        raise FEModelError(f"coating.thickness_m={thickness_m!r}: the FE model needs a layer thickness > 0 "
+                           "(use coating=None for an uncoated pair)")
+    h = thickness_m / settings.elements_through_layer
+    if h < 0.5e-6:
+        raise FEModelError(f"coating.thickness_m={thickness_m!r}: layer thinner than the mesh allows "
+                           f"({settings.elements_through_layer} elements through it would be {h:.3g} m < 0.5 µm)")
+    if thickness_m > 0.5e-3:
+        raise FEModelError(f"coating.thickness_m={thickness_m!r}: layer thicker than the FE model supports (0.5 mm)")
+
+
+# --------------------------------------------------------------------------- contact per position
+
+
+@dataclass(frozen=True)
+class _Side:
+    """One body's grid nodes of one pair inside the contact window (physical ξ ascending)."""
+
+    rows: np.ndarray  # rows in the body's compliance matrix
+    xi_m: np.ndarray
+    eta_m: np.ndarray
+    xy_m: np.ndarray  # body-frame positions
+    weight_m: np.ndarray  # ∫ hat dℓ
+
+
+def _contact_frame(outline: ToothOutline, tooth: int, roll_m: float):
+    """Contact point, inward normal, tangent towards the tip (body frame)."""
+    xy, tg = involute_points(outline, np.array([roll_m]))
+    beta = tooth * 2 * np.pi / outline.z
+    d = -outward_normal_right_flank(tg)
+    return rotate_cw(xy, beta)[0], rotate_cw(d, beta)[0], rotate_cw(tg, beta)[0]
+
+
+def _window_side(bm: BodyModel, tooth: int, roll_c: float, half_window_m: float, sign: float) -> _Side:
+    g = bm.grids[tooth]
+    ell_c = float(_ell(bm.outline, roll_c))
+    sel = np.flatnonzero(np.abs(g.ell_m - ell_c) <= half_window_m)
+    if sel.size < 3:
+        raise FEModelError(f"{bm.name}: contact window at roll {roll_c:.6g} m lies outside the meshed band")
+    P, d, t = _contact_frame(bm.outline, tooth, roll_c)
+    xy, _ = involute_points(bm.outline, _roll(bm.outline, g.ell_m[sel]))
+    xy = bm.tooth_frame_to_body(tooth, xy)
+    xi = sign * (xy - P) @ t
+    eta = (xy - P) @ d
+    order = np.argsort(xi)
+    sel = sel[order]
+    return _Side(g.offset + sel, xi[order], eta[order], xy[order], g.hat_integral_m[sel])
+
+
+def _depth_profile(bm: BodyModel, tooth: int, roll_c: float, sign: float, span_m: float):
+    """(ξ, η) of the real outline near the contact: involute, then the tip circle beyond the tip corner."""
+    o = bm.outline
+    P, d, t = _contact_frame(o, tooth, roll_c)
+    rb = o.base_radius_m
+    roll_tip = np.sqrt(o.tip_radius_m**2 - rb**2)
+    roll_form = np.sqrt(max(o.form_radius_m**2 - rb**2, 0.0))
+    d_roll = 2.0 * span_m * rb / max(roll_c, 1e-4) + 2 * span_m
+    rolls = np.linspace(max(roll_c - d_roll, roll_form), min(roll_c + d_roll, roll_tip), 801)
+    xy, _ = involute_points(o, rolls)
+    psi_tip = o.involute_half_angle_rad(o.tip_radius_m)
+    ang = np.linspace(psi_tip, psi_tip - 4 * span_m / o.tip_radius_m, 200)[1:]
+    tip = np.column_stack([o.tip_radius_m * np.sin(ang), o.tip_radius_m * np.cos(ang)])
+    pts = bm.tooth_frame_to_body(tooth, np.vstack([xy, tip]))
+    xi = sign * (pts - P) @ t
+    eta = (pts - P) @ d
+    order = np.argsort(xi)
+    return xi[order], eta[order]
+
+
+@dataclass(frozen=True)
+class PositionResult:
+    theta_p_rad: float
+    force_N: tuple  # per pair, torque-equivalent normal force
+    half_width_m: tuple
+    peak_pressure_Pa: tuple
+    iterations: int
+
+
+def solve_position(geom: MeshGeometry, pin: BodyModel, gear: BodyModel, s_pairs_m: list[float], torque_Nm: float,
+                   half_window_m: float) -> PositionResult:
+    """Contact solve of all pairs in contact at one instant (shared pinion rotation θ_p)."""
+    b = geom.spec.face_width_m
+    L = geom.loa_length_m
+    pin_teeth, gear_teeth = (0, 1), (0, -1)
+    blocks = []
+    for j, s in enumerate(s_pairs_m):
+        sp_ = _window_side(pin, pin_teeth[j], s, half_window_m, +1.0)
+        sg = _window_side(gear, gear_teeth[j], L - s, half_window_m, -1.0)
+        xi_g, eta_g = _depth_profile(gear, gear_teeth[j], L - s, -1.0, half_window_m)
+        gap0 = sp_.eta_m + np.interp(sp_.xi_m, xi_g, eta_g)
+        _, d_c, _ = _contact_frame(pin.outline, pin_teeth[j], s)
+        arm = sp_.xy_m[:, 0] * d_c[1] - sp_.xy_m[:, 1] * d_c[0]
+        arm = arm * np.sign(arm[np.argmin(np.abs(sp_.xi_m))])
+        T_gp = interpolation_matrix(sp_.xi_m, sg.xi_m, "zero")  # gear nodal pressures from master
+        T_pg = interpolation_matrix(sg.xi_m, sp_.xi_m, "clamp")  # gear displacement at master nodes
+        blocks.append((sp_, sg, gap0, arm, T_gp, T_pg))
+    n = [len(bk[0].rows) for bk in blocks]
+    C = np.zeros((sum(n), sum(n)))
+    o = np.cumsum([0] + n)
+    for i, (pi, gi, _, _, Tgp_i, Tpg_i) in enumerate(blocks):
+        for j, (pj, gj, _, _, Tgp_j, _) in enumerate(blocks):
+            Cp = pin.compliance_m_per_Pa[np.ix_(pi.rows, pj.rows)]
+            Cg = gear.compliance_m_per_Pa[np.ix_(gi.rows, gj.rows)]
+            C[o[i]:o[i + 1], o[j]:o[j + 1]] = Cp + Tpg_i @ Cg @ Tgp_j
+    gap0 = np.concatenate([bk[2] for bk in blocks])
+    arm = np.concatenate([bk[3] for bk in blocks])
+    w = b * np.concatenate([bk[0].weight_m for bk in blocks])
+    sol = solve_contact(C, gap0, arm, w, torque_Nm)
+    r_bp = geom.base_radius_pinion_m
+    forces, widths, peaks = [], [], []
+    for i, bk in enumerate(blocks):
+        sl = slice(o[i], o[i + 1])
+        act = sol.active[sl]
+        if act.any() and (act[0] or act[-1]):
+            raise FEModelError(f"contact zone of pair {i} at s={s_pairs_m[i]:.6g} m reaches the contact window "
+                               f"edge: increase settings.window_half_widths")
+        forces.append(float(np.sum(sol.pressure_Pa[sl] * w[sl] * arm[sl]) / r_bp))
+        xi = bk[0].xi_m[act]
+        widths.append(float(0.5 * (xi.max() - xi.min())) if xi.size else 0.0)
+        peaks.append(float(sol.pressure_Pa[sl].max()))
+    return PositionResult(sol.rigid, tuple(forces), tuple(widths), tuple(peaks), sol.iterations)
+
+
+# --------------------------------------------------------------------------- public API
+
+
+def _check_inputs(geom, substrate, coating, torque_pinion_Nm, settings):
+    if not isinstance(geom, MeshGeometry):
+        raise FEModelError(f"geom={type(geom).__name__}: expected a coatgear.geometry.MeshGeometry")
+    if not isinstance(substrate, Material):
+        raise FEModelError(f"substrate={substrate!r}: expected a Material")
+    if coating is not None and not isinstance(coating, Coating):
+        raise FEModelError(f"coating={coating!r}: expected a Coating or None")
+    if not isinstance(settings, FEStiffnessSettings):
+        raise FEModelError(f"settings={settings!r}: expected an FEStiffnessSettings")
+    if not (np.isfinite(torque_pinion_Nm) and torque_pinion_Nm > 0):
+        raise FEModelError(f"torque_pinion_Nm={torque_pinion_Nm!r}: must be a positive finite number")
+
+
+def contact_scales(geom: MeshGeometry, substrate: Material, coating: Coating | None, torque_pinion_Nm: float,
+                   settings: FEStiffnessSettings) -> tuple[float, float]:
+    """(grid spacing, half window) in m from the Hertz half-width at the pitch point, full load.
+
+    Spacing: a_H(E_s)/grid_per_half_width, at least 1.25 × contact_size_m.  Window: a_H with the
+    softer of substrate and coating, × window_half_widths.
+    """
+    w = torque_pinion_Nm / geom.base_radius_pinion_m / geom.spec.face_width_m
+    s = geom.s_pitch_m
+    R1, R2 = s, geom.loa_length_m - s
+    E, nu = substrate.youngs_modulus_Pa, substrate.poisson_ratio
+    a_s = hertz_half_width_m(w, R1, R2, E, nu, E, nu)
+    Es = E if coating is None else min(E, coating.youngs_modulus_Pa)
+    a_soft = hertz_half_width_m(w, R1, R2, Es, nu, Es, nu)
+    spacing = max(a_s / settings.grid_per_half_width, 1.25 * settings.contact_size_m)
+    return spacing, settings.window_half_widths * a_soft
+
+
+def fe_stiffness_table(geom: MeshGeometry, substrate: Material, coating: Coating | None, torque_pinion_Nm: float,
+                       settings: FEStiffnessSettings = FEStiffnessSettings()) -> tuple[pd.DataFrame, dict]:
+    """FE mesh-stiffness table in the normalised form of :mod:`coatgear.stiffness.table`, and metadata.
+
+    Same arguments as :func:`coatgear.stiffness.builtin.builtin_stiffness_table` except the
+    settings.  ``coating=None``: uncoated pair (the layer is meshed with substrate properties).
+    Raises :class:`FEModelError` (a ValueError) on bad input or a failed mesh/solve.
+    """
+    _check_inputs(geom, substrate, coating, torque_pinion_Nm, settings)
+    t0, c0 = time.perf_counter(), time.process_time()
+    spacing, half_window = contact_scales(geom, substrate, coating, torque_pinion_Nm, settings)
+    margin = half_window + 2 * spacing
+    pin = build_body(geom, "pinion", substrate, coating, settings, spacing, margin)
+    gear = build_body(geom, "gear", substrate, coating, settings, spacing, margin)
+    t1 = time.perf_counter()
+    phase = phase_grid(settings.n_positions)
+    s0, s1 = pair_positions_m(geom, phase)
+    in1 = s1 <= geom.s_end_m * (1 + 1e-12)
+    k0, k1, results = np.zeros(len(phase)), np.zeros(len(phase)), []
+    r_bp = geom.base_radius_pinion_m
+    for i in range(len(phase)):
+        pairs = [float(s0[i])] + ([float(s1[i])] if in1[i] else [])
+        res = solve_position(geom, pin, gear, pairs, torque_pinion_Nm, half_window)
+        k0[i] = res.force_N[0] / (r_bp * res.theta_p_rad)
+        if in1[i]:
+            k1[i] = res.force_N[1] / (r_bp * res.theta_p_rad)
+        results.append(res)
+    t2 = time.perf_counter()
+    table = table_from_pairs(geom, phase, k0, k1)
+    meta = _metadata(geom, substrate, coating, torque_pinion_Nm, settings, table, pin, gear, results,
+                     {"total_wall_s": t2 - t0, "total_cpu_s": time.process_time() - c0, "bodies_s": t1 - t0,
+                      "positions_s": t2 - t1, "per_position_s": (t2 - t1) / len(phase)},
+                     spacing, half_window)
+    return table, meta
+
+
+def _metadata(geom, substrate, coating, torque, settings, table, pin, gear, results, timings, spacing, window):
+    k = table["k_mesh_N_per_m"].to_numpy()
+    single = table["n_pairs"].to_numpy() == 1
+    k_single = table["k_pair0_N_per_m"].to_numpy()[single]
+    a_all = [w for r in results for w in r.half_width_m]
+    p_all = [p for r in results for p in r.peak_pressure_Pa]
+    return {
+        "model": MODEL_NAME,
+        "model_version": MODEL_VERSION,
+        "substrate": asdict(substrate),
+        "coating": None if coating is None else asdict(coating),
+        "torque_pinion_Nm": float(torque),
+        "normal_force_N": float(torque / geom.base_radius_pinion_m),
+        "settings": asdict(settings),
+        "mesh": {bm.name: {"n_elements": bm.n_elements, **bm.timings_s} for bm in (pin, gear)},
+        "contact_grid_spacing_m": spacing,
+        "contact_half_window_m": window,
+        "timings": timings,
+        "per_position": {
+            "theta_p_rad": [r.theta_p_rad for r in results],
+            "force_N": [list(r.force_N) for r in results],
+            "half_width_m": [list(r.half_width_m) for r in results],
+            "peak_pressure_Pa": [list(r.peak_pressure_Pa) for r in results],
+        },
+        "summary": {
+            "k_mesh_mean_N_per_m": float(k.mean()),
+            "k_mesh_min_N_per_m": float(k.min()),
+            "k_mesh_max_N_per_m": float(k.max()),
+            "k_mesh_peak_to_peak_N_per_m": float(k.max() - k.min()),
+            "k_single_pair_max_N_per_m": float(k_single.max()) if k_single.size else float("nan"),
+            "k_single_pair_min_N_per_m": float(k_single.min()) if k_single.size else float("nan"),
+            "double_contact_fraction": float(np.mean(~single)),
+            "contact_half_width_min_m": float(np.min(a_all)),
+            "contact_half_width_max_m": float(np.max(a_all)),
+            "peak_pressure_max_Pa": float(np.max(p_all)),
+        },
+    }

@@ -1,0 +1,171 @@
+"""2-D outline of a gear sector (several teeth and the rim down to the bore) with its surface layer.
+
+Pure geometry, no meshing: the pieces that :mod:`.mesh` turns into gmsh curves.  The tooth
+outline is the project's generated one (:func:`coatgear.tooth_profile.tooth_outline`:
+involute flank, trochoidal fillet, root and tip circles), in the gear-fixed frame with the
+tooth-0 centreline on +Y and the loaded flank on the +X side.  Teeth are numbered k with
+tooth k rotated *clockwise* by k·2π/z, so tooth +1 lies on the loaded-flank side of tooth 0.
+
+The surface layer (coating, thickness t) is the band between the outline and its inward
+offset by t along the normal, on flanks, fillets and root lands; the top land is left
+uncoated (the layer ends at the tip corner with a segment normal to the flank).
+
+All lengths in metres, angles in radians.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ...tooth_profile import ToothOutline
+
+
+def rotate_cw(xy: np.ndarray, angle_rad: float) -> np.ndarray:
+    """Rotate points (N, 2) clockwise by ``angle_rad`` about the origin."""
+    c, s = np.cos(angle_rad), np.sin(angle_rad)
+    return np.column_stack([c * xy[:, 0] + s * xy[:, 1], -s * xy[:, 0] + c * xy[:, 1]])
+
+
+def involute_points(outline: ToothOutline, roll_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Right-flank involute points and unit tangents (towards the tip) at roll lengths ρ (tooth frame).
+
+    R = √(r_b² + ρ²), polar half-angle ψ(R) (Litvin & Fuentes 2004, ch. 6); the tangent is
+    the analytic derivative direction d(x, y)/dρ.
+    """
+    roll = np.asarray(roll_m, dtype=float)
+    R = np.hypot(outline.base_radius_m, roll)
+    psi = outline.involute_half_angle_rad(R)
+    xy = np.column_stack([R * np.sin(psi), R * np.cos(psi)])
+    # dψ/dR = −d(inv α_R)/dR = −tan²α_R · dα/dR, with tan α_R = ρ/r_b, dα/dR = 1/(R tan α_R)
+    dpsi_dR = -(roll / outline.base_radius_m) / R
+    dR = roll / R  # dR/dρ
+    dx = dR * (np.sin(psi) + R * np.cos(psi) * dpsi_dR)
+    dy = dR * (np.cos(psi) - R * np.sin(psi) * dpsi_dR)
+    t = np.column_stack([dx, dy])
+    t /= np.linalg.norm(t, axis=1)[:, None]
+    return xy, t
+
+
+def outward_normal_right_flank(tangent: np.ndarray) -> np.ndarray:
+    """Outward normal of a right (+X) flank traversed root → tip: the tangent turned clockwise."""
+    return np.column_stack([tangent[:, 1], -tangent[:, 0]])
+
+
+@dataclass(frozen=True, eq=False)
+class Piece:
+    """One boundary curve of the sector, in CCW order of the outer boundary.
+
+    kind ∈ {"root", "fillet", "involute", "tip"}; ``points`` (N, 2) in traversal order
+    (arcs: start, end, and ``centre``); ``inner`` the offset curve (None for the tip);
+    ``refine`` marks the active-flank band pieces; ``tooth`` the tooth index.
+    """
+
+    kind: str
+    points: np.ndarray
+    inner: np.ndarray | None
+    tooth: int
+    refine: bool = False
+    is_arc: bool = False
+    radius_m: float = 0.0
+    inner_radius_m: float = 0.0
+
+
+@dataclass(frozen=True, eq=False)
+class Sector:
+    """Outer boundary pieces (CCW), the cut angles, bore radius and layer thickness."""
+
+    name: str
+    pieces: list[Piece]
+    bore_radius_m: float
+    root_radius_m: float
+    layer_thickness_m: float
+    cut_right_rad: float  # clockwise polar angle from +Y of the right (+X side) cut
+    cut_left_rad: float
+    teeth: tuple[int, ...] = field(default=())
+
+
+def _arc_point(radius_m, angle_cw_rad):
+    return np.array([radius_m * np.sin(angle_cw_rad), radius_m * np.cos(angle_cw_rad)])
+
+
+def _right_flank_curves(outline: ToothOutline, t_m: float, bands, n_fillet: int, n_inv_per_mm: float):
+    """Fillet and involute pieces of the right flank (tooth frame), involute split at the band limits.
+
+    ``bands`` is a list of (roll_lo, roll_hi) ranges to refine. Returns list of (kind, pts, inner, refine).
+    """
+    X, Y, isf = outline.outline_x_m, outline.outline_y_m, outline.outline_is_fillet
+    fx = np.concatenate([X[isf], X[~isf][:1]])
+    fy = np.concatenate([Y[isf], Y[~isf][:1]])
+    fxy = np.column_stack([fx, fy])
+    # resample the fillet by arc length
+    seg = np.r_[0.0, np.cumsum(np.hypot(np.diff(fx), np.diff(fy)))]
+    tan = np.gradient(fxy, seg, axis=0)
+    tan /= np.linalg.norm(tan, axis=1)[:, None]
+    s_new = np.linspace(0.0, seg[-1], n_fillet)
+    f_pts = np.column_stack([np.interp(s_new, seg, fx), np.interp(s_new, seg, fy)])
+    f_tan = np.column_stack([np.interp(s_new, seg, tan[:, 0]), np.interp(s_new, seg, tan[:, 1])])
+    f_tan /= np.linalg.norm(f_tan, axis=1)[:, None]
+    f_pts[-1] = fxy[-1]
+    out = [("fillet", f_pts, f_pts - t_m * outward_normal_right_flank(f_tan), False)]
+    rb = outline.base_radius_m
+    roll0 = np.sqrt(max(outline.form_radius_m**2 - rb**2, 0.0))
+    roll1 = np.sqrt(outline.tip_radius_m**2 - rb**2)
+    cuts = sorted({float(np.clip(v, roll0, roll1)) for lo, hi in bands for v in (lo, hi)} | {roll0, roll1})
+    cuts = [c for i, c in enumerate(cuts) if i == 0 or c - cuts[i - 1] > 1e-7]
+    for lo, hi in zip(cuts[:-1], cuts[1:]):
+        mid = 0.5 * (lo + hi)
+        refine = any(b_lo - 1e-9 <= mid <= b_hi + 1e-9 for b_lo, b_hi in bands)
+        arc_len = (hi**2 - lo**2) / (2 * rb)
+        n = max(6, int(np.ceil(arc_len * 1e3 * n_inv_per_mm)) + 1)
+        roll = np.linspace(lo, hi, n)
+        pts, tg = involute_points(outline, roll)
+        if lo == roll0:
+            pts[0] = fxy[-1]
+        out.append(("involute", pts, pts - t_m * outward_normal_right_flank(tg), refine))
+    return out
+
+
+def gear_sector(outline: ToothOutline, n_teeth: int, layer_thickness_m: float, loaded_bands: dict[int, list],
+                n_fillet: int = 25, n_inv_per_mm: float = 6.0) -> Sector:
+    """Sector of ``n_teeth`` teeth (k = −n//2 … n//2) with the layer, and refine bands per loaded tooth.
+
+    ``loaded_bands`` maps a tooth index to the roll-length ranges (m) of its right flank
+    to refine (the contact band over the mesh period).
+    """
+    z = outline.z
+    pitch = 2.0 * np.pi / z
+    theta_f = outline.root_half_angle_rad
+    if theta_f >= 0.5 * pitch * (1 - 1e-9):
+        raise ValueError(f"{outline.name}: fillets of neighbouring teeth meet (root half-angle {theta_f:.5g} rad "
+                         f"≥ half pitch {0.5 * pitch:.5g} rad): no root land, geometry not supported")
+    r_f, t = outline.root_radius_m, layer_thickness_m
+    half = n_teeth // 2
+    teeth = tuple(range(half, -half - 1, -1))  # CCW order: clockwise-most (+X) first
+    cut_right = half * pitch + 0.5 * pitch
+    cut_left = -half * pitch - 0.5 * pitch
+    pieces: list[Piece] = []
+
+    def root_arc(a_from, a_to, k):
+        pts = np.vstack([_arc_point(r_f, a_from), _arc_point(r_f, a_to)])
+        inner = np.vstack([_arc_point(r_f - t, a_from), _arc_point(r_f - t, a_to)])
+        return Piece("root", pts, inner, k, is_arc=True, radius_m=r_f, inner_radius_m=r_f - t)
+
+    prev_angle = cut_right
+    for k in teeth:
+        beta = k * pitch
+        pieces.append(root_arc(prev_angle, beta + theta_f, k))
+        right = _right_flank_curves(outline, t, loaded_bands.get(k, []), n_fillet, n_inv_per_mm)
+        for kind, pts, inner, refine in right:
+            pieces.append(Piece(kind, rotate_cw(pts, beta), rotate_cw(inner, beta), k, refine))
+        tip_r = right[-1][1][-1]
+        tip_l = np.array([-tip_r[0], tip_r[1]])
+        pieces.append(Piece("tip", rotate_cw(np.vstack([tip_r, tip_l]), beta), None, k, is_arc=True,
+                            radius_m=outline.tip_radius_m))
+        for kind, pts, inner, _ in reversed(right):
+            mirror = np.array([-1.0, 1.0])
+            pieces.append(Piece(kind, rotate_cw((pts * mirror)[::-1], beta), rotate_cw((inner * mirror)[::-1], beta), k))
+        prev_angle = beta - theta_f
+    pieces.append(root_arc(prev_angle, cut_left, teeth[-1]))
+    return Sector(outline.name, pieces, outline.bore_radius_m, r_f, t, cut_right, cut_left, teeth)

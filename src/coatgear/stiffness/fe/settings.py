@@ -1,0 +1,98 @@
+"""Settings and errors of the 2-D finite-element mesh-stiffness model (:mod:`coatgear.stiffness.fe`)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+class FEModelError(ValueError):
+    """The FE model cannot be built or solved; the message names the setting/input and its value."""
+
+
+def _pos(name, value):
+    if not (isinstance(value, (int, float, np.floating, np.integer)) and np.isfinite(value) and value > 0):
+        raise FEModelError(f"settings.{name}={value!r}: must be a positive finite number")
+
+
+def _int_at_least(name, value, lo):
+    if not isinstance(value, (int, np.integer)) or isinstance(value, bool) or value < lo:
+        raise FEModelError(f"settings.{name}={value!r}: must be an integer ≥ {lo}")
+
+
+@dataclass(frozen=True)
+class FEStiffnessSettings:
+    """Numerical choices of the FE mesh-stiffness model (defaults: ≤ 60 s per table on 2 cores).
+
+    Mesh (gmsh, linear-geometry triangles carrying P2 or P1 displacement fields):
+
+    * ``contact_size_m`` – element size on the active flank band (where contact can occur over
+      the mesh period) and in the coating under it; default 12 µm ≈ a/7 for the Hertz
+      half-width a ≈ 90 µm of this pair in single contact.
+    * ``elements_through_layer`` – the coating (or the uncoated reference layer) is meshed with
+      size ≤ thickness / this number everywhere on the loaded flanks; default 3.
+    * ``layer_far_size_factor`` – on unloaded flanks, fillets and root lands the layer is meshed
+      with size thickness × this factor / ``elements_through_layer`` (1 = same as loaded flanks).
+    * ``tooth_size_m`` / ``rim_size_m`` – far-field sizes in the teeth and in the rim/body.
+    * ``growth_rate`` – size gradient away from the refined band (dh/dd).
+    * ``element_order`` – 2 (quadratic, default) or 1.
+    * ``teeth_per_gear`` – teeth modelled per gear (odd, ≥ 3); the sector goes down to the bore.
+
+    Contact (influence-matrix / active-set, see :mod:`.contact`):
+
+    * ``grid_per_half_width`` – contact-grid nodes per Hertz half-width (estimated with the
+      substrate modulus at the full load); the grid spacing is never below 1.5 × contact_size_m.
+    * ``window_half_widths`` – half-length of the contact window in Hertz half-widths; enlarged
+      automatically when the contact zone reaches the window edge.
+
+    Other: ``n_positions`` mesh positions per mesh period (uniform phase grid of
+    :mod:`coatgear.stiffness.table`), ``plane`` "strain" (default) or "stress",
+    ``uncoated_layer_thickness_m`` – with ``coating=None`` the same layer is meshed with the
+    substrate's properties, so coated and uncoated runs share one mesh (E_c = E_s identity).
+    """
+
+    n_positions: int = 40
+    plane: str = "strain"
+    element_order: int = 2
+    teeth_per_gear: int = 3
+    contact_size_m: float = 12e-6
+    elements_through_layer: int = 3
+    layer_far_size_factor: float = 3.0
+    tooth_size_m: float = 0.4e-3
+    rim_size_m: float = 1.5e-3
+    growth_rate: float = 0.3
+    grid_per_half_width: float = 8.0
+    window_half_widths: float = 1.6
+    uncoated_layer_thickness_m: float = 55e-6
+    coat_pinion: bool = True
+    coat_gear: bool = True
+
+    def __post_init__(self):
+        _int_at_least("n_positions", self.n_positions, 8)
+        if self.plane not in ("strain", "stress"):
+            raise FEModelError(f"settings.plane={self.plane!r}: must be 'strain' or 'stress'")
+        if self.element_order not in (1, 2):
+            raise FEModelError(f"settings.element_order={self.element_order!r}: must be 1 or 2")
+        _int_at_least("teeth_per_gear", self.teeth_per_gear, 3)
+        if self.teeth_per_gear % 2 == 0:
+            raise FEModelError(f"settings.teeth_per_gear={self.teeth_per_gear}: must be odd (loaded tooth in the middle)")
+        for name in ("contact_size_m", "tooth_size_m", "rim_size_m", "growth_rate", "grid_per_half_width",
+                     "window_half_widths", "uncoated_layer_thickness_m", "layer_far_size_factor"):
+            _pos(name, getattr(self, name))
+        _int_at_least("elements_through_layer", self.elements_through_layer, 1)
+        if not self.contact_size_m < self.tooth_size_m <= self.rim_size_m:
+            raise FEModelError(f"settings.contact_size_m={self.contact_size_m}, tooth_size_m={self.tooth_size_m}, "
+                               f"rim_size_m={self.rim_size_m}: need contact < tooth ≤ rim")
+        if self.growth_rate > 1.0:
+            raise FEModelError(f"settings.growth_rate={self.growth_rate}: must be ≤ 1")
+        if self.window_half_widths < 1.1:
+            raise FEModelError(f"settings.window_half_widths={self.window_half_widths}: must be ≥ 1.1")
+
+    def refined(self, factor: float = 2.0) -> "FEStiffnessSettings":
+        """The same settings with the contact band, layer and contact grid refined by ``factor``."""
+        from dataclasses import replace
+
+        return replace(self, contact_size_m=self.contact_size_m / factor,
+                       elements_through_layer=int(round(self.elements_through_layer * factor)),
+                       grid_per_half_width=self.grid_per_half_width * factor)
