@@ -111,30 +111,64 @@ def boundary_facets_near(body: ElasticBody, centre_xy, radius_m: float) -> np.nd
     return bf[np.minimum(d0, d1) <= radius_m]
 
 
-_GAUSS_S, _GAUSS_W = np.polynomial.legendre.leggauss(6)
+_GAUSS_S, _GAUSS_W = np.polynomial.legendre.leggauss(4)
 _GAUSS_S = 0.5 * (_GAUSS_S + 1.0)
 _GAUSS_W = 0.5 * _GAUSS_W
 
 
-def facet_traction_operator(body: ElasticBody, facets: np.ndarray, weight_fn) -> sp.csr_matrix:
+def _split_facets(q0: np.ndarray, q1: np.ndarray, breaks: np.ndarray | None):
+    """Sub-segments (facet index, s_a, s_b) of facets cut where the coordinate q crosses a break value.
+
+    q is taken linear along a (short, straight) facet between its end values q0, q1.
+    """
+    nf = len(q0)
+    if breaks is None or len(breaks) == 0:
+        return np.arange(nf), np.zeros(nf), np.ones(nf)
+    lo, hi = np.minimum(q0, q1), np.maximum(q0, q1)
+    idx, sa, sb = [], [], []
+    br = np.sort(np.asarray(breaks, float))
+    i0 = np.searchsorted(br, lo, side="right")
+    i1 = np.searchsorted(br, hi, side="left")
+    for f in range(nf):
+        cuts = br[i0[f]:i1[f]]
+        dq = q1[f] - q0[f]
+        ss = np.sort((cuts - q0[f]) / dq) if cuts.size and dq != 0 else np.empty(0)
+        pts = np.concatenate([[0.0], ss, [1.0]])
+        idx.append(np.full(len(pts) - 1, f))
+        sa.append(pts[:-1])
+        sb.append(pts[1:])
+    return np.concatenate(idx), np.concatenate(sa), np.concatenate(sb)
+
+
+def facet_traction_operator(body: ElasticBody, facets: np.ndarray, weight_fn, coord_fn=None,
+                            breaks: np.ndarray | None = None) -> sp.csr_matrix:
     """Sparse (n_basis, n_dofs) operator G with G[k] = ∫_Γ w_k(x) · N(x) ds (per unit face width).
 
     ``weight_fn(points (n, 2)) -> (n_basis, n, 2)`` gives the vector weight (e.g. hat function ×
     inward normal) at points on the facets.  G[k] is the nodal load of the traction field w_k,
     and G u is the w_k-weighted integral of the displacement (the same operator both ways, so
-    compliance matrices G K⁻¹ Gᵀ are symmetric).  6-point Gauss rule per straight facet; P2
-    facet shape functions N0 = (1−s)(1−2s), N1 = s(2s−1), Nm = 4s(1−s).
+    compliance matrices G K⁻¹ Gᵀ are symmetric).  Facets are cut where ``coord_fn`` (the
+    surface coordinate of the hats) crosses a value in ``breaks`` (the hat kinks), so the
+    4-point Gauss rule on each piece integrates the piecewise-polynomial integrand exactly: an
+    inexact rule would scatter the (large) rigid part of the body compliance into node-to-node
+    noise of the contact pressure.  P2 facet shape functions N0 = (1−s)(1−2s), N1 = s(2s−1),
+    Nm = 4s(1−s).
     """
     p = body.mesh.p
     v = body.mesh.facets[:, facets]
     x0, x1 = p[:, v[0]].T, p[:, v[1]].T
-    length = np.linalg.norm(x1 - x0, axis=1)
-    s = _GAUSS_S
-    pts = x0[:, None, :] + s[None, :, None] * (x1 - x0)[:, None, :]  # (nf, ng, 2)
-    w = weight_fn(pts.reshape(-1, 2)).reshape(-1, len(facets), len(s), 2)  # (nb, nf, ng, 2)
-    jw = length[:, None] * _GAUSS_W[None, :]  # (nf, ng)
-    nd0, nd1 = body.node_dofs(v[0]), body.node_dofs(v[1])
-    mid = body.edge_dofs(facets)
+    if coord_fn is not None:
+        fi, sa, sb = _split_facets(coord_fn(x0), coord_fn(x1), breaks)
+    else:
+        fi, sa, sb = _split_facets(np.zeros(len(facets)), np.ones(len(facets)), None)
+    length = np.linalg.norm(x1 - x0, axis=1)[fi] * (sb - sa)
+    s = sa[:, None] + (sb - sa)[:, None] * _GAUSS_S[None, :]  # (nseg, ng) facet parameter
+    X0, X1 = x0[fi], x1[fi]
+    pts = X0[:, None, :] + s[:, :, None] * (X1 - X0)[:, None, :]
+    w = weight_fn(pts.reshape(-1, 2)).reshape(-1, len(fi), s.shape[1], 2)  # (nb, nseg, ng, 2)
+    jw = length[:, None] * _GAUSS_W[None, :]
+    nd0, nd1 = body.node_dofs(v[0][fi]), body.node_dofs(v[1][fi])
+    mid = body.edge_dofs(facets[fi])
     if mid is not None:
         shape = [(1 - s) * (1 - 2 * s), s * (2 * s - 1), 4 * s * (1 - s)]
         dofs = [nd0, nd1, mid]
@@ -145,8 +179,8 @@ def facet_traction_operator(body: ElasticBody, facets: np.ndarray, weight_fn) ->
     nb = w.shape[0]
     for N, d in zip(shape, dofs):
         for comp in (0, 1):
-            val = np.einsum("bfg,fg,g->bf", w[..., comp], jw, N)  # (nb, nf)
-            rows.append(np.repeat(np.arange(nb), len(facets)))
+            val = np.einsum("bfg,fg,fg->bf", w[..., comp], jw, N)
+            rows.append(np.repeat(np.arange(nb), len(fi)))
             cols.append(np.tile(d[comp], nb))
             vals.append(val.ravel())
     G = sp.coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(nb, body.n_dofs))

@@ -246,3 +246,57 @@ def mesh_sector(sector: Sector, sizes: SectorMeshSizes) -> TriMesh:
     except Exception as exc:  # gmsh raises plain Exception with its last error message
         raise FEModelError(f"{sector.name}: gmsh could not mesh the sector (layer thickness {t!r} m, contact size "
                            f"{sizes.contact_m!r} m): {exc}") from None
+
+
+def mesh_outline(name: str, segments: list[tuple], refine_xy, fine_size_m: float, coarse_size_m: float,
+                 fine_radius_m: float, growth_rate: float) -> TriMesh:
+    """Mesh a simple closed region for the validation problems.
+
+    ``segments`` is a CCW list of ("line", (x0, y0), (x1, y1)) or ("arc", start, centre, end)
+    (arcs < 180°).  Size ``fine_size_m`` within ``fine_radius_m`` of ``refine_xy`` (None: uniform),
+    growing linearly with ``growth_rate`` to ``coarse_size_m``.
+    """
+    try:
+        with quiet_gmsh(name) as gmsh:
+            geo = gmsh.model.geo
+            pts: dict[tuple, int] = {}
+
+            def pt(xy):
+                key = (round(xy[0] * 1e12), round(xy[1] * 1e12))
+                if key not in pts:
+                    pts[key] = geo.addPoint(float(xy[0]), float(xy[1]), 0.0)
+                return pts[key]
+
+            curves = []
+            for seg in segments:
+                if seg[0] == "line":
+                    curves.append(geo.addLine(pt(seg[1]), pt(seg[2])))
+                else:
+                    curves.append(geo.addCircleArc(pt(seg[1]), pt(seg[2]), pt(seg[3])))
+            surf = geo.addPlaneSurface([geo.addCurveLoop(curves)])
+            if refine_xy is not None:
+                centre = geo.addPoint(float(refine_xy[0]), float(refine_xy[1]), 0.0)
+            geo.synchronize()
+            f = gmsh.model.mesh.field
+            if refine_xy is not None:
+                d = f.add("Distance")
+                f.setNumbers(d, "PointsList", [centre])
+                th = f.add("Threshold")
+                f.setNumber(th, "InField", d)
+                f.setNumber(th, "SizeMin", fine_size_m)
+                f.setNumber(th, "SizeMax", coarse_size_m)
+                f.setNumber(th, "DistMin", fine_radius_m)
+                f.setNumber(th, "DistMax", fine_radius_m + (coarse_size_m - fine_size_m) / growth_rate)
+                f.setAsBackgroundMesh(th)
+            else:
+                c = f.add("Constant")
+                f.setNumber(c, "VIn", coarse_size_m)
+                f.setNumbers(c, "SurfacesList", [surf])
+                f.setAsBackgroundMesh(c)
+            _set_mesh_options(gmsh, coarse_size_m)
+            gmsh.model.mesh.generate(2)
+            return _extract(gmsh, {surf: SUBSTRATE})
+    except FEModelError:
+        raise
+    except Exception as exc:
+        raise FEModelError(f"{name}: gmsh could not mesh the region: {exc}") from None

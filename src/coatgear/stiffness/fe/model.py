@@ -33,7 +33,7 @@ from ..table import pair_positions_m, phase_grid, table_from_pairs
 from .assemble import ElasticBody, boundary_facets_near, elastic_body, facet_traction_operator
 from .contact import interpolation_matrix, solve_contact
 from .mesh import LAYER, SUBSTRATE, SectorMeshSizes, TriMesh, mesh_sector
-from .sector import gear_sector, involute_points, outward_normal_right_flank, rotate_cw
+from .sector import gear_sector, involute_points, sector_teeth, outward_normal_right_flank, rotate_cw
 from .settings import FEModelError, FEStiffnessSettings
 
 MODEL_NAME = "coatgear.fe_2d_influence_contact"
@@ -110,10 +110,17 @@ def _mesh_sizes(settings: FEStiffnessSettings, thickness_m: float) -> SectorMesh
                            settings.growth_rate)
 
 
+LOADED_TEETH = {"pinion": (0, 1), "gear": (0, -1)}  # (pair 0, pair 1) tooth indices
+
+
 @lru_cache(maxsize=8)
 def _cached_mesh(spec, name: str, thickness_m: float, n_teeth: int, bands: tuple, sizes: SectorMeshSizes) -> TriMesh:
     outline = pair_outlines(spec)[0 if name == "pinion" else 1]
-    sector = gear_sector(outline, n_teeth, thickness_m, {k: [tuple(b)] for k, b in bands})
+    try:
+        sector = gear_sector(outline, sector_teeth(n_teeth, LOADED_TEETH[name]), thickness_m,
+                             {k: [tuple(b)] for k, b in bands})
+    except ValueError as exc:
+        raise FEModelError(f"settings.teeth_per_gear={n_teeth}: {exc}") from None
     return mesh_sector(sector, sizes)
 
 
@@ -132,6 +139,16 @@ def _flank_facets(body: ElasticBody, outline: ToothOutline, tooth: int, ell_lo: 
         ell = (R**2 - outline.base_radius_m**2) / (2 * outline.base_radius_m)
         ok &= on_inv & (ell >= ell_lo - 1e-12) & (ell <= ell_hi + 1e-12)
     return bf[ok]
+
+
+def _ell_of_points(outline: ToothOutline, tooth: int):
+    """Involute arc length ℓ = (R² − r_b²)/(2 r_b) of body-frame points (rotation invariant)."""
+    rb = outline.base_radius_m
+
+    def ell(points):
+        return (np.sum(np.asarray(points) ** 2, axis=1) - rb**2) / (2 * rb)
+
+    return ell
 
 
 def _hat_weights(outline: ToothOutline, tooth: int, grid_ell: np.ndarray, spacing: float):
@@ -204,7 +221,8 @@ def build_body(geom: MeshGeometry, name: str, substrate: Material, coating: Coat
         facets = _flank_facets(body, outline, tooth, lo, hi)
         if facets.size == 0:
             raise FEModelError(f"{name}: no mesh facets found on the loaded flank of tooth {tooth}")
-        ops[tooth] = facet_traction_operator(body, facets, _hat_weights(outline, tooth, ell, h))
+        ops[tooth] = facet_traction_operator(body, facets, _hat_weights(outline, tooth, ell, h),
+                                             coord_fn=_ell_of_points(outline, tooth), breaks=ell)
     C = _flank_compliance(body, grids, ops)
     t3 = time.perf_counter()
     return BodyModel(name, outline, body, grids, C, trimesh.n_elements,
@@ -296,7 +314,7 @@ def solve_position(geom: MeshGeometry, pin: BodyModel, gear: BodyModel, s_pairs_
     """Contact solve of all pairs in contact at one instant (shared pinion rotation θ_p)."""
     b = geom.spec.face_width_m
     L = geom.loa_length_m
-    pin_teeth, gear_teeth = (0, 1), (0, -1)
+    pin_teeth, gear_teeth = LOADED_TEETH["pinion"], LOADED_TEETH["gear"]
     blocks = []
     for j, s in enumerate(s_pairs_m):
         sp_ = _window_side(pin, pin_teeth[j], s, half_window_m, +1.0)
@@ -356,7 +374,7 @@ def contact_scales(geom: MeshGeometry, substrate: Material, coating: Coating | N
                    settings: FEStiffnessSettings) -> tuple[float, float]:
     """(grid spacing, half window) in m from the Hertz half-width at the pitch point, full load.
 
-    Spacing: a_H(E_s)/grid_per_half_width, at least 1.25 × contact_size_m.  Window: a_H with the
+    Spacing: a_H(E_s)/grid_per_half_width, at least grid_min_spacing_elements × contact_size_m.  Window: a_H with the
     softer of substrate and coating, × window_half_widths.
     """
     w = torque_pinion_Nm / geom.base_radius_pinion_m / geom.spec.face_width_m
@@ -366,7 +384,7 @@ def contact_scales(geom: MeshGeometry, substrate: Material, coating: Coating | N
     a_s = hertz_half_width_m(w, R1, R2, E, nu, E, nu)
     Es = E if coating is None else min(E, coating.youngs_modulus_Pa)
     a_soft = hertz_half_width_m(w, R1, R2, Es, nu, Es, nu)
-    spacing = max(a_s / settings.grid_per_half_width, 1.25 * settings.contact_size_m)
+    spacing = max(a_s / settings.grid_per_half_width, settings.grid_min_spacing_elements * settings.contact_size_m)
     return spacing, settings.window_half_widths * a_soft
 
 

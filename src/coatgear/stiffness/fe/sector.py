@@ -127,12 +127,20 @@ def _right_flank_curves(outline: ToothOutline, t_m: float, bands, n_fillet: int,
     return out
 
 
-def gear_sector(outline: ToothOutline, n_teeth: int, layer_thickness_m: float, loaded_bands: dict[int, list],
-                n_fillet: int = 25, n_inv_per_mm: float = 6.0) -> Sector:
-    """Sector of ``n_teeth`` teeth (k = −n//2 … n//2) with the layer, and refine bands per loaded tooth.
+def sector_teeth(n_teeth: int, loaded: tuple[int, int]) -> tuple[int, ...]:
+    """``n_teeth`` consecutive tooth indices centred on the two loaded teeth, CCW order (descending k)."""
+    lo = min(loaded) - (n_teeth - 2) // 2
+    hi = lo + n_teeth - 1
+    return tuple(range(hi, lo - 1, -1))
+
+
+def gear_sector(outline: ToothOutline, teeth: tuple[int, ...], layer_thickness_m: float,
+                loaded_bands: dict[int, list], n_fillet: int = 60, n_inv_per_mm: float = 40.0) -> Sector:
+    """Sector of the given consecutive teeth (CCW order) with the layer, and refine bands per loaded tooth.
 
     ``loaded_bands`` maps a tooth index to the roll-length ranges (m) of its right flank
-    to refine (the contact band over the mesh period).
+    to refine (the contact band over the mesh period).  Spline knots every 25 µm on the
+    involute keep the gmsh curve within ~0.01 µm of the analytic involute.
     """
     z = outline.z
     pitch = 2.0 * np.pi / z
@@ -141,10 +149,13 @@ def gear_sector(outline: ToothOutline, n_teeth: int, layer_thickness_m: float, l
         raise ValueError(f"{outline.name}: fillets of neighbouring teeth meet (root half-angle {theta_f:.5g} rad "
                          f"≥ half pitch {0.5 * pitch:.5g} rad): no root land, geometry not supported")
     r_f, t = outline.root_radius_m, layer_thickness_m
-    half = n_teeth // 2
-    teeth = tuple(range(half, -half - 1, -1))  # CCW order: clockwise-most (+X) first
-    cut_right = half * pitch + 0.5 * pitch
-    cut_left = -half * pitch - 0.5 * pitch
+    teeth = tuple(int(k) for k in teeth)
+    if len(teeth) < 1 or any(a - b != 1 for a, b in zip(teeth[:-1], teeth[1:])):
+        raise ValueError(f"{outline.name}: teeth={teeth}: must be consecutive, descending (CCW order)")
+    if len(teeth) * pitch > 1.5 * np.pi:
+        raise ValueError(f"{outline.name}: {len(teeth)} teeth span more than 270°; not supported")
+    cut_right = teeth[0] * pitch + 0.5 * pitch
+    cut_left = teeth[-1] * pitch - 0.5 * pitch
     pieces: list[Piece] = []
 
     def root_arc(a_from, a_to, k):

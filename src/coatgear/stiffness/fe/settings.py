@@ -37,12 +37,15 @@ class FEStiffnessSettings:
     * ``tooth_size_m`` / ``rim_size_m`` – far-field sizes in the teeth and in the rim/body.
     * ``growth_rate`` – size gradient away from the refined band (dh/dd).
     * ``element_order`` – 2 (quadratic, default) or 1.
-    * ``teeth_per_gear`` – teeth modelled per gear (odd, ≥ 3); the sector goes down to the bore.
+    * ``teeth_per_gear`` – teeth modelled per gear (≥ 3), centred on the two loaded teeth; the
+      sector (cut radially in the middle of the outer root gaps) goes down to the bore.
 
     Contact (influence-matrix / active-set, see :mod:`.contact`):
 
     * ``grid_per_half_width`` – contact-grid nodes per Hertz half-width (estimated with the
-      substrate modulus at the full load); the grid spacing is never below 1.5 × contact_size_m.
+      substrate modulus at the full load); the spacing is never below ``grid_min_spacing_elements`` ×
+      contact_size_m (a pressure grid finer than about two surface elements is not controlled by
+      the FE displacements and oscillates node to node).
     * ``window_half_widths`` – half-length of the contact window in Hertz half-widths; enlarged
       automatically when the contact zone reaches the window edge.
 
@@ -55,14 +58,15 @@ class FEStiffnessSettings:
     n_positions: int = 40
     plane: str = "strain"
     element_order: int = 2
-    teeth_per_gear: int = 3
+    teeth_per_gear: int = 4
     contact_size_m: float = 12e-6
     elements_through_layer: int = 3
-    layer_far_size_factor: float = 3.0
+    layer_far_size_factor: float = 6.0
     tooth_size_m: float = 0.4e-3
     rim_size_m: float = 1.5e-3
     growth_rate: float = 0.3
     grid_per_half_width: float = 8.0
+    grid_min_spacing_elements: float = 2.0
     window_half_widths: float = 1.6
     uncoated_layer_thickness_m: float = 55e-6
     coat_pinion: bool = True
@@ -75,10 +79,9 @@ class FEStiffnessSettings:
         if self.element_order not in (1, 2):
             raise FEModelError(f"settings.element_order={self.element_order!r}: must be 1 or 2")
         _int_at_least("teeth_per_gear", self.teeth_per_gear, 3)
-        if self.teeth_per_gear % 2 == 0:
-            raise FEModelError(f"settings.teeth_per_gear={self.teeth_per_gear}: must be odd (loaded tooth in the middle)")
         for name in ("contact_size_m", "tooth_size_m", "rim_size_m", "growth_rate", "grid_per_half_width",
-                     "window_half_widths", "uncoated_layer_thickness_m", "layer_far_size_factor"):
+                     "window_half_widths", "uncoated_layer_thickness_m", "layer_far_size_factor",
+                     "grid_min_spacing_elements"):
             _pos(name, getattr(self, name))
         _int_at_least("elements_through_layer", self.elements_through_layer, 1)
         if not self.contact_size_m < self.tooth_size_m <= self.rim_size_m:
