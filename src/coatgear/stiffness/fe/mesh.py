@@ -141,10 +141,11 @@ def _build_sector(gmsh, sector: Sector):
             runs.append([])
         else:
             runs[-1].append(pc)
-    refine, outer_all, layer_surfs, sub_loop = [], [], [], []
+    refine, outer_all, layer_surfs = [], [], []
     r_b, a_r, a_l = sector.bore_radius_m, sector.cut_right_rad, sector.cut_left_rad
-    bore_r = g.point([r_b * np.sin(a_r), r_b * np.cos(a_r)])
-    bore_l = g.point([r_b * np.sin(a_l), r_b * np.cos(a_l)])
+    if not sector.full_rim:
+        bore_r = g.point([r_b * np.sin(a_r), r_b * np.cos(a_r)])
+        bore_l = g.point([r_b * np.sin(a_l), r_b * np.cos(a_l)])
     run_closures = []
     for run in runs:
         outer = [g.curve(pc.points, arc=pc.is_arc) for pc in run]
@@ -164,18 +165,32 @@ def _build_sector(gmsh, sector: Sector):
         run_closures.append((c_s, c_e, inner, i_s, i_e))
     tip_curves = [g.curve(t.points, arc=True) for t in tips]
     outer_all += tip_curves
-    cut_r = g.line(bore_r, run_closures[0][3])
-    sub_loop.append(cut_r)
+    sub_loop = []
     for j, (c_s, c_e, inner, i_s, i_e) in enumerate(run_closures):
         if j > 0:
             sub_loop.append(-c_s)
         sub_loop += inner
         if j < len(tips):
             sub_loop += [c_e, tip_curves[j]]
-    cut_l = g.line(run_closures[-1][4], bore_l)
-    sub_loop.append(cut_l)
-    sub_loop += _bore_arcs(g, r_b, a_l, a_r)
-    sub = g.geo.addPlaneSurface([g.geo.addCurveLoop(sub_loop)])
+    if sector.full_rim:
+        # rim continues round the back at the root radius (no teeth, no layer); bore is a full hole
+        c_s0, c_el = run_closures[0][0], run_closures[-1][1]
+        r_f = sector.root_radius_m
+        span = 2 * np.pi - (a_r - a_l)
+        n = max(1, int(np.ceil(span / np.deg2rad(60.0))))
+        angles = np.linspace(a_l, a_r - 2 * np.pi, n + 1)
+        pts = [g.point([r_f * np.sin(a), r_f * np.cos(a)]) for a in angles]
+        back = [g.geo.addCircleArc(p, g.centre, q) for p, q in zip(pts[:-1], pts[1:])]
+        sub_loop = sub_loop + [c_el] + back + [-c_s0]
+        angles = np.linspace(0.0, -2 * np.pi, 5)
+        bp = [g.point([r_b * np.sin(a), r_b * np.cos(a)]) for a in angles[:-1]]
+        bore = [g.geo.addCircleArc(bp[i], g.centre, bp[(i + 1) % 4]) for i in range(4)]
+        sub = g.geo.addPlaneSurface([g.geo.addCurveLoop(sub_loop), g.geo.addCurveLoop(bore)])
+    else:
+        cut_r = g.line(bore_r, run_closures[0][3])
+        cut_l = g.line(run_closures[-1][4], bore_l)
+        sub_loop = [cut_r] + sub_loop + [cut_l] + _bore_arcs(g, r_b, a_l, a_r)
+        sub = g.geo.addPlaneSurface([g.geo.addCurveLoop(sub_loop)])
     g.geo.synchronize()
     return sub, layer_surfs, refine, outer_all
 
@@ -211,6 +226,7 @@ class SectorMeshSizes:
     tooth_m: float
     rim_m: float
     growth_rate: float
+    tooth_zone_m: float = 4e-3  # tooth size within this distance of the toothed outline
 
 
 def mesh_sector(sector: Sector, sizes: SectorMeshSizes) -> TriMesh:
@@ -223,11 +239,13 @@ def mesh_sector(sector: Sector, sizes: SectorMeshSizes) -> TriMesh:
             h_band = min(sizes.contact_m, sizes.layer_near_m)
             if refine:
                 L = sum(_curve_length(gmsh, c) for c in refine)
-                fields.append(_threshold(gmsh, refine, 4 * L / h_band + 10, h_band, sizes.tooth_m, t + 2 * h_band,
+                fields.append(_threshold(gmsh, refine, 4 * L / h_band + 10, h_band, sizes.rim_m, t + 2 * h_band,
                                          sizes.growth_rate))
             L_out = sum(_curve_length(gmsh, c) for c in outer)
             fields.append(_threshold(gmsh, outer, 4 * L_out / sizes.layer_far_m + 10, sizes.layer_far_m, sizes.rim_m,
                                      t, sizes.growth_rate))
+            fields.append(_threshold(gmsh, outer, 4 * L_out / sizes.tooth_m + 10, sizes.tooth_m, sizes.rim_m,
+                                     sizes.tooth_zone_m, sizes.growth_rate))
             f = gmsh.model.mesh.field
             cst = f.add("Constant")
             f.setNumber(cst, "VIn", sizes.layer_far_m)

@@ -103,22 +103,23 @@ def _layer_materials(substrate: Material, coating: Coating | None, coated: bool)
             LAYER: (coating.youngs_modulus_Pa, coating.poisson_ratio)}
 
 
-def _mesh_sizes(settings: FEStiffnessSettings, thickness_m: float) -> SectorMeshSizes:
+def _mesh_sizes(settings: FEStiffnessSettings, thickness_m: float, module_m: float) -> SectorMeshSizes:
     near = min(settings.contact_size_m, thickness_m / settings.elements_through_layer)
     far = min(thickness_m * settings.layer_far_size_factor / settings.elements_through_layer, settings.tooth_size_m)
     return SectorMeshSizes(settings.contact_size_m, near, far, settings.tooth_size_m, settings.rim_size_m,
-                           settings.growth_rate)
+                           settings.growth_rate, tooth_zone_m=module_m)
 
 
 LOADED_TEETH = {"pinion": (0, 1), "gear": (0, -1)}  # (pair 0, pair 1) tooth indices
 
 
 @lru_cache(maxsize=8)
-def _cached_mesh(spec, name: str, thickness_m: float, n_teeth: int, bands: tuple, sizes: SectorMeshSizes) -> TriMesh:
+def _cached_mesh(spec, name: str, thickness_m: float, n_teeth: int, bands: tuple, sizes: SectorMeshSizes,
+                 full_rim: bool) -> TriMesh:
     outline = pair_outlines(spec)[0 if name == "pinion" else 1]
     try:
         sector = gear_sector(outline, sector_teeth(n_teeth, LOADED_TEETH[name]), thickness_m,
-                             {k: [tuple(b)] for k, b in bands})
+                             {k: [tuple(b)] for k, b in bands}, full_rim=full_rim)
     except ValueError as exc:
         raise FEModelError(f"settings.teeth_per_gear={n_teeth}: {exc}") from None
     return mesh_sector(sector, sizes)
@@ -201,8 +202,9 @@ def build_body(geom: MeshGeometry, name: str, substrate: Material, coating: Coat
         hi = min(float(_ell(outline, r_hi)) + margin_m, ell_tip)
         ranges[tooth] = (lo, hi)
     bands = tuple(sorted((k, (float(_roll(outline, lo)), float(_roll(outline, hi)))) for k, (lo, hi) in ranges.items()))
-    sizes = _mesh_sizes(settings, thickness)
-    trimesh = _cached_mesh(geom.spec, name, float(thickness), settings.teeth_per_gear, bands, sizes)
+    sizes = _mesh_sizes(settings, thickness, geom.spec.module_m)
+    trimesh = _cached_mesh(geom.spec, name, float(thickness), settings.teeth_per_gear, bands, sizes,
+                           settings.full_rim)
     t1 = time.perf_counter()
     r_bore = outline.bore_radius_m
     sag = 2.0 * settings.rim_size_m**2 / (8.0 * r_bore) + 1e-9  # chord sag of bore facets (midpoints inside)

@@ -1,4 +1,9 @@
-"""2-D outline of a gear sector (several teeth and the rim down to the bore) with its surface layer.
+"""2-D outline of a gear body: several teeth, the rim down to the bore, and the surface layer.
+
+By default (``full_rim``) the rim is the whole 360° ring between the bore and the root circle,
+with the modelled teeth on one sector of it: the bore is clamped (or coupled) all round, as on
+the real shaft, and the result does not depend on where a sector would be cut.  With
+``full_rim=False`` the body is a sector cut radially in the middle of the outer root gaps.
 
 Pure geometry, no meshing: the pieces that :mod:`.mesh` turns into gmsh curves.  The tooth
 outline is the project's generated one (:func:`coatgear.tooth_profile.tooth_outline`:
@@ -84,6 +89,7 @@ class Sector:
     cut_right_rad: float  # clockwise polar angle from +Y of the right (+X side) cut
     cut_left_rad: float
     teeth: tuple[int, ...] = field(default=())
+    full_rim: bool = True  # rim continues 360° at the root radius behind the modelled teeth
 
 
 def _arc_point(radius_m, angle_cw_rad):
@@ -135,7 +141,8 @@ def sector_teeth(n_teeth: int, loaded: tuple[int, int]) -> tuple[int, ...]:
 
 
 def gear_sector(outline: ToothOutline, teeth: tuple[int, ...], layer_thickness_m: float,
-                loaded_bands: dict[int, list], n_fillet: int = 60, n_inv_per_mm: float = 40.0) -> Sector:
+                loaded_bands: dict[int, list], n_fillet: int = 60, n_inv_per_mm: float = 40.0,
+                full_rim: bool = True) -> Sector:
     """Sector of the given consecutive teeth (CCW order) with the layer, and refine bands per loaded tooth.
 
     ``loaded_bands`` maps a tooth index to the roll-length ranges (m) of its right flank
@@ -179,4 +186,4 @@ def gear_sector(outline: ToothOutline, teeth: tuple[int, ...], layer_thickness_m
             pieces.append(Piece(kind, rotate_cw((pts * mirror)[::-1], beta), rotate_cw((inner * mirror)[::-1], beta), k))
         prev_angle = beta - theta_f
     pieces.append(root_arc(prev_angle, cut_left, teeth[-1]))
-    return Sector(outline.name, pieces, outline.bore_radius_m, r_f, t, cut_right, cut_left, teeth)
+    return Sector(outline.name, pieces, outline.bore_radius_m, r_f, t, cut_right, cut_left, teeth, full_rim)

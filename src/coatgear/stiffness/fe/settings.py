@@ -38,7 +38,10 @@ class FEStiffnessSettings:
     * ``growth_rate`` – size gradient away from the refined band (dh/dd).
     * ``element_order`` – 2 (quadratic, default) or 1.
     * ``teeth_per_gear`` – teeth modelled per gear (≥ 3), centred on the two loaded teeth; the
-      sector (cut radially in the middle of the outer root gaps) goes down to the bore.
+      body goes down to the bore.
+    * ``full_rim`` – True (default): the rim is the full 360° ring (bore clamped all round) with
+      the teeth on a sector of it; False: a sector cut radially in the outer root gaps (the
+      result then depends on where the cuts fall, ±8 % here for 3–5 teeth).
 
     Contact (influence-matrix / active-set, see :mod:`.contact`):
 
@@ -59,6 +62,7 @@ class FEStiffnessSettings:
     plane: str = "strain"
     element_order: int = 2
     teeth_per_gear: int = 4
+    full_rim: bool = True
     contact_size_m: float = 12e-6
     elements_through_layer: int = 3
     layer_far_size_factor: float = 6.0

@@ -1,0 +1,98 @@
+"""FE mesh-stiffness table of the paper's pair (coarse settings to keep the run short).
+
+The default-mesh numbers (and the 2× mesh-convergence study) are in docs/fe.md and
+benchmarks/bench_fe.py; here the same code runs on a coarse mesh.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from coatgear.stiffness.builtin import Coating, Material
+from coatgear.stiffness.fe import FEModelError, FEStiffnessSettings, fe_stiffness_table
+from coatgear.stiffness.iso6336 import iso6336_for_geometry
+from coatgear.stiffness.table import validate_table
+
+STEEL = Material(210e9, 0.3)
+T_P = 60.0
+COARSE = FEStiffnessSettings(n_positions=8, teeth_per_gear=3, contact_size_m=20e-6, elements_through_layer=2,
+                             layer_far_size_factor=4.0, tooth_size_m=0.8e-3, rim_size_m=3e-3, growth_rate=0.4,
+                             grid_per_half_width=4.0)
+
+
+@pytest.fixture(scope="module")
+def uncoated(paper_geometry):
+    return fe_stiffness_table(paper_geometry, STEEL, None, T_P, COARSE)
+
+
+@pytest.fixture(scope="module")
+def coated(paper_geometry):
+    return {E: fe_stiffness_table(paper_geometry, STEEL, Coating(55e-6, E, 0.3), T_P, COARSE)[0]
+            for E in (105e9, 210e9, 420e9)}
+
+
+def test_table_contract_and_pair_sum(uncoated, paper_geometry):
+    table, meta = uncoated
+    validate_table(table, "fe", paper_geometry)
+    k = table["k_pair0_N_per_m"] + table["k_pair1_N_per_m"]
+    np.testing.assert_allclose(table["k_mesh_N_per_m"], k, rtol=1e-14)
+    assert (table["k_pair1_N_per_m"][table["n_pairs"] == 1] == 0).all()
+    # the load is shared by the contact solve: per-pair torque-equivalent forces sum to T_p / r_bp
+    W = T_P / paper_geometry.base_radius_pinion_m
+    for forces in meta["per_position"]["force_N"]:
+        assert sum(forces) == pytest.approx(W, rel=1e-9)
+        assert all(f > 0 for f in forces)
+
+
+def test_coating_with_substrate_modulus_reproduces_uncoated(uncoated, coated):
+    np.testing.assert_allclose(coated[210e9]["k_mesh_N_per_m"], uncoated[0]["k_mesh_N_per_m"], rtol=1e-10)
+    np.testing.assert_allclose(coated[210e9]["k_pair1_N_per_m"], uncoated[0]["k_pair1_N_per_m"], rtol=1e-10)
+
+
+def test_stiffness_rises_with_coating_modulus_at_every_position(coated):
+    soft, same, hard = (coated[E]["k_mesh_N_per_m"].to_numpy() for E in (105e9, 210e9, 420e9))
+    assert np.all(soft < same) and np.all(same < hard)
+    # a few per cent, not tens (design notes: contact-dominated effect of a 55 µm layer)
+    assert 0.005 < 1 - soft.mean() / same.mean() < 0.15
+    assert 0.005 < hard.mean() / same.mean() - 1 < 0.15
+
+
+def test_uncoated_against_iso_6336(uncoated, paper_geometry):
+    table, meta = uncoated
+    iso = iso6336_for_geometry(paper_geometry, torque_pinion_N_m=T_P, youngs_modulus_pinion_Pa=210e9)
+    r_mean = meta["summary"]["k_mesh_mean_N_per_m"] / iso.c_gamma_alpha_N_per_m
+    r_single = meta["summary"]["k_single_pair_max_N_per_m"] / iso.c_prime_N_per_m
+    assert 0.7 <= r_mean <= 1.5, r_mean
+    assert 0.7 <= r_single <= 1.5, r_single
+
+
+def test_bad_inputs_raise_one_clear_error(paper_geometry):
+    with pytest.raises(FEModelError, match="coating.thickness_m"):
+        fe_stiffness_table(paper_geometry, STEEL, Coating(1e-6, 105e9, 0.3), T_P, COARSE)
+    with pytest.raises(FEModelError, match="settings.teeth_per_gear"):
+        fe_stiffness_table(paper_geometry, STEEL, None, T_P, replace(COARSE, teeth_per_gear=20))
+    with pytest.raises(FEModelError, match="settings.plane"):
+        FEStiffnessSettings(plane="axisymmetric")
+    with pytest.raises(FEModelError, match="torque_pinion_Nm"):
+        fe_stiffness_table(paper_geometry, STEEL, None, -1.0, COARSE)
+    assert issubclass(FEModelError, ValueError)
+
+
+def test_gmsh_is_quiet_and_finalised(paper_geometry, capfd):
+    import gmsh
+
+    from coatgear.stiffness.fe.mesh import mesh_outline
+
+    m = mesh_outline("square", [("line", (0, 0), (1, 0)), ("line", (1, 0), (1, 1)), ("line", (1, 1), (0, 1)),
+                                ("line", (0, 1), (0, 0))], None, 0.3, 0.3, 0.3, 0.3)
+    out, err = capfd.readouterr()
+    assert m.n_elements > 4 and out == "" and err == ""
+    assert not gmsh.isInitialized()
+    with pytest.raises(FEModelError, match="gmsh"):
+        mesh_outline("bad", [("line", (0, 0), (1, 0)), ("line", (1, 0), (0, 0))], None, 0.3, 0.3, 0.3, 0.3)
+    out, err = capfd.readouterr()
+    assert out == "" and err == ""
+    assert not gmsh.isInitialized()
