@@ -76,6 +76,8 @@ def test_bad_inputs_raise_one_clear_error(paper_geometry):
         fe_stiffness_table(paper_geometry, STEEL, None, T_P, replace(COARSE, teeth_per_gear=20))
     with pytest.raises(FEModelError, match="settings.plane"):
         FEStiffnessSettings(plane="axisymmetric")
+    with pytest.raises(FEModelError, match="settings.max_elements"):
+        fe_stiffness_table(paper_geometry, STEEL, Coating(5e-6, 105e9, 0.3), T_P, replace(COARSE, max_elements=10_000))
     with pytest.raises(FEModelError, match="torque_pinion_Nm"):
         fe_stiffness_table(paper_geometry, STEEL, None, -1.0, COARSE)
     assert issubclass(FEModelError, ValueError)
@@ -92,7 +94,8 @@ def test_gmsh_is_quiet_and_finalised(paper_geometry, capfd):
     assert m.n_elements > 4 and out == "" and err == ""
     assert not gmsh.isInitialized()
     with pytest.raises(FEModelError, match="gmsh"):
-        mesh_outline("bad", [("line", (0, 0), (1, 0)), ("line", (1, 0), (0, 0))], None, 0.3, 0.3, 0.3, 0.3)
+        mesh_outline("bad", [("line", (0, 0), (1, 0)), ("arc", (1, 0), (0, 0), (0, 2)), ("line", (0, 2), (0, 0))],
+                     None, 0.3, 0.3, 0.3, 0.3)
     out, err = capfd.readouterr()
     assert out == "" and err == ""
     assert not gmsh.isInitialized()

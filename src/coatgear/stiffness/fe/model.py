@@ -203,6 +203,7 @@ def build_body(geom: MeshGeometry, name: str, substrate: Material, coating: Coat
         ranges[tooth] = (lo, hi)
     bands = tuple(sorted((k, (float(_roll(outline, lo)), float(_roll(outline, hi)))) for k, (lo, hi) in ranges.items()))
     sizes = _mesh_sizes(settings, thickness, geom.spec.module_m)
+    _check_mesh_budget(name, ranges, sizes, thickness, settings)
     trimesh = _cached_mesh(geom.spec, name, float(thickness), settings.teeth_per_gear, bands, sizes,
                            settings.full_rim)
     t1 = time.perf_counter()
@@ -232,14 +233,25 @@ def build_body(geom: MeshGeometry, name: str, substrate: Material, coating: Coat
                       "n_dofs": body.n_dofs, "n_grid_nodes": offset})
 
 
+def _check_mesh_budget(name, ranges, sizes: SectorMeshSizes, thickness_m: float, settings: FEStiffnessSettings):
+    """Refuse meshes that would be too large (estimate of the refined band's triangles)."""
+    band_m = sum(hi - lo for lo, hi in ranges.values())
+    h = min(sizes.contact_m, sizes.layer_near_m)
+    n_est = 2.3 * band_m / h * (thickness_m / h + 1.0 / sizes.growth_rate)
+    if n_est > settings.max_elements:
+        raise FEModelError(f"{name}: the refined band would need about {n_est:.3g} triangles > settings.max_elements="
+                           f"{settings.max_elements} (coating.thickness_m={thickness_m!r}, settings.contact_size_m="
+                           f"{settings.contact_size_m!r}, settings.elements_through_layer={settings.elements_through_layer})")
+
+
 def _check_layer(thickness_m: float, settings: FEStiffnessSettings):
     if not np.isfinite(thickness_m) or thickness_m <= 0:
         raise FEModelError(f"coating.thickness_m={thickness_m!r}: the FE model needs a layer thickness > 0 "
                            "(use coating=None for an uncoated pair)")
     h = thickness_m / settings.elements_through_layer
-    if h < 0.5e-6:
+    if h < 1e-6:
         raise FEModelError(f"coating.thickness_m={thickness_m!r}: layer thinner than the mesh allows "
-                           f"({settings.elements_through_layer} elements through it would be {h:.3g} m < 0.5 µm)")
+                           f"({settings.elements_through_layer} elements through it would be {h:.3g} m < 1 µm)")
     if thickness_m > 0.5e-3:
         raise FEModelError(f"coating.thickness_m={thickness_m!r}: layer thicker than the FE model supports (0.5 mm)")
 
@@ -373,11 +385,14 @@ def _check_inputs(geom, substrate, coating, torque_pinion_Nm, settings):
 
 
 def contact_scales(geom: MeshGeometry, substrate: Material, coating: Coating | None, torque_pinion_Nm: float,
-                   settings: FEStiffnessSettings) -> tuple[float, float]:
-    """(grid spacing, half window) in m from the Hertz half-width at the pitch point, full load.
+                   settings: FEStiffnessSettings) -> tuple[float, float, float]:
+    """(grid spacing, half window, band margin) in m from Hertz half-widths at the pitch point, full load.
 
-    Spacing: a_H(E_s)/grid_per_half_width, at least grid_min_spacing_elements × contact_size_m.  Window: a_H with the
-    softer of substrate and coating, × window_half_widths.
+    Spacing: a_H(E_s)/grid_per_half_width, at least grid_min_spacing_elements × contact_size_m.
+    Window: a_H with the softer of substrate and coating, × window_half_widths.  Band margin
+    (how far the refined band and the contact grid extend beyond the contact path): the window
+    for a layer of E_s/4, plus two grid cells, so one mesh and grid serve every coating modulus
+    down to E_s/4 (the mesh is cached and shared between coating cases of one thickness).
     """
     w = torque_pinion_Nm / geom.base_radius_pinion_m / geom.spec.face_width_m
     s = geom.s_pitch_m
@@ -387,7 +402,8 @@ def contact_scales(geom: MeshGeometry, substrate: Material, coating: Coating | N
     Es = E if coating is None else min(E, coating.youngs_modulus_Pa)
     a_soft = hertz_half_width_m(w, R1, R2, Es, nu, Es, nu)
     spacing = max(a_s / settings.grid_per_half_width, settings.grid_min_spacing_elements * settings.contact_size_m)
-    return spacing, settings.window_half_widths * a_soft
+    a_margin = hertz_half_width_m(w, R1, R2, 0.25 * E, nu, 0.25 * E, nu)
+    return spacing, settings.window_half_widths * a_soft, settings.window_half_widths * max(a_margin, a_soft) + 2 * spacing
 
 
 def fe_stiffness_table(geom: MeshGeometry, substrate: Material, coating: Coating | None, torque_pinion_Nm: float,
@@ -400,8 +416,7 @@ def fe_stiffness_table(geom: MeshGeometry, substrate: Material, coating: Coating
     """
     _check_inputs(geom, substrate, coating, torque_pinion_Nm, settings)
     t0, c0 = time.perf_counter(), time.process_time()
-    spacing, half_window = contact_scales(geom, substrate, coating, torque_pinion_Nm, settings)
-    margin = half_window + 2 * spacing
+    spacing, half_window, margin = contact_scales(geom, substrate, coating, torque_pinion_Nm, settings)
     pin = build_body(geom, "pinion", substrate, coating, settings, spacing, margin)
     gear = build_body(geom, "gear", substrate, coating, settings, spacing, margin)
     t1 = time.perf_counter()

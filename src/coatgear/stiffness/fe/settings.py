@@ -52,7 +52,8 @@ class FEStiffnessSettings:
     * ``window_half_widths`` – half-length of the contact window in Hertz half-widths; enlarged
       automatically when the contact zone reaches the window edge.
 
-    Other: ``n_positions`` mesh positions per mesh period (uniform phase grid of
+    Other: ``max_elements`` – refuse meshes whose refined band would exceed this many
+    triangles (a clear error instead of a run that never ends); ``n_positions`` mesh positions per mesh period (uniform phase grid of
     :mod:`coatgear.stiffness.table`), ``plane`` "strain" (default) or "stress",
     ``uncoated_layer_thickness_m`` – with ``coating=None`` the same layer is meshed with the
     substrate's properties, so coated and uncoated runs share one mesh (E_c = E_s identity).
@@ -73,6 +74,7 @@ class FEStiffnessSettings:
     grid_min_spacing_elements: float = 2.0
     window_half_widths: float = 1.6
     uncoated_layer_thickness_m: float = 55e-6
+    max_elements: int = 400_000
     coat_pinion: bool = True
     coat_gear: bool = True
 
@@ -88,6 +90,7 @@ class FEStiffnessSettings:
                      "grid_min_spacing_elements"):
             _pos(name, getattr(self, name))
         _int_at_least("elements_through_layer", self.elements_through_layer, 1)
+        _int_at_least("max_elements", self.max_elements, 1000)
         if not self.contact_size_m < self.tooth_size_m <= self.rim_size_m:
             raise FEModelError(f"settings.contact_size_m={self.contact_size_m}, tooth_size_m={self.tooth_size_m}, "
                                f"rim_size_m={self.rim_size_m}: need contact < tooth ≤ rim")
