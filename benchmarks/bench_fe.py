@@ -66,10 +66,13 @@ def convergence() -> None:
     fine = base.refined(2.0)
     for label, coat in (("uncoated", None), ("E_c=105 GPa", Coating(55e-6, 105e9, 0.3)),
                         ("E_c=420 GPa", Coating(55e-6, 420e9, 0.3))):
-        _, m0 = fe_stiffness_table(geom, STEEL, coat, T_P, base)
+        t0_tab, m0 = fe_stiffness_table(geom, STEEL, coat, T_P, base)
         t1 = time.perf_counter()
-        _, m1 = fe_stiffness_table(geom, STEEL, coat, T_P, fine)
+        t1_tab, m1 = fe_stiffness_table(geom, STEEL, coat, T_P, fine)
         a, b = _summary(m0), _summary(m1)
+        d = 100 * (t1_tab["k_mesh_N_per_m"].to_numpy() / t0_tab["k_mesh_N_per_m"].to_numpy() - 1)
+        print(f"{label}: per-position change of k_mesh: phase 0 (gear tip corner) {d[0]:+.2f} %, "
+              f"largest elsewhere {abs(d[1:]).max():.2f} %")
         print(f"{label}: default mean {a[0]:.5e}, single max {a[2]:.5e}; refined mean {b[0]:.5e}, single max "
               f"{b[2]:.5e}; change mean {100 * (b[0] / a[0] - 1):+.3f} %, single max {100 * (b[2] / a[2] - 1):+.3f} %, "
               f"p2p {100 * (b[1] / a[1] - 1):+.3f} % (refined: {m1['mesh']['pinion']['n_elements']}+"
