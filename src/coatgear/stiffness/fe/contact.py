@@ -84,7 +84,6 @@ def interpolation_matrix(x_from: np.ndarray, x_to: np.ndarray, outside: str = "z
     T = np.zeros((len(x_to), len(x_from)))
     j = np.clip(np.searchsorted(x_from, x_to) - 1, 0, len(x_from) - 2)
     f = (x_to - x_from[j]) / (x_from[j + 1] - x_from[j])
-    inside = (f >= 0) & (f <= 1)
     rows = np.arange(len(x_to))
     fc = np.clip(f, 0.0, 1.0)
     T[rows, j] = 1 - fc
@@ -97,5 +96,4 @@ def interpolation_matrix(x_from: np.ndarray, x_to: np.ndarray, outside: str = "z
         T[hi, -1] = np.clip(1 - (x_to[hi] - x_from[-1]) / h1, 0, 1)
         T[lo, 1] = 0
         T[hi, -2] = 0
-    _ = inside
     return T

@@ -30,7 +30,7 @@ from ...geometry import MeshGeometry
 from ...tooth_profile import ToothOutline, pair_outlines
 from ..builtin import Coating, Material
 from ..table import pair_positions_m, phase_grid, table_from_pairs
-from .assemble import ElasticBody, boundary_facets_near, elastic_body, facet_traction_operator
+from .assemble import ElasticBody, elastic_body, facet_traction_operator
 from .contact import interpolation_matrix, solve_contact
 from .mesh import LAYER, SUBSTRATE, SectorMeshSizes, TriMesh, mesh_sector
 from .sector import gear_sector, involute_points, sector_teeth, outward_normal_right_flank, rotate_cw

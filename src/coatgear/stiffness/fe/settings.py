@@ -49,8 +49,9 @@ class FEStiffnessSettings:
       substrate modulus at the full load); the spacing is never below ``grid_min_spacing_elements`` ×
       contact_size_m (a pressure grid finer than about two surface elements is not controlled by
       the FE displacements and oscillates node to node).
-    * ``window_half_widths`` – half-length of the contact window in Hertz half-widths; enlarged
-      automatically when the contact zone reaches the window edge.
+    * ``window_half_widths`` – half-length of the contact window in Hertz half-widths (softer of
+      substrate and coating); a contact zone that reaches the window edge raises FEModelError
+      naming this setting.
 
     Other: ``max_elements`` – refuse meshes whose refined band would exceed this many
     triangles (a clear error instead of a run that never ends); ``n_positions`` mesh positions per mesh period (uniform phase grid of
