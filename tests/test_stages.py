@@ -103,3 +103,18 @@ def test_run_job_user_error_is_one_line_and_a_bug_keeps_its_traceback(tmp_path, 
 
     with pytest.raises(KeyError):
         run_job(tmp_path / "b.log", bug, title="x")
+
+
+def test_a_case_can_select_the_fe_stiffness_model(tmp_path):
+    from coatgear.stages.stiffness import run_stiffness
+    from coatgear.stiffness.table import validate_table
+
+    fe = {"n_positions": 8, "teeth_per_gear": 3, "contact_size_um": 20.0, "elements_through_layer": 2}
+    config = {**CONFIG, "stiffness": {"model": "fe", "fe": fe},
+              "reference_case": "stiff", "cases": {"stiff": {"coating": {"E_GPa": 420.0}}}}
+    case = plan_workflow(validate_config(config)).cases["stiff"]
+    run_stiffness(canonical_json(case.stiffness_params), case.stiffness_key, tmp_path / "k.parquet")
+    table, meta = read_table(tmp_path / "k.parquet")
+    validate_table(table)
+    assert meta["source"] == "fe" and len(table) == 8
+    assert 2.0e8 < table["k_mesh_N_per_m"].mean() < 5.0e8  # FE mean of the paper pair is 3.3e8 N/m at 420 GPa
