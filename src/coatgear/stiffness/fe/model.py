@@ -203,7 +203,7 @@ def build_body(geom: MeshGeometry, name: str, substrate: Material, coating: Coat
         ranges[tooth] = (lo, hi)
     bands = tuple(sorted((k, (float(_roll(outline, lo)), float(_roll(outline, hi)))) for k, (lo, hi) in ranges.items()))
     sizes = _mesh_sizes(settings, thickness, geom.spec.module_m)
-    _check_mesh_budget(name, ranges, sizes, thickness, settings)
+    _check_mesh_budget(name, outline, ranges, sizes, thickness, settings)
     trimesh = _cached_mesh(geom.spec, name, float(thickness), settings.teeth_per_gear, bands, sizes,
                            settings.full_rim)
     t1 = time.perf_counter()
@@ -233,13 +233,20 @@ def build_body(geom: MeshGeometry, name: str, substrate: Material, coating: Coat
                       "n_dofs": body.n_dofs, "n_grid_nodes": offset})
 
 
-def _check_mesh_budget(name, ranges, sizes: SectorMeshSizes, thickness_m: float, settings: FEStiffnessSettings):
-    """Refuse meshes that would be too large (estimate of the refined band's triangles)."""
+def _check_mesh_budget(name, outline: ToothOutline, ranges, sizes: SectorMeshSizes, thickness_m: float,
+                       settings: FEStiffnessSettings):
+    """Refuse meshes that would be too large: estimated triangles of the refined band and of the layer
+    along the toothed outline, each with its graded transition (≈ 2.3 L/h (t/h + 1/growth))."""
     band_m = sum(hi - lo for lo, hi in ranges.values())
     h = min(sizes.contact_m, sizes.layer_near_m)
-    n_est = 2.3 * band_m / h * (thickness_m / h + 1.0 / sizes.growth_rate)
+    n_band = 2.3 * band_m / h * (thickness_m / h + 1.0 / sizes.growth_rate)
+    outline_m = settings.teeth_per_gear * (2.6 * (outline.tip_radius_m - outline.root_radius_m)
+                                           + 2 * np.pi * outline.root_radius_m / outline.z)
+    hf = sizes.layer_far_m
+    n_outline = 2.3 * outline_m / hf * (thickness_m / hf + 1.0 / sizes.growth_rate)
+    n_est = n_band + n_outline
     if n_est > settings.max_elements:
-        raise FEModelError(f"{name}: the refined band would need about {n_est:.3g} triangles > settings.max_elements="
+        raise FEModelError(f"{name}: the mesh would need about {n_est:.3g} triangles > settings.max_elements="
                            f"{settings.max_elements} (coating.thickness_m={thickness_m!r}, settings.contact_size_m="
                            f"{settings.contact_size_m!r}, settings.elements_through_layer={settings.elements_through_layer})")
 

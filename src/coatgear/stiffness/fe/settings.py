@@ -53,8 +53,9 @@ class FEStiffnessSettings:
       substrate and coating); a contact zone that reaches the window edge raises FEModelError
       naming this setting.
 
-    Other: ``max_elements`` – refuse meshes whose refined band would exceed this many
-    triangles (a clear error instead of a run that never ends); ``n_positions`` mesh positions per mesh period (uniform phase grid of
+    Other: ``max_elements`` – refuse a body whose estimated mesh exceeds this many triangles
+    (a clear error instead of a run that exhausts the memory; a 5 µm layer with 3 elements
+    through it needs ≈ 250 000 on the pinion); ``n_positions`` mesh positions per mesh period (uniform phase grid of
     :mod:`coatgear.stiffness.table`), ``plane`` "strain" (default) or "stress",
     ``uncoated_layer_thickness_m`` – with ``coating=None`` the same layer is meshed with the
     substrate's properties, so coated and uncoated runs share one mesh (E_c = E_s identity).
@@ -75,7 +76,7 @@ class FEStiffnessSettings:
     grid_min_spacing_elements: float = 2.0
     window_half_widths: float = 1.6
     uncoated_layer_thickness_m: float = 55e-6
-    max_elements: int = 400_000
+    max_elements: int = 200_000
     coat_pinion: bool = True
     coat_gear: bool = True
 
