@@ -238,3 +238,17 @@ def test_stiffness_key_covers_only_the_selected_models_settings(cfg):
     assert fe.stiffness_key != plan_cases(cfg)["soft"].stiffness_key
     assert fe.stiffness_params["stiffness"] == {"model": "fe", "plane": "strain",
                                                 "fe": validate_config(c)["stiffness"]["fe"]}
+
+
+def test_the_coating_series_leaves_out_twins_and_other_operating_points(cfg):
+    from coatgear.config import plan_workflow
+
+    c = copy.deepcopy(cfg)
+    c["cases"]["twin"] = {"coating": {"E_GPa": 420.0}}
+    c["cases"]["fast"] = {"operating": {"speed_pinion_rad_per_s": 300.0}}
+    c["cases"]["thin"] = {"coating": {"E_GPa": 300.0, "thickness_um": 20.0}}
+    series = plan_workflow(validate_config(c)).coating_series()
+    assert series["cases"] == ["soft", "uncoated", "stiff"] and series["E_c_GPa"] == [105.0, 210.0, 420.0]
+    assert "'stiff' already has E_c = 420" in series["left_out"]["twin"]
+    assert "more than the coating modulus" in series["left_out"]["fast"]
+    assert "more than the coating modulus" in series["left_out"]["thin"]

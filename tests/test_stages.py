@@ -13,9 +13,6 @@ import pytest
 from coatgear.config import plan_workflow, validate_config
 from coatgear.io import canonical_json, read_metadata, read_table
 
-
-def read_table_columns(path) -> list[str]:
-    return list(read_table(path)[0].columns)
 from coatgear.stages.job import run_job
 
 CONFIG = {"solver": {"span_mesh_periods": 12, "samples_per_mesh_period": 16}, "stiffness": {"n_phase": 200},
@@ -53,8 +50,11 @@ def test_jobs_import_only_what_they_run(plan, tmp_path):
     mods = _run_isolated(f"from coatgear.stages.analysis import run_analysis\n"
                          f"run_analysis({spec['analysis']!r}, 'a', {inputs!r}, {outputs!r})", tmp_path)
     assert "matplotlib" not in mods  # it re-runs the dynamics at rtol/10 for the uncertainty: numba is used
-    metrics = read_table_columns(tmp_path / "metrics.parquet")
+    metrics = read_table(tmp_path / "metrics.parquet")[0].iloc[0]
     assert "delta_m_p2p_unc" in metrics and "y_p_m_p2p_unc" in metrics
+    # the linearised system: only the mesh mode oscillates (heavy support damping), its FRF peak above it
+    assert 5000.0 < metrics["f_damped_1_Hz"] < metrics["f_frf_peak_Hz"] < metrics["f_nat_3_Hz"]
+    assert 0.1 < metrics["zeta_damped_1"] < 0.2
     summary_cases = {"uncoated": {"label": "u", "E_c_GPa": 210.0, "ingested": False, "thickness_um": 55.0,
                                   "stiffness_params": case.stiffness_params, "metrics": "metrics.parquet",
                                   "stiffness": "stiffness.parquet", "keys": {"stiffness": "k"}}}

@@ -153,3 +153,30 @@ def test_batch_runs_and_continuation_starts_from_previous_state(plans, tmp_path)
     c, _ = io.read_table(tmp_path / "c.parquet")
     fs = [f"final_state_{i}" for i in range(10)]
     assert not np.allclose(b[fs].to_numpy()[0], c[fs].to_numpy()[0], rtol=0, atol=1e-15)
+
+
+def test_a_sweep_point_and_a_case_with_the_same_physics_get_the_same_metrics(plans):
+    """run_point (a sweep point) and the cases' analysis of the same run: one analysis, one set of labels."""
+    from coatgear.analysis import analyse, analyse_response
+    from coatgear.config.convert import gear_pair_spec
+    from coatgear.config.convert_dynamics import dynamics_params, solver_settings
+    from coatgear.config.stiffness_models import stiffness_table
+    from coatgear.dynamics.simulate import run
+    from coatgear.geometry import mesh_geometry
+    from coatgear.stages.sweep import run_point
+
+    batches, _ = plan_sweep("s", sweep(values=[2000.0], span_mesh_periods=60, transient_mesh_periods=30,
+                                       samples_per_mesh_period=32), plans)
+    point = batches[0].points[0]
+    table = stiffness_table(point["stiffness_params"])[0]
+    geom = mesh_geometry(gear_pair_spec(point["dynamics"]["gear_pair"]))
+    row, _, _ = run_point(table, geom, point, None)
+    dyn = point["dynamics"]
+    case = run(table, geom, dynamics_params(dyn["operating"], dyn["dynamics"]), solver_settings(dyn["solver"]))
+    products = analyse_response(case.response, 32, case.meta["mesh_frequency_Hz"], case.meta["nominal_force_N"],
+                                transient_periods=30, periods=case.periods, section=case.section)
+    case_row = products["metrics"].iloc[0]
+    sweep_row = analyse(case, 30)
+    for key in ("delta_m_p2p", "delta_m_mean", "delta_m_rms", "W_N_max", "dynamic_factor", "y_p_m_p2p",
+                "frac_teeth_apart", "frac_back_contact", "settled", "delta_periodicity", "x_p_periodicity"):
+        assert row[key] == case_row[key] == sweep_row[key], key

@@ -194,6 +194,20 @@ def test_killed_run_completes_identically(base_run, numba_cache, tmp_path):
     assert sorted(a) == sorted(b) and [k for k in a if a[k] != b[k]] == []
 
 
+def test_a_second_run_in_the_same_directory_is_refused(numba_cache, tmp_path):
+    write_config(tmp_path, SMALL_CONFIG)
+    first = snakemake(tmp_path, numba_cache, "-j1", "all", popen=True)
+    try:
+        deadline = time.time() + 60
+        while time.time() < deadline and not list((tmp_path / ".snakemake" / "locks").glob("*")):
+            time.sleep(0.05)
+        second = snakemake(tmp_path, numba_cache, "-j1", "all", check=False)
+        assert second.returncode != 0 and "lock" in (second.stdout + second.stderr).lower()
+    finally:
+        os.killpg(first.pid, signal.SIGKILL)
+        first.wait()
+
+
 def test_bad_config_lists_every_field_before_any_job(numba_cache, tmp_path):
     config = yaml.safe_load(yaml.safe_dump(SMALL_CONFIG))
     config["cases"]["soft"]["coating"]["E_GPa"] = -5

@@ -72,6 +72,8 @@ def require_columns(df: pd.DataFrame, columns) -> None:
 
 
 _EXACT_UNITS = {
+    "f_nat_1_Hz": "Hz", "f_nat_2_Hz": "Hz", "f_nat_3_Hz": "Hz", "f_damped_1_Hz": "Hz", "zeta_damped_1": "1",
+    "f_frf_peak_Hz": "Hz",
     "n": "1", "freq_Hz": "Hz", "mesh_order": "1", "samples_per_period": "1",
     "mesh_frequency_Hz": "Hz", "n_periods": "mesh periods", "t_start_s": "s", "t_end_s": "s",
     "nominal_force_N": "N", "dynamic_factor": "1", "W_mean_over_nominal": "1",

@@ -157,7 +157,8 @@ def render_report(claims: pd.DataFrame, figures: Sequence[tuple[str, bytes]],
 REPORT_COLUMNS = ("case", "label", "E_c_GPa", "stiffness_source", "k_mesh_mean_N_per_m", "k_mesh_p2p_N_per_m",
                   "k_single_max_over_iso_c_prime", "k_mean_over_iso_c_gamma_alpha", "delta_m_mean",
                   "delta_m_p2p", "f_delta_m_mean", "y_p_m_mean", "x_p_m_p2p", "y_p_m_p2p", "W_N_mean", "W_N_p2p",
-                  "dynamic_factor", "frac_teeth_apart", "delta_periodicity", "settled")
+                  "dynamic_factor", "frac_teeth_apart", "delta_periodicity", "settled", "f_damped_1_Hz",
+                  "zeta_damped_1", "f_frf_peak_Hz")
 SWEEP_REPORT_COLUMNS = ("case", "direction", "parameter", "value", "parameter_y", "value_y", "delta_m_p2p",
                         "delta_m_rms", "dynamic_factor", "frac_teeth_apart", "frac_back_contact", "periodicity",
                         "lle_per_period")

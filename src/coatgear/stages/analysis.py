@@ -13,6 +13,22 @@ from ._spec import as_params
 from .job import logger
 
 
+def linear_frequencies(table, dyn: Mapping) -> dict[str, float]:
+    """The linearised system at the mean mesh stiffness: undamped frequencies, the damped mesh
+    mode (frequency, damping ratio) and the peak of the DTE/STE frequency response (Hz)."""
+    from ..dynamics.linear import damped_modes, frf_peak, natural_frequencies_Hz
+
+    geom = mesh_geometry(gear_pair_spec(dyn["gear_pair"]))
+    params = dynamics_params(dyn["operating"], dyn["dynamics"])
+    k_mean = float(table["k_mesh_N_per_m"].mean())
+    out = {f"f_nat_{i + 1}_Hz": float(f) for i, f in enumerate(natural_frequencies_Hz(geom, params, k_mean))}
+    modes = [m for m in damped_modes(geom, params, k_mean) if m.oscillatory]
+    out["f_damped_1_Hz"] = float(modes[0].frequency_Hz) if modes else float("nan")
+    out["zeta_damped_1"] = float(modes[0].damping_ratio) if modes else float("nan")
+    out["f_frf_peak_Hz"] = frf_peak(geom, params, k_mean)[0]
+    return out
+
+
 def run_analysis(spec: str | Mapping, key: str, inputs: Mapping[str, str | Path],
                  out_paths: Mapping[str, str | Path]) -> dict:
     """The analysis products of one run and the numerical uncertainty of every metric.
@@ -40,7 +56,8 @@ def run_analysis(spec: str | Mapping, key: str, inputs: Mapping[str, str | Path]
     uncertainty = metric_uncertainty(table, mesh_geometry(gear_pair_spec(dyn["gear_pair"])),
                                      dynamics_params(dyn["operating"], dyn["dynamics"]),
                                      solver_settings(dyn["solver"]), transient_fraction=fraction, row=row)
-    products["metrics"] = products["metrics"].assign(**uncertainty_columns(uncertainty))
+    products["metrics"] = products["metrics"].assign(**uncertainty_columns(uncertainty),
+                                                     **linear_frequencies(table, dyn))
     logger.info(f"  {row['n_periods']} steady periods; delta mean {row['delta_m_mean']:.6g} "
                 f"± {uncertainty['delta_m_mean']:.2g} m, p2p {row['delta_m_p2p']:.6g} ± {uncertainty['delta_m_p2p']:.2g} m; "
                 f"periodicity {row['delta_periodicity']}, settled {row['settled']}")
