@@ -8,7 +8,8 @@ Run: python benchmarks/bench_fe.py [timing|convergence|coating|sweep|teeth|all]
 * convergence – default mesh vs ``settings.refined(2)`` (contact band, layer and contact grid
                 2× finer): change of mean and single-pair maximum stiffness (target < 0.5 %).
 * coating     – FE vs built-in for E_c = 105/210/420 GPa at 55 µm, with ISO 6336-1 ratios.
-* sweep       – ``fe_comparison``: E_c 50…650 GPa at 55 µm, t 5…150 µm at 105 and 420 GPa.
+* sweep       – ``fe_comparison``: E_c 50…650 GPa at 55 µm, t 10…150 µm at 105 and 420 GPa
+                (5 µm exceeds the default element budget, see docs/fe.md).
 * teeth       – sensitivity to the number of modelled teeth (3, 4, 5).
 Each mode prints plain text only (no files written).
 """
