@@ -125,7 +125,8 @@ def _legend(fig, pts: pd.DataFrame, marks, extra=()) -> None:
     handles += [Line2D([], [], linestyle="none", marker=m, color=c, markerfacecolor="white", label=text)
                 for k, (m, c, text) in BIFURCATION_STYLES.items() if k in kinds]
     handles += list(extra)
-    fig.legend(handles=handles, loc="outside lower center", ncols=min(len(handles), 5))
+    per_row = 3 if fig.get_figwidth() < 4.0 else 5  # a single-column figure fits three entries per row
+    fig.legend(handles=handles, loc="outside lower center", ncols=min(len(handles), per_row))
 
 
 def _case_order(branches: pd.DataFrame) -> list[str]:
