@@ -167,7 +167,9 @@ def check_integrity():
 
     if workflow.remote_exec or workflow.subprocess_exec:  # a job on a cluster node parses this file too
         return
-    planned = store_files() + case_files() + case_figure_files() + sweep_outputs(SWEEPS)
+    full_batches = {batch_file(b, w) for name in SWEEPS_FULL.specs for b in batches_of(name) for w in ("points", "poincare")}
+    planned = store_files() + case_files() + case_figure_files() + sweep_outputs(SWEEPS) + sweep_outputs(SWEEPS_FULL)
+    planned += sorted(full_batches)
     planned += ["results/summary.parquet", "results/report.html", "results/claims.parquet"]
     for line in set_aside_untrusted(planned, "results", "results/quarantine"):
         sys.stderr.write(f"coatgear: {line}\n")

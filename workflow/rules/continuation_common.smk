@@ -58,12 +58,13 @@ def continuation_figure_context(name):
 
 
 def _check_continuation_integrity():
-    """Before a run: set aside the continuation outputs of `all` that were edited, truncated or unrecorded."""
+    """Before a run: set aside the continuation outputs (of `all` and `sweeps_full`) found edited, truncated or unrecorded."""
     from coatgear.stages.integrity import set_aside_untrusted
 
     if workflow.remote_exec or workflow.subprocess_exec:
         return
-    for line in set_aside_untrusted(continuation_outputs(SWEEPS), "results", "results/quarantine"):
+    planned = continuation_outputs(SWEEPS) + continuation_outputs(SWEEPS_FULL)
+    for line in set_aside_untrusted(planned, "results", "results/quarantine"):
         sys.stderr.write(f"coatgear: {line}\n")
 
 
