@@ -20,7 +20,7 @@ import pandas as pd
 from ..geometry import MeshGeometry
 from ..tooth_profile import ToothOutline, pair_outlines
 from .coating import coated_half_width_m, layered_approach_compliance_m_per_N, yang_lin_compliance_m_per_N
-from .materials import Coating, Material
+from .materials import Coating, Material, check_model_inputs
 from .energy import (
     ToothBeam,
     beam_compliances_m_per_N,
@@ -102,16 +102,7 @@ def _layer_of(substrate: Material, coating: Coating | None, coated: bool):
 
 
 def _build_model(geom, substrate, coating, torque_pinion_Nm, settings) -> _PairModel:
-    if not isinstance(geom, MeshGeometry):
-        raise ValueError(f"geom={type(geom).__name__}: expected a coatgear.geometry.MeshGeometry (use mesh_geometry(spec))")
-    if not isinstance(substrate, Material):
-        raise ValueError(f"substrate={substrate!r}: expected a Material")
-    if coating is not None and not isinstance(coating, Coating):
-        raise ValueError(f"coating={coating!r}: expected a Coating or None")
-    if not isinstance(settings, BuiltinStiffnessSettings):
-        raise ValueError(f"settings={settings!r}: expected a BuiltinStiffnessSettings")
-    if not (np.isfinite(torque_pinion_Nm) and torque_pinion_Nm > 0):
-        raise ValueError(f"torque_pinion_Nm={torque_pinion_Nm!r}: must be a positive finite number")
+    check_model_inputs(geom, substrate, coating, torque_pinion_Nm, settings, BuiltinStiffnessSettings)
     outlines = pair_outlines(geom, settings.n_profile_y)
     L = geom.spec.face_width_m
     E_s, nu_s = substrate.youngs_modulus_Pa, substrate.poisson_ratio

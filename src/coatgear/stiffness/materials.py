@@ -40,3 +40,20 @@ def _check_elastic(name, E, nu):
         raise ValueError(f"{name}.youngs_modulus_Pa={E!r}: must be a positive finite number")
     if not (np.isfinite(nu) and 0.0 <= nu < 0.5):
         raise ValueError(f"{name}.poisson_ratio={nu!r}: must be in [0, 0.5)")
+
+
+def check_model_inputs(geom, substrate, coating, torque_pinion_Nm: float, settings, settings_type: type,
+                       error: type = ValueError) -> None:
+    """The common argument checks of a stiffness model: one ``error`` naming the argument and its value."""
+    from ..geometry import MeshGeometry
+
+    if not isinstance(geom, MeshGeometry):
+        raise error(f"geom={type(geom).__name__}: expected a coatgear.geometry.MeshGeometry (use mesh_geometry(spec))")
+    if not isinstance(substrate, Material):
+        raise error(f"substrate={substrate!r}: expected a Material")
+    if coating is not None and not isinstance(coating, Coating):
+        raise error(f"coating={coating!r}: expected a Coating or None")
+    if not isinstance(settings, settings_type):
+        raise error(f"settings={settings!r}: expected a {settings_type.__name__}")
+    if not (np.isfinite(torque_pinion_Nm) and torque_pinion_Nm > 0):
+        raise error(f"torque_pinion_Nm={torque_pinion_Nm!r}: must be a positive finite number")

@@ -28,7 +28,7 @@ import pandas as pd
 
 from ...geometry import MeshGeometry
 from ...tooth_profile import ToothOutline, pair_outlines
-from ..builtin import Coating, Material
+from ..materials import Coating, Material, check_model_inputs
 from ..table import pair_positions_m, phase_grid, table_from_pairs
 from .assemble import ElasticBody, elastic_body, facet_traction_operator
 from .contact import interpolation_matrix, solve_contact
@@ -379,16 +379,7 @@ def solve_position(geom: MeshGeometry, pin: BodyModel, gear: BodyModel, s_pairs_
 
 
 def _check_inputs(geom, substrate, coating, torque_pinion_Nm, settings):
-    if not isinstance(geom, MeshGeometry):
-        raise FEModelError(f"geom={type(geom).__name__}: expected a coatgear.geometry.MeshGeometry")
-    if not isinstance(substrate, Material):
-        raise FEModelError(f"substrate={substrate!r}: expected a Material")
-    if coating is not None and not isinstance(coating, Coating):
-        raise FEModelError(f"coating={coating!r}: expected a Coating or None")
-    if not isinstance(settings, FEStiffnessSettings):
-        raise FEModelError(f"settings={settings!r}: expected an FEStiffnessSettings")
-    if not (np.isfinite(torque_pinion_Nm) and torque_pinion_Nm > 0):
-        raise FEModelError(f"torque_pinion_Nm={torque_pinion_Nm!r}: must be a positive finite number")
+    check_model_inputs(geom, substrate, coating, torque_pinion_Nm, settings, FEStiffnessSettings, FEModelError)
 
 
 def contact_scales(geom: MeshGeometry, substrate: Material, coating: Coating | None, torque_pinion_Nm: float,
