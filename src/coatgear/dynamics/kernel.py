@@ -540,6 +540,35 @@ def mode_of(delta_m, b_m):
 
 
 @njit(cache=True, error_model="numpy")
+def in_step_dip(y, y_new, h, k_stages, p, b, mode, yout):
+    """(θ, mode) of a backlash boundary crossed and re-crossed inside one accepted step.
+
+    Both step ends may lie in the same contact mode while δ dips past ±b and back in
+    between (near grazing). Then δ̇ changes sign in the step; the extremum is located
+    on the dense output by bisection, and if δ there lies in another mode, the step
+    must end before it: returns θ of the extremum and that mode (else (1, mode)).
+    """
+    r0 = y[6] - y[8] + y[9]  # δ̇ = ẏ_p − ẏ_g + v̇ at the step's start and end
+    r1 = y_new[6] - y_new[8] + y_new[9]
+    if r0 * r1 >= 0.0:
+        return 1.0, mode
+    lo, hi = 0.0, 1.0
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        dense_eval(y, h, k_stages, mid, yout)
+        if (yout[6] - yout[8] + yout[9]) * r0 > 0.0:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo < 1e-13:
+            break
+    theta = 0.5 * (lo + hi)
+    dense_eval(y, h, k_stages, theta, yout)
+    mode_ext = mode_of(yout[1] - yout[3] + yout[4], b)
+    return (theta, mode_ext) if mode_ext != mode else (1.0, mode)
+
+
+@njit(cache=True, error_model="numpy")
 def breakpoint_phases(p):
     """Sorted mesh phases in [0, 1) where the discrete state changes.
 
@@ -679,8 +708,11 @@ def integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, m
         d_new = delta_of(t_new, y_new, p)
         new_mode = mode_of(d_new, b)
         h_used = h
+        theta_hi = 1.0
+        if new_mode == mode:
+            theta_hi, new_mode = in_step_dip(y, y_new, h, k_stages, p, b, mode, yout)
         if new_mode != mode:
-            lo, hi = 0.0, 1.0
+            lo, hi = 0.0, theta_hi
             for _ in range(60):
                 mid = 0.5 * (lo + hi)
                 dense_eval(y, h, k_stages, mid, yout)
