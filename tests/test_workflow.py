@@ -202,7 +202,9 @@ def test_a_second_run_in_the_same_directory_is_refused(numba_cache, tmp_path):
         while time.time() < deadline and not list((tmp_path / ".snakemake" / "locks").glob("*")):
             time.sleep(0.05)
         second = snakemake(tmp_path, numba_cache, "-j1", "all", check=False)
-        assert second.returncode != 0 and "lock" in (second.stdout + second.stderr).lower()
+        text = (second.stdout + second.stderr).lower()
+        # refused: by the directory lock, or (if it looks first) by the first run's files in progress
+        assert second.returncode != 0 and ("lock" in text or "incomplete" in text), text[-2000:]
     finally:
         os.killpg(first.pid, signal.SIGKILL)
         first.wait()
