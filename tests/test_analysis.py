@@ -12,8 +12,8 @@ from scipy.integrate import solve_ivp
 from coatgear import io
 from coatgear.analysis import (RESPONSE_UNITS, amplitude_spectrum, analyse_response,
                                check_settled, classify_periodicity, harmonic_peaks,
-                               periodicity_report, phase_portrait, poincare, trim_transient,
-                               write_analysis)
+                               periodicity_report, phase_portrait, poincare, trim_transient)
+from coatgear.stages.analysis import write_analysis
 
 SPP = 64
 F_MESH = 1250.0  # Hz

@@ -12,7 +12,7 @@ from ._common import RESPONSE_UNITS, STATE_PAIRS, column_unit
 from .metrics import metrics, signal_stats
 from .periodicity import (classify_periodicity, combined_label, divergence_rate, find_period,
                           line_fraction, periodicity_report)
-from .pipeline import PRODUCTS, analyse_response, product_units, write_analysis
+from .pipeline import PRODUCTS, analyse_response, product_units
 from .spectrum import (amplitude_spectrum, dominant_peaks, harmonic_peaks, spectrum_table,
                        whole_periods)
 from .steady import (check_settled, check_settled_periods, phase_portrait, poincare, poincare_points,
@@ -25,7 +25,7 @@ __all__ = [
     "trim_transient", "check_settled", "poincare", "poincare_points", "phase_portrait",
     "amplitude_spectrum", "harmonic_peaks", "dominant_peaks", "spectrum_table", "whole_periods",
     "classify_periodicity", "periodicity_report", "find_period", "divergence_rate",
-    "line_fraction", "metrics", "signal_stats", "analyse_response", "write_analysis",
+    "line_fraction", "metrics", "signal_stats", "analyse_response",
     "product_units", "check_settled_periods", "analyse", "analyse_run", "transient_periods_of",
     "window_periods", "window_stats", "combined_label", "BOOKKEEPING_COLUMNS", "SPECTRAL_COLUMNS",
     "SPECTRAL_SIGNALS", "spectral_metrics",

@@ -2,13 +2,9 @@
 
 from __future__ import annotations
 
-import os
-from pathlib import Path
-from typing import Any, Mapping
 
 import pandas as pd
 
-from .. import io
 from ._common import check_samples_per_period, column_unit, grid_dt
 from .metrics import metrics
 from .spectrum import spectrum_table
@@ -79,26 +75,3 @@ def analyse_response(response: pd.DataFrame, samples_per_period: int,
 def product_units(df: pd.DataFrame) -> dict[str, str]:
     """Unit of every column of a product table."""
     return {c: column_unit(c) for c in df.columns}
-
-
-def write_analysis(products: Mapping[str, pd.DataFrame],
-                   out: str | os.PathLike | Mapping[str, str | os.PathLike],
-                   metadata: dict[str, Any] | None = None) -> dict[str, Path]:
-    """Write each product to Parquet via :func:`coatgear.io.write_table`.
-
-    ``out`` is a directory (files ``<product>.parquet``) or a mapping product -> path
-    (only the products named there are written).  The schema metadata is ``metadata``
-    plus ``product``, ``description`` and ``units`` (column -> unit).  Deterministic:
-    the same products and metadata give byte-identical files.
-    """
-    if isinstance(out, Mapping):
-        paths = {k: Path(v) for k, v in out.items()}
-    else:
-        paths = {k: Path(out) / f"{k}.parquet" for k in products}
-    written = {}
-    for key, path in paths.items():
-        df = products[key]
-        meta = dict(metadata or {})
-        meta.update(product=key, description=DESCRIPTIONS.get(key, ""), units=product_units(df))
-        written[key] = io.write_table(df, path, meta)
-    return written

@@ -39,7 +39,7 @@ def run_analysis(spec: str | Mapping, key: str, inputs: Mapping[str, str | Path]
     tolerance plus the local-error level (:func:`coatgear.analysis.uncertainty.metric_uncertainty`),
     for which the run is repeated once at rtol/10.
     """
-    from ..analysis import analyse_response, write_analysis
+    from ..analysis import analyse_response
     from ..analysis.uncertainty import metric_uncertainty, uncertainty_columns
 
     params = as_params(spec)
@@ -63,3 +63,27 @@ def run_analysis(spec: str | Mapping, key: str, inputs: Mapping[str, str | Path]
                 f"periodicity {row['delta_periodicity']}, settled {row['settled']}")
     meta = {"stage": "analysis", "key": key, "params": params, "dynamics_key": r_meta["key"]}
     return write_analysis(products, {k: Path(v) for k, v in out_paths.items()}, meta)
+
+
+def write_analysis(products: Mapping, out: str | Path | Mapping[str, str | Path],
+                   metadata: dict | None = None) -> dict[str, Path]:
+    """Write each analysis product to Parquet via :func:`coatgear.io.write_table`.
+
+    ``out`` is a directory (files ``<product>.parquet``) or a mapping product -> path
+    (only the products named there are written).  The schema metadata is ``metadata``
+    plus ``product``, ``description`` and ``units`` (column -> unit).  Deterministic:
+    the same products and metadata give byte-identical files.
+    """
+    from ..analysis.pipeline import DESCRIPTIONS, product_units
+
+    if isinstance(out, Mapping):
+        paths = {k: Path(v) for k, v in out.items()}
+    else:
+        paths = {k: Path(out) / f"{k}.parquet" for k in products}
+    written = {}
+    for key, path in paths.items():
+        df = products[key]
+        meta = dict(metadata or {})
+        meta.update(product=key, description=DESCRIPTIONS.get(key, ""), units=product_units(df))
+        written[key] = io.write_table(df, path, meta)
+    return written

@@ -28,7 +28,7 @@ from .energy import (
     foundation_compliance_m_per_N,
     tooth_beam,
 )
-from .table import pair_positions_m, phase_grid, table_from_pairs
+from .table import model_summary, pair_positions_m, phase_grid, table_from_pairs
 
 MODEL_NAME = "coatgear.builtin_potential_energy"
 MODEL_VERSION = "1"
@@ -289,9 +289,6 @@ def builtin_stiffness_table(
 
 
 def _metadata(model: _PairModel, substrate, coating, torque, table: pd.DataFrame, a_all) -> dict:
-    k = table["k_mesh_N_per_m"].to_numpy()
-    single = table["n_pairs"].to_numpy() == 1
-    k_single = table["k_pair0_N_per_m"].to_numpy()[single]
     outl = {}
     for o, b in zip(model.outlines, model.beams):
         outl[o.name] = {
@@ -314,15 +311,5 @@ def _metadata(model: _PairModel, substrate, coating, torque, table: pd.DataFrame
         "normal_force_N": model.normal_force_N,
         "settings": asdict(model.settings),
         "teeth": outl,
-        "summary": {
-            "k_mesh_mean_N_per_m": float(k.mean()),
-            "k_mesh_min_N_per_m": float(k.min()),
-            "k_mesh_max_N_per_m": float(k.max()),
-            "k_mesh_peak_to_peak_N_per_m": float(k.max() - k.min()),
-            "k_single_pair_max_N_per_m": float(k_single.max()) if k_single.size else float("nan"),
-            "k_single_pair_min_N_per_m": float(k_single.min()) if k_single.size else float("nan"),
-            "double_contact_fraction": float(np.mean(~single)),
-            "contact_half_width_min_m": float(np.min(a_all)),
-            "contact_half_width_max_m": float(np.max(a_all)),
-        },
+        "summary": model_summary(table, a_all),
     }

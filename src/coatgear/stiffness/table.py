@@ -142,3 +142,22 @@ def mesh_stiffness_statistics(df: pd.DataFrame) -> dict[str, float]:
     return {"k_mesh_mean_N_per_m": float(k.mean()), "k_mesh_min_N_per_m": float(k.min()),
             "k_mesh_max_N_per_m": float(k.max()), "k_mesh_p2p_N_per_m": float(np.ptp(k)),
             "k_single_max_N_per_m": float(k[single].max()) if single.any() else float("nan")}
+
+
+def model_summary(df: pd.DataFrame, contact_half_widths_m) -> dict[str, float]:
+    """The ``summary`` a stiffness model writes into its metadata (N/m, m): mesh stiffness
+    statistics, single-pair extremes, the double-contact fraction and the contact half-widths."""
+    st = mesh_stiffness_statistics(df)
+    single = df["n_pairs"].to_numpy() == 1
+    k_single = df["k_mesh_N_per_m"].to_numpy()[single]  # one pair in contact: the mesh stiffness is that pair's
+    return {
+        "k_mesh_mean_N_per_m": st["k_mesh_mean_N_per_m"],
+        "k_mesh_min_N_per_m": st["k_mesh_min_N_per_m"],
+        "k_mesh_max_N_per_m": st["k_mesh_max_N_per_m"],
+        "k_mesh_peak_to_peak_N_per_m": st["k_mesh_p2p_N_per_m"],
+        "k_single_pair_max_N_per_m": st["k_single_max_N_per_m"],
+        "k_single_pair_min_N_per_m": float(k_single.min()) if k_single.size else float("nan"),
+        "double_contact_fraction": float(np.mean(~single)),
+        "contact_half_width_min_m": float(np.min(contact_half_widths_m)),
+        "contact_half_width_max_m": float(np.max(contact_half_widths_m)),
+    }

@@ -29,7 +29,7 @@ import pandas as pd
 from ...geometry import MeshGeometry
 from ...tooth_profile import ToothOutline, pair_outlines
 from ..materials import Coating, Material, check_model_inputs
-from ..table import pair_positions_m, phase_grid, table_from_pairs
+from ..table import model_summary, pair_positions_m, phase_grid, table_from_pairs
 from .assemble import ElasticBody, elastic_body, facet_traction_operator
 from .contact import interpolation_matrix, solve_contact
 from .mesh import LAYER, SUBSTRATE, SectorMeshSizes, TriMesh, mesh_sector
@@ -440,9 +440,6 @@ def fe_stiffness_table(geom: MeshGeometry, substrate: Material, coating: Coating
 
 
 def _metadata(geom, substrate, coating, torque, settings, table, pin, gear, results, timings, spacing, window):
-    k = table["k_mesh_N_per_m"].to_numpy()
-    single = table["n_pairs"].to_numpy() == 1
-    k_single = table["k_pair0_N_per_m"].to_numpy()[single]
     a_all = [w for r in results for w in r.half_width_m]
     p_all = [p for r in results for p in r.peak_pressure_Pa]
     return {
@@ -463,16 +460,5 @@ def _metadata(geom, substrate, coating, torque, settings, table, pin, gear, resu
             "half_width_m": [list(r.half_width_m) for r in results],
             "peak_pressure_Pa": [list(r.peak_pressure_Pa) for r in results],
         },
-        "summary": {
-            "k_mesh_mean_N_per_m": float(k.mean()),
-            "k_mesh_min_N_per_m": float(k.min()),
-            "k_mesh_max_N_per_m": float(k.max()),
-            "k_mesh_peak_to_peak_N_per_m": float(k.max() - k.min()),
-            "k_single_pair_max_N_per_m": float(k_single.max()) if k_single.size else float("nan"),
-            "k_single_pair_min_N_per_m": float(k_single.min()) if k_single.size else float("nan"),
-            "double_contact_fraction": float(np.mean(~single)),
-            "contact_half_width_min_m": float(np.min(a_all)),
-            "contact_half_width_max_m": float(np.max(a_all)),
-            "peak_pressure_max_Pa": float(np.max(p_all)),
-        },
+        "summary": {**model_summary(table, a_all), "peak_pressure_max_Pa": float(np.max(p_all))},
     }
