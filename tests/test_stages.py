@@ -90,6 +90,28 @@ def test_run_job_logs_facts_warnings_and_time(tmp_path):
     assert "doubled 21" in text and "RuntimeWarning: something odd" in text and "wall " in text
 
 
+def test_a_script_job_ends_its_process_with_its_outputs_and_log_complete(tmp_path):
+    code = ("import sys\n"
+            "from pathlib import Path\n"
+            "from coatgear.stages.job import logger, run_script_job\n"
+            "def stage(path):\n"
+            "    Path(path).write_text('table')\n"
+            "    logger.info('  wrote the table')\n"
+            "    print('to stdout', end='')\n"
+            "run_script_job('job.log', stage, 'out.txt', title='demo job', facts={'key': 'abc'})\n"
+            "sys.stdout.write('after the job')\n"  # never reached: the process has ended
+            "sys.exit(3)\n")
+    out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0 and out.stdout == "to stdout", (out.stdout, out.stderr)
+    assert (tmp_path / "out.txt").read_text() == "table"
+    log = (tmp_path / "job.log").read_text().splitlines()
+    assert log[0].endswith("demo job") and "  wrote the table" in log and log[-1].startswith("wall ")
+    # a failure leaves as run_job leaves: one line, exit 1
+    bad = code.replace("Path(path).write_text('table')", "raise ValueError('cases.x.E_GPa=-1: must be positive')")
+    out = subprocess.run([sys.executable, "-c", bad], cwd=tmp_path, capture_output=True, text=True, timeout=60)
+    assert out.returncode == 1 and out.stderr.strip() == "coatgear: demo job: cases.x.E_GPa=-1: must be positive"
+
+
 def test_run_job_user_error_is_one_line_and_a_bug_keeps_its_traceback(tmp_path, capsys):
     def bad_input():
         raise ValueError("cases.x.coating.E_GPa=-1: must be positive")

@@ -2,8 +2,8 @@
 from pathlib import Path
 
 from coatgear.stages.continuation import run_continuation
-from coatgear.stages.job import run_job
+from coatgear.stages.job import run_script_job
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
-run_job(sm.log[0], run_continuation, sm.params.job, sm.output.branches, base_dir=Path.cwd(),
-        title=f"continuation {sm.params.names}", facts={"key": sm.wildcards.ckey})
+run_script_job(sm.log[0], run_continuation, sm.params.job, sm.output.branches, base_dir=Path.cwd(),
+               title=f"continuation {sm.params.names}", facts={"key": sm.wildcards.ckey})

@@ -2,8 +2,8 @@
 from pathlib import Path
 
 from coatgear.stages.figures import run_case_figures
-from coatgear.stages.job import run_job
+from coatgear.stages.job import run_script_job
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
-run_job(sm.log[0], run_case_figures, sm.params.cases, sm.params.reference, sm.input.summary, Path(sm.output[0]).parent,
-        title="case figures")
+run_script_job(sm.log[0], run_case_figures, sm.params.cases, sm.params.reference, sm.input.summary,
+               Path(sm.output[0]).parent, title="case figures")

@@ -1,6 +1,6 @@
 """Snakemake adapter: compile the numba kernels once into the shared cache."""
 from coatgear.stages.dynamics import warm_numba
-from coatgear.stages.job import run_job
+from coatgear.stages.job import run_script_job
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
-run_job(sm.log[0], warm_numba, title="numba warm-up")
+run_script_job(sm.log[0], warm_numba, title="numba warm-up")

@@ -28,8 +28,12 @@ class ConfigError(ValueError):
 
 @lru_cache(maxsize=1)
 def load_schema() -> dict:
-    """The schema, parsed once per process; treat it as read-only."""
-    return yaml.safe_load(SCHEMA_PATH.read_text())
+    """The schema, parsed once per process; treat it as read-only.
+
+    With libyaml's parser where PyYAML has it: every Snakemake call parses the schema, and the
+    pure-Python parser takes 0.1 s of a 2 s no-op run for it.
+    """
+    return yaml.load(SCHEMA_PATH.read_text(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
 
 
 class _StrictLoader(yaml.SafeLoader):

@@ -213,6 +213,12 @@ def rhs(t, y, p, curve, period_index, in1, lam0, lam1, mode, work, dydt, row):
 
 
 @njit(cache=True, error_model="numpy")
+def rhs_call(t, y, p, curve, period_index, in1, lam0, lam1, mode, work, dydt, row):
+    """:func:`rhs` as a call, not inlined: for the drivers' once-per-breakpoint f0 (compile time)."""
+    rhs(t, y, p, curve, period_index, in1, lam0, lam1, mode, work, dydt, row)
+
+
+@njit(cache=True, error_model="numpy")
 def dp_step(t, y, h, f0, p, curve, nper, in1, lam0, lam1, mode, k_stages, y_new, ytmp, work):
     """One Dormand–Prince step of size h from (t, y) with f0 = f(t, y).
 
@@ -680,7 +686,7 @@ def integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, m
             def_next = False
             need_f0 = True
         if need_f0:
-            rhs(t, y, p, curve, nper, in1, lam0, lam1, mode, work, f0, 0)
+            rhs_call(t, y, p, curve, nper, in1, lam0, lam1, mode, work, f0, 0)
             w_stage[0] = work[4] + work[5]
             n_rhs += 1
             need_f0 = False

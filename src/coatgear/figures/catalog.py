@@ -15,9 +15,10 @@ from this catalogue.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Callable, Mapping
+from typing import TYPE_CHECKING, Callable, Mapping
 
-import pandas as pd
+if TYPE_CHECKING:  # the Snakefile reads the catalogue at plan time, where pandas would cost 0.4 s
+    import pandas as pd
 
 FIGURE_FORMATS = ("png", "svg")
 

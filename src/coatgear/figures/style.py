@@ -189,7 +189,12 @@ def line_style(i: int) -> dict:
 
 
 def save(fig: Figure, stem: str | os.PathLike) -> list[Path]:
-    """Write <stem>.png and <stem>.svg atomically; return both paths."""
+    """Write <stem>.png and <stem>.svg atomically; return both paths.
+
+    The constrained layout is solved once, for the PNG, and then frozen: the SVG gets the
+    same axes positions (rather than a re-solve at the SVG's 72 dpi text metrics, which
+    would also cost an eighth of the figure's time).
+    """
     written = []
     for ext, meta in SAVE_METADATA.items():
         tmp, final = atomic_path(Path(f"{os.fspath(stem)}.{ext}"))
@@ -199,6 +204,7 @@ def save(fig: Figure, stem: str | os.PathLike) -> list[Path]:
         finally:
             if tmp.exists():
                 tmp.unlink()
+        fig.set_layout_engine("none")
         record_checksum(final)
         written.append(final)
     return written

@@ -85,8 +85,10 @@ def warm_numba() -> None:
 
     from ..dynamics import SolverSettings, simulate
 
+    # os._exit: the compiled code is in the cache; the interpreter's teardown would add 0.3 CPU-s
     orbit = subprocess.Popen([sys.executable, "-c", "from coatgear.stages.dynamics import warm_orbit_kernel; "
-                              "warm_orbit_kernel()"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                              "warm_orbit_kernel(); import os; os._exit(0)"],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         geom, table = _warm_up_system()
         simulate(table, geom, solver=SolverSettings(span_mesh_periods=4, samples_per_mesh_period=16),

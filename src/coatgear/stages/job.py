@@ -1,6 +1,7 @@
 """Running one workflow job: its log, its timing, and one clear line for a user error.
 
-Every Snakemake adapter calls :func:`run_job` with one stage function. The job's
+Every Snakemake adapter calls :func:`run_script_job` (:func:`run_job`, then the end of
+its process) with one stage function. The job's
 log records what the job is (stage, cases, key), what the stage reported through
 the ``coatgear`` logger (parameters that matter, solver statistics, progress),
 every warning, and the wall and CPU time. An error a user can cause (bad input,
@@ -11,7 +12,9 @@ else is a bug and keeps its traceback.
 from __future__ import annotations
 
 import logging
+import os
 import sys
+import threading
 import time
 import traceback
 import warnings
@@ -78,6 +81,26 @@ def run_job(log_path: str | Path, fn, *args, title: str, facts: dict | None = No
         logger.removeHandler(handler)
         handler.close()
     return result
+
+
+def run_script_job(log_path: str | Path, fn, *args, title: str, facts: dict | None = None, **kwargs):
+    """:func:`run_job` in a process of its own (a Snakemake ``script:`` job), then end that process.
+
+    Once the stage has returned, every file it wrote is closed and renamed into place and
+    its log handler is closed. What remains is the interpreter's teardown — freeing
+    numba's compiled code and the module state of pandas, pyarrow and matplotlib — which
+    changes no file and costs 0.2–0.5 CPU-s per job (about 6 of a cold ``all``'s CPU
+    seconds), so the process ends with ``os._exit(0)`` after logging and the standard
+    streams are flushed. A failure leaves as :func:`run_job` leaves. Not for code that
+    shares its process: a ``run:`` rule, a test, the CLI.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        raise RuntimeError("run_script_job ends its process: call it from a script job's main thread only")
+    run_job(log_path, fn, *args, title=title, facts=facts, **kwargs)
+    logging.shutdown()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(0)
 
 
 class Annotation:
