@@ -318,3 +318,19 @@ def test_neimark_sacker_where_the_mesh_mode_loses_its_damping(paper_geometry, sm
     assert (pts[pts.value < c_star - 1].stability == "unstable").all()
     unstable = pts[pts.value < c_star - 1].iloc[0]
     assert abs(unstable.mu_1_im) > 1e-3  # a complex pair, not a real multiplier
+
+
+def test_a_corner_is_passed_where_its_geometry_allows_and_a_jump_is_not():
+    """At a corner of angle θ the corrector lands h·tan θ from the predictor (far leg, in the
+    hyperplane normal to the old tangent): accepted below corner_step, not above it; a move
+    beyond that geometry, or a near-reversal, is refused at any step."""
+    st = co.ContinuationSettings()
+    theta = np.arccos(0.24)  # the 76° corner of the 420 GPa period-2 branch at 6.12 kHz
+    for h in (st.corner_step, 1e-4, st.step_min):
+        assert co._corrector_accepted(0.97 * np.tan(theta) * h, np.cos(theta), h, st)
+        assert not co._corrector_accepted((st.max_corrector_distance + np.tan(theta)) * h * 1.05, np.cos(theta), h,
+                                          st)
+        assert not co._corrector_accepted(0.1 * h, 0.05, h, st)  # 87°: not a corner the branch can have
+    h = 10 * st.corner_step
+    assert not co._corrector_accepted(0.97 * np.tan(theta) * h, np.cos(theta), h, st)
+    assert co._corrector_accepted(0.4 * h, 0.9, h, st) and not co._corrector_accepted(0.6 * h, 0.9, h, st)

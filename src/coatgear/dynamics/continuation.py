@@ -170,6 +170,7 @@ class ContinuationSettings:
     max_corrector_distance: float = 0.5  # × h: a corrector that moved farther jumped branches
     min_tangent_cos: float = 0.8
     corner_step: float = 1e-3  # below this step a tangent jump is accepted (grazing corner)
+    min_corner_cos: float = 0.1  # a turn beyond acos 0.1 = 84° is refused even there
     merge_window: float = 0.05  # scaled λ: a period-2n branch this close to a parent PD may merge there
 
 
@@ -371,6 +372,22 @@ def _grazing_test(run, n):
     return test
 
 
+def _corrector_accepted(dist: float, cos: float, h: float, st: ContinuationSettings) -> bool:
+    """Whether a converged corrector that moved ``dist`` from the predictor, its tangent at
+    ``cos`` to the last one, continues the branch (rather than jumping to another).
+
+    A large turn, or a long move, is refused unless the step is already small. At a grazing
+    or a friction kink the branch has a corner: the tangent jumps by θ, and on the far leg
+    the corrector, confined to the hyperplane normal to the old tangent, lands up to
+    h·tan θ from the predictor. Below ``corner_step`` that is allowed, up to θ = acos
+    ``min_corner_cos``.
+    """
+    if h > st.corner_step:
+        return dist <= st.max_corrector_distance * h and cos >= st.min_tangent_cos
+    tan_turn = np.sqrt(max(1.0 - cos * cos, 0.0)) / max(cos, st.min_corner_cos)
+    return cos >= st.min_corner_cos and dist <= (st.max_corrector_distance + tan_turn) * h
+
+
 def _follow(run, start, n, branch, parent, deadline, parent_pds=()):
     """Follow one branch from a converged point; returns the located PD points for branch switching."""
     st = run.st
@@ -397,9 +414,7 @@ def _follow(run, start, n, branch, parent, deadline, parent_pds=()):
             if cos < 0:
                 new.tangent = -new.tangent
                 cos = -cos
-            # a large turn of the tangent is refused unless the step is already small: at a
-            # grazing the branch has a corner (the tangent jumps), which must be passed
-            if dist > st.max_corrector_distance * h or (cos < st.min_tangent_cos and h > st.corner_step):
+            if not _corrector_accepted(dist, cos, h, st):
                 new, status = None, "rejected"
         if new is None:
             h *= st.shrink
@@ -461,7 +476,11 @@ def _follow(run, start, n, branch, parent, deadline, parent_pds=()):
             half = ob.flow(p, curve, y, n // 2, variational=False)
             run.state_integrations += n // 2
             r_half = float(np.max(np.abs((half.y_end - y) / run.D)))
-            near_pd = any(abs(lam_new - v) < st.merge_window * run.par.scale for v in parent_pds)
+            # near a parent PD and heading towards it (a branch just born there heads away: its
+            # orbit is still close to period n by construction)
+            lam_pt = run.lam(pt.z)
+            near_pd = any(abs(lam_new - v) < st.merge_window * run.par.scale and abs(lam_new - v) < abs(lam_pt - v)
+                          for v in parent_pds)
             if r_half < 1e3 * st.newton_tol or (near_pd and r_half < st.merge_amplitude):
                 row["status"] = "merged_into_period_%d" % (n // 2)
                 run.rows.append(row)
