@@ -376,8 +376,10 @@ def _corrector_accepted(dist: float, cos: float, h: float, st: ContinuationSetti
     """Whether a converged corrector that moved ``dist`` from the predictor, its tangent at
     ``cos`` to the last one, continues the branch (rather than jumping to another).
 
-    A large turn, or a long move, is refused unless the step is already small. At a grazing
-    or a friction kink the branch has a corner: the tangent jumps by θ, and on the far leg
+    A large turn, or a long move, is refused unless the step is already small. At a grazing,
+    or where a contact event passes the section at mesh phase 0 or a mesh-stiffness
+    breakpoint (two switchings change order), the branch has a corner: the tangent jumps
+    by θ, and on the far leg
     the corrector, confined to the hyperplane normal to the old tangent, lands up to
     h·tan θ from the predictor. Below ``corner_step`` that is allowed, up to θ = acos
     ``min_corner_cos``.
