@@ -379,10 +379,10 @@ def _corrector_accepted(dist: float, cos: float, h: float, st: ContinuationSetti
     A large turn, or a long move, is refused unless the step is already small. At a grazing,
     or where a contact event passes the section at mesh phase 0 or a mesh-stiffness
     breakpoint (two switchings change order), the branch has a corner: the tangent jumps
-    by θ, and on the far leg
-    the corrector, confined to the hyperplane normal to the old tangent, lands up to
-    h·tan θ from the predictor. Below ``corner_step`` that is allowed, up to θ = acos
-    ``min_corner_cos``.
+    by θ, and on the far leg the corrector, confined to the hyperplane normal to the old
+    tangent, lands up to h·tan θ from the predictor. Below ``corner_step`` that is
+    allowed, up to θ = acos ``min_corner_cos`` (Keller's pseudo-arclength corrector;
+    Seydel 2010, §4.5).
     """
     if h > st.corner_step:
         return dist <= st.max_corrector_distance * h and cos >= st.min_tangent_cos
