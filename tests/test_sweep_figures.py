@@ -88,6 +88,7 @@ def _calls(sweep_tables, map_points):
         "bifurcation": lambda stem: sf.bifurcation_diagram(points, poincare, stem),
         "bifurcation_case": lambda stem: sf.bifurcation_diagram(points, poincare, stem, case="Ec420"),
         "frequency_response": lambda stem: sf.frequency_response(points, stem),
+        "coating_change": lambda stem: sf.coating_change(points, "uncoated", stem),
         "periodicity": lambda stem: sf.periodicity_map(points, stem),
         "periodicity_no_lle": lambda stem: sf.periodicity_map(points.drop(columns="lle_per_period"), stem),
         "design_p2p": lambda stem: sf.design_map(map_points, "delta_m_p2p", stem, marks=MARKS),
@@ -96,8 +97,8 @@ def _calls(sweep_tables, map_points):
     }
 
 
-@pytest.mark.parametrize("name", ["bifurcation", "bifurcation_case", "frequency_response", "periodicity",
-                                  "periodicity_no_lle", "design_p2p", "design_kv"])
+@pytest.mark.parametrize("name", ["bifurcation", "bifurcation_case", "frequency_response", "coating_change",
+                                  "periodicity", "periodicity_no_lle", "design_p2p", "design_kv"])
 def test_writes_png_svg_deterministically(tmp_path, sweep_tables, map_points, name):
     call = _calls(sweep_tables, map_points)[name]
     first = call(tmp_path / "a" / name)
@@ -110,6 +111,24 @@ def test_writes_png_svg_deterministically(tmp_path, sweep_tables, map_points, na
     svg = first[1].read_text()
     assert "<svg" in svg and "Date" not in svg
     assert not list((tmp_path / "a").glob("*.part"))
+
+
+def test_change_against_a_case_only_where_both_runs_are_one_orbit(sweep_tables):
+    points = sweep_tables[0].copy()
+    # the coated up-sweep doubles its period at 400 Hz where the uncoated one does not
+    points.loc[(points["case"] == "Ec420") & (points["direction"] == "up") & (points["value"] == 400.0),
+               "periodicity"] = "period-2"
+    ch = sf.change_against_case(points, "uncoated", "delta_m_p2p").set_index(["direction", "value"])
+    assert set(ch["case"]) == {"Ec420"} and len(ch) == len(points) // 2
+    by = points.set_index(["case", "direction", "value"])["delta_m_p2p"]
+    for (d, f), row in ch.iterrows():
+        assert row["change_pct"] == pytest.approx(100.0 * (by[("Ec420", d, f)] / by[("uncoated", d, f)] - 1.0),
+                                                  rel=1e-12)
+        hysteresis = 900.0 <= f <= 1150.0  # both cases have two orbits there: up and down differ
+        assert row["comparable"] == (not hysteresis and (d, f) != ("up", 400.0)), (d, f)
+    assert ch.loc[("down", 400.0), "comparable"]
+    with pytest.raises(ValueError, match="reference case 'nominal' is not in the sweep"):
+        sf.change_against_case(points, "nominal", "delta_m_p2p")
 
 
 def test_design_map_non_uniform_cell_edges():

@@ -136,15 +136,26 @@ def sweep_outputs(plan):
 def sweep_figure_context(name):
     spec = ALL_SWEEP_SPECS[name]
     from coatgear.config.sweeps import case_marks
+    from coatgear.figures.catalog import difference_reference, order_cases
 
+    varied = {
+        c: {
+            "E_c_GPa": CASES[c].resolved["coating"]["E_GPa"],
+            "thickness_um": CASES[c].resolved["coating"]["thickness_um"],
+            "E_s_GPa": CASES[c].resolved["substrate"]["E_GPa"],
+        }
+        for c in spec["cases"]
+    }
+    order = order_cases(varied)
+    configured = PLAN.reference.name if PLAN.reference.name in varied else order[0]
+    reference, uncoated = difference_reference(varied, configured)
     return {
         "marks": case_marks(spec, CASES),
         "labels": {c: p.label for c, p in CASES.items()},
         "substrate_E_GPa": CASES[spec["cases"][0]].resolved["substrate"]["E_GPa"],
-        "case_order": sorted(
-            spec["cases"],
-            key=lambda c: (CASES[c].resolved["coating"]["E_GPa"], CASES[c].resolved["coating"]["thickness_um"], c),
-        ),
+        "case_order": order,
+        "reference": reference,
+        "reference_uncoated": uncoated,
     }
 
 

@@ -154,6 +154,8 @@ class SweepFigureContext:
     substrate_E_GPa: float = 210.0  # the uncoated reference of a coating map
     labels: Mapping[str, str] = field(default_factory=dict)  # case key -> label
     case_order: tuple = ()  # case keys by coating modulus, then thickness (panels and legends in this order)
+    reference: str = ""  # the case the others' changes are drawn against (difference_reference)
+    reference_uncoated: bool = True
 
 
 @dataclass(frozen=True)
@@ -227,6 +229,15 @@ def _map_change(points, poincare, ctx, stem):
                       diverging=True)
 
 
+def _coating_change(points, poincare, ctx, stem):
+    from .style import case_label
+    from .sweeps import coating_change
+
+    ref = ctx.reference or (ctx.case_order[0] if ctx.case_order else str(points["case"].iloc[0]))
+    text = "uncoated" if ctx.reference_uncoated else case_label(ctx.labels.get(ref, ref))
+    return coating_change(in_case_order(points, ctx.case_order), ref, stem, labels=ctx.labels, reference_text=text)
+
+
 SWEEP_FIGURES = (
     SweepFigure("bifurcation", "Sweep '{name}': bifurcation diagram, Poincaré samples of δ vs {x}",
                 lambda s: not _is_map(s), _bifurcation),
@@ -234,6 +245,9 @@ SWEEP_FIGURES = (
                 lambda s: not _is_map(s) and s["parameter"] == "mesh_frequency_Hz", _frequency_response),
     SweepFigure("periodicity", "Sweep '{name}': periodicity and largest Lyapunov exponent vs {x}",
                 lambda s: not _is_map(s), _periodicity),
+    SweepFigure("coating_change", "Sweep '{name}': change of peak-to-peak DTE and dynamic factor against the "
+                "reference case (the uncoated pair) vs {x}", lambda s: not _is_map(s) and len(s["cases"]) > 1,
+                _coating_change),
     SweepFigure("map_delta_p2p", "Design map '{name}': peak-to-peak DTE over {x} × {y}", _is_map,
                 _map("delta_m_p2p")),
     SweepFigure("map_dynamic_factor", "Design map '{name}': dynamic factor over {x} × {y}", _is_map,

@@ -27,7 +27,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.lines import Line2D
 
-from .style import COLORS, DOUBLE_COLUMN_IN, SINGLE_COLUMN_IN, case_label, line_style, render
+from .style import COLORS, DOUBLE_COLUMN_IN, SINGLE_COLUMN_IN, case_label, render
 from .sweeps import _require_columns, parameter_label
 
 __all__ = ["branch_diagram", "multiplier_diagram", "bifurcation_map", "BIFURCATION_STYLES"]

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .style import COLORS, DOUBLE_COLUMN_IN, display_scale, legend_below, panel_letter, render, require
+from .style import COLORS, DOUBLE_COLUMN_IN, display_scale, panel_letter, render, require
 
 
 def fe_validation_figure(comparison: pd.DataFrame, tvms: pd.DataFrame, curves: pd.DataFrame,

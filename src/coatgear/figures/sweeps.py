@@ -32,7 +32,7 @@ from matplotlib import patheffects
 from .style import (COLORS, DOUBLE_COLUMN_IN, SINGLE_COLUMN_IN, case_label, display_scale, legend_below,
                     line_style, render, robust_limits)
 
-__all__ = ["bifurcation_diagram", "frequency_response", "periodicity_map", "design_map",
+__all__ = ["bifurcation_diagram", "frequency_response", "periodicity_map", "design_map", "coating_change",
            "PARAMETER_LABELS", "PERIODICITY_STYLES", "parameter_label", "metric_axis_label"]
 
 #: Axis label (with unit) of each swept parameter; ``value`` is already in that unit.
@@ -627,3 +627,112 @@ def change_against_uncoated_pct(points: pd.DataFrame, metric: str, substrate_E_G
         raise ValueError(f"coating map has no point at E_c = E_s = {substrate_E_GPa} GPa (nearest {ref_x} GPa)")
     ref = points[points["value"] == ref_x].set_index("value_y")[metric]
     return 100.0 * (points[metric] / points["value_y"].map(ref).to_numpy() - 1.0)
+
+
+# --------------------------------------------------------------------------- 5. change against a reference case
+_CHANGE_PANELS = ("delta_m_p2p", "dynamic_factor")
+_CHANGE_NAMES = {"delta_m_p2p": r"$\delta_{pp}$", "dynamic_factor": r"$W_{max}/W_0$"}
+#: Up- and down-sweep δ_pp (or dynamic factor) of one case differing by more than this fraction of
+#: the larger: two coexisting orbits there (the report's hysteresis test uses the same fraction).
+COEXISTING_REL = 0.05
+
+
+def _coexisting(points: pd.DataFrame) -> pd.Series:
+    """Per row: its case has two orbits at its value (up and down δ_pp or W_max/W_0 differ)."""
+    key = points["case"].astype(str) + "\0" + points["value"].astype(float).astype(str)
+    out = pd.Series(False, index=points.index)
+    for col in ("delta_m_p2p", "dynamic_factor"):
+        m = points[col].astype(float)
+        lo, hi = m.groupby(key).transform("min"), m.groupby(key).transform("max")
+        out |= (hi - lo) > COEXISTING_REL * hi
+    return out
+
+
+def change_against_case(points: pd.DataFrame, reference: str, metric: str) -> pd.DataFrame:
+    """Every other case's 100 (m / m_ref − 1) against ``reference`` at the same direction and value.
+
+    Columns ``case``, ``direction``, ``value``, ``change_pct`` and ``comparable``: the two runs
+    are one orbit changed by the coating, not two different orbits. They are not where their
+    periodicity labels differ, where one keeps tooth contact and the other loses it, or where
+    either case has two coexisting orbits at that value (its up and down sweeps differ in δ_pp
+    or the dynamic factor by more than :data:`COEXISTING_REL`, a
+    fold pair's hysteresis): there the two directions need not land on corresponding orbits,
+    and the change would be that of the orbit, not the coating's. Rows without a reference
+    point are left out.
+    """
+    _require_columns(points, ["case", "direction", "value", "periodicity", "frac_teeth_apart", "delta_m_p2p",
+                              "dynamic_factor", metric], "points")
+    cases = points["case"].astype(str)
+    if reference not in set(cases):
+        raise ValueError(f"reference case {reference!r} is not in the sweep (cases: {sorted(set(cases))})")
+    keys = ["direction", "value"]
+    points = points.assign(case=cases, direction=points["direction"].astype(str), coexisting=_coexisting(points))
+    ref = points[points["case"] == reference][keys + ["periodicity", "frac_teeth_apart", "coexisting", metric]]
+    ref = ref.rename(columns={"periodicity": "ref_periodicity", "frac_teeth_apart": "ref_apart",
+                              "coexisting": "ref_coexisting", metric: "ref_metric"})
+    both = points[points["case"] != reference].merge(ref, on=keys, how="inner")
+    comparable = ((both["periodicity"].astype(str) == both["ref_periodicity"].astype(str))
+                  & ((both["frac_teeth_apart"] > 0) == (both["ref_apart"] > 0))
+                  & ~both["coexisting"] & ~both["ref_coexisting"])
+    return pd.DataFrame({"case": both["case"], "direction": both["direction"], "value": both["value"],
+                         "change_pct": 100.0 * (both[metric] / both["ref_metric"] - 1.0),
+                         "comparable": comparable.to_numpy()})
+
+
+def coating_change(points: pd.DataFrame, reference: str, stem, *, labels: Mapping[str, str] | None = None,
+                   reference_text: str = "uncoated") -> list:
+    """Change (%) of δ's peak-to-peak and of the dynamic factor against ``reference``, stacked.
+
+    One line per other (case, direction), over the points where the two runs are the same
+    kind of orbit (:func:`change_against_case`); up-sweeps ▲ solid, down-sweeps ▼ dashed,
+    as in :func:`frequency_response`. The other points (grey ×) are drawn at their value or,
+    beyond the panel's range (set by the comparable points), on its edge. Natural-frequency
+    lines as in :func:`bifurcation_diagram`; a line at 0.
+    """
+    labels = dict(labels or {})
+    if points.empty:
+        raise ValueError("points table is empty")
+    parameter = _single_parameter(points)
+    cases = _cases(points)
+    x_range = _x_range(points["value"].to_numpy(dtype=float))
+    changes = {col: change_against_case(points, reference, col) for col in _CHANGE_PANELS}
+
+    def draw(fig, axes):
+        axs = list(axes[:, 0])
+        for ax in axs[1:]:
+            ax.sharex(axs[0])
+        raised = _resonance_lines(axs, points, parameter, x_range, label_ax=axs[0])
+        for ax, col, letter in zip(axs, _CHANGE_PANELS, "ab"):
+            ch = changes[col]
+            ok = ch[ch["comparable"]]
+            lo, hi = (float(ok["change_pct"].min()), float(ok["change_pct"].max())) if len(ok) else (-1.0, 1.0)
+            lo, hi = min(lo, 0.0), max(hi, 0.0)
+            pad = 0.08 * (hi - lo or 1.0)
+            lo, hi = lo - pad, hi + pad
+            ax.axhline(0.0, color="0.3", linewidth=0.6, zorder=0.8)
+            for c, d in _series(points):
+                if c == reference:
+                    continue
+                st = _series_style(cases.index(c), d, len(cases))
+                s = ok[(ok["case"] == c) & (ok["direction"] == d)].sort_values("value", kind="mergesort")
+                ax.plot(s["value"].to_numpy(dtype=float), s["change_pct"].to_numpy(dtype=float), markersize=2.6,
+                        markerfacecolor="white" if d == "down" else st["color"], markeredgewidth=0.6,
+                        label=_series_label(c, d, len(cases), labels) if ax is axs[0] else None, **st)
+            off = ch[~ch["comparable"]]
+            if len(off):
+                ax.plot(off["value"].to_numpy(dtype=float), np.clip(off["change_pct"].to_numpy(dtype=float), lo, hi),
+                        linestyle="none", marker="x", markersize=3.2, color="0.55", markeredgewidth=0.7,
+                        clip_on=False, zorder=2.5,
+                        label="not one orbit in both cases (× on the edge: beyond it)"
+                        if ax is axs[0] else None)
+            ax.set_ylim(lo, hi)
+            ax.set_ylabel(f"Change of {_CHANGE_NAMES[col]}\nfrom {reference_text} (%)")
+            _titles(ax, letter, None, raised and ax is axs[0])
+        if raised:
+            _resonance_legend_proxies(axs[0])
+        for ax in axs[:-1]:
+            ax.tick_params(labelbottom=False)
+        axs[-1].set_xlabel(parameter_label(parameter))
+        legend_below(fig, axs[0], ncols=1)
+
+    return render(draw, SINGLE_COLUMN_IN, 4.8, stem, nrows=2)

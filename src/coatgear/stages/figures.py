@@ -62,7 +62,9 @@ def run_sweep_figures(name: str, spec: str | Mapping, points_path: str | Path, p
     spec, context = as_params(spec), as_params(context)
     ctx = SweepFigureContext(marks=tuple(tuple(m) for m in context["marks"]),
                              substrate_E_GPa=context["substrate_E_GPa"], labels=context["labels"],
-                             case_order=tuple(context.get("case_order", ())))
+                             case_order=tuple(context.get("case_order", ())),
+                             reference=context.get("reference", ""),
+                             reference_uncoated=context.get("reference_uncoated", True))
     points, _ = io.read_table(points_path)
     poincare, _ = io.read_table(poincare_path)
     paths = []
