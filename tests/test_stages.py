@@ -68,7 +68,9 @@ def test_jobs_import_only_what_they_run(plan, tmp_path):
 
 
 def test_planning_imports_no_table_library(tmp_path):
+    # with what the Snakefile imports at parse time (every Snakemake call, a no-op included, pays it)
     mods = _run_isolated("from coatgear.config import plan_workflow, validate_config\n"
+                         "import coatgear.figures.catalog, coatgear.stages.fe_validation, coatgear.stages.job\n"
                          f"plan_workflow(validate_config({CONFIG!r}))", tmp_path)
     assert not mods & {"numba", "matplotlib", "pandas", "pyarrow", "scipy"}
 

@@ -11,10 +11,12 @@ joins them into the comparison table and the TVMS table the figure and the repor
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Mapping, Sequence
+from typing import TYPE_CHECKING, Mapping, Sequence
 
 import numpy as np
-import pandas as pd
+
+if TYPE_CHECKING:  # the Snakefile plans the parts at parse time (fe_common.smk): no pandas there
+    import pandas as pd
 
 from .. import io
 from ._spec import as_params
@@ -95,6 +97,8 @@ def run_fe_validation_part(spec: str | Mapping, key: str, tvms_path: str | Path,
     """
     from dataclasses import replace
 
+    import pandas as pd
+
     from ..stiffness.builtin import builtin_stiffness_table
     from ..stiffness.fe import fe_stiffness_table
 
@@ -128,6 +132,8 @@ def comparison_table(stats: pd.DataFrame, E_s_GPa: float, section: Mapping) -> p
     """One row per (thickness, E_c): both models' statistics, their coating effect in % against the
     same model's E_c = E_s pair of that thickness, and the differences (built-in − FE, in points
     and as a fraction of the FE effect)."""
+    import pandas as pd
+
     rows = []
     for t, grp in stats.groupby("thickness_um", sort=True):
         ref = grp[np.isclose(grp["E_c_GPa"], E_s_GPa)]
@@ -159,6 +165,8 @@ def builtin_curves(params: Mapping, section: Mapping, n_moduli: int = 25, n_thic
     figure's curves: the current layered model and model version 1 ("hertz_field") beside it."""
     from dataclasses import replace
 
+    import pandas as pd
+
     from ..stiffness.builtin import builtin_stiffness_table
 
     geom, substrate, fe, bset = _models(params)
@@ -184,6 +192,8 @@ def run_fe_validation_gather(parts: Sequence[str | Mapping], section: str | Mapp
                              stats_paths: Sequence[str], comparison_path: str | Path, tvms_out: str | Path,
                              curves_path: str | Path) -> Path:
     """Join the parts: the comparison table (Parquet), all TVMS rows, and the built-in curves."""
+    import pandas as pd
+
     section = as_params(section)
     parts = [as_params(p) for p in parts]
     E_s = float(parts[0]["substrate"]["E_GPa"])
