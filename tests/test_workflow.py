@@ -166,6 +166,7 @@ def test_renaming_or_twin_case_computes_nothing_new(base_run, numba_cache, tmp_p
     assert jobs["case_files"] == 2  # the two new names get their copies
 
 
+@pytest.mark.extended  # about 21 s: CI's second test step (the default run measured 312 s in CI)
 def test_changing_one_parameter_recomputes_that_case_only(base_run, numba_cache, tmp_path):
     jobs = planned_jobs(variant(base_run, tmp_path, lambda c: c["cases"]["soft"].update(dynamics={"friction_coefficient": 0.1})),
                         numba_cache)
