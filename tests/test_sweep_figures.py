@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from coatgear.analysis.sweep_change import change_against_case
 from coatgear.figures import sweeps as sf
 
 F_NAT = (1050.0, 2900.0, 4400.0)  # Hz; f_n1/2, f_n1/3 and f_n2/3 fall in the sweep range
@@ -118,7 +119,7 @@ def test_change_against_a_case_only_where_both_runs_are_one_orbit(sweep_tables):
     # the coated up-sweep doubles its period at 400 Hz where the uncoated one does not
     points.loc[(points["case"] == "Ec420") & (points["direction"] == "up") & (points["value"] == 400.0),
                "periodicity"] = "period-2"
-    ch = sf.change_against_case(points, "uncoated", "delta_m_p2p").set_index(["direction", "value"])
+    ch = change_against_case(points, "uncoated", "delta_m_p2p").set_index(["direction", "value"])
     assert set(ch["case"]) == {"Ec420"} and len(ch) == len(points) // 2
     by = points.set_index(["case", "direction", "value"])["delta_m_p2p"]
     for (d, f), row in ch.iterrows():
@@ -128,7 +129,7 @@ def test_change_against_a_case_only_where_both_runs_are_one_orbit(sweep_tables):
         assert row["comparable"] == (not hysteresis and (d, f) != ("up", 400.0)), (d, f)
     assert ch.loc[("down", 400.0), "comparable"]
     with pytest.raises(ValueError, match="reference case 'nominal' is not in the sweep"):
-        sf.change_against_case(points, "nominal", "delta_m_p2p")
+        change_against_case(points, "nominal", "delta_m_p2p")
 
 
 def test_design_map_non_uniform_cell_edges():
@@ -205,5 +206,14 @@ def test_report_summarises_a_sweep_in_a_few_lines(sweep_tables, map_points):
     assert "between 0.85 and 0.9 kHz" in up and "between 1.15 and 1.2 kHz" in up and "jumps" not in down
     assert "period-1 → period-2 between 0.55 and 0.6 kHz" in up and "teeth separate at 0.9–1.15 kHz" in up
     assert lines[-1] == "uncoated: up and down sweeps differ (hysteresis) at 0.9–1.15 kHz."
+    # with the uncoated reference: one more line, the coated case's change where both are one orbit
+    ref_lines = sweep_summary("fm_sweep", points, {"Ec420": "E_c = 420 GPa", "uncoated": "uncoated"},
+                              reference="uncoated").lines
+    assert ref_lines[:-1] == lines
+    ch = change_against_case(points, "uncoated", "delta_m_p2p")
+    ok = ch[ch["comparable"]]
+    assert ref_lines[-1].startswith(f"E_c = 420 GPa against uncoated, where both runs are one orbit ({len(ok)} of "
+                                    f"{len(ch)} points): δ_pp {ok['change_pct'].min():+.2f} % (".replace("-", "−"))
+    assert ref_lines[-1].endswith("not one orbit (periodicity, contact or coexisting orbits differ) at 0.9–1.15 kHz.")
     grid = sweep_summary("map", map_points).lines
     assert "E_c 70–420 GPa (5 values, uneven steps) × f_m 0.2–1.2 kHz (5 values, uneven steps); 24 points" in grid[1]

@@ -45,6 +45,7 @@ rule report:
         code=source_hash("report"),  # library code Snakemake cannot see
         figures=report_figures(),
         sweep_points={name: f"results/sweeps/{name}/points.parquet" for name in sorted(SWEEPS.specs)},
+        sweep_references={name: sweep_figure_context(name)["reference"] for name in sorted(SWEEPS.specs)},
         reference=canonical(reference_inputs()),
         provenance=canonical(
             {

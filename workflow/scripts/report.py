@@ -11,4 +11,5 @@ fe_figures = [(png, fe_titles[Path(png).name]) for png in getattr(sm.input, "fe_
 run_script_job(sm.log[0], run_report, sm.input.summary, [tuple(f) for f in sm.params.figures],
                dict(sm.params.sweep_points), sm.params.reference, sm.params.provenance, sm.output.html,
                sm.output.claims, title="report",
-               fe_comparison=getattr(sm.input, "fe_comparison", None), fe_figures=fe_figures)
+               fe_comparison=getattr(sm.input, "fe_comparison", None), fe_figures=fe_figures,
+               sweep_references=dict(sm.params.sweep_references))

@@ -29,6 +29,7 @@ import pandas as pd
 from matplotlib.patches import Patch
 from matplotlib import patheffects
 
+from ..analysis.sweep_change import change_against_case
 from .style import (COLORS, DOUBLE_COLUMN_IN, SINGLE_COLUMN_IN, case_label, display_scale, legend_below,
                     line_style, render, robust_limits)
 
@@ -632,51 +633,6 @@ def change_against_uncoated_pct(points: pd.DataFrame, metric: str, substrate_E_G
 # --------------------------------------------------------------------------- 5. change against a reference case
 _CHANGE_PANELS = ("delta_m_p2p", "dynamic_factor")
 _CHANGE_NAMES = {"delta_m_p2p": r"$\delta_{pp}$", "dynamic_factor": r"$W_{max}/W_0$"}
-#: Up- and down-sweep δ_pp (or dynamic factor) of one case differing by more than this fraction of
-#: the larger: two coexisting orbits there (the report's hysteresis test uses the same fraction).
-COEXISTING_REL = 0.05
-
-
-def _coexisting(points: pd.DataFrame) -> pd.Series:
-    """Per row: its case has two orbits at its value (up and down δ_pp or W_max/W_0 differ)."""
-    key = points["case"].astype(str) + "\0" + points["value"].astype(float).astype(str)
-    out = pd.Series(False, index=points.index)
-    for col in ("delta_m_p2p", "dynamic_factor"):
-        m = points[col].astype(float)
-        lo, hi = m.groupby(key).transform("min"), m.groupby(key).transform("max")
-        out |= (hi - lo) > COEXISTING_REL * hi
-    return out
-
-
-def change_against_case(points: pd.DataFrame, reference: str, metric: str) -> pd.DataFrame:
-    """Every other case's 100 (m / m_ref − 1) against ``reference`` at the same direction and value.
-
-    Columns ``case``, ``direction``, ``value``, ``change_pct`` and ``comparable``: the two runs
-    are one orbit changed by the coating, not two different orbits. They are not where their
-    periodicity labels differ, where one keeps tooth contact and the other loses it, or where
-    either case has two coexisting orbits at that value (its up and down sweeps differ in δ_pp
-    or the dynamic factor by more than :data:`COEXISTING_REL`, a
-    fold pair's hysteresis): there the two directions need not land on corresponding orbits,
-    and the change would be that of the orbit, not the coating's. Rows without a reference
-    point are left out.
-    """
-    _require_columns(points, ["case", "direction", "value", "periodicity", "frac_teeth_apart", "delta_m_p2p",
-                              "dynamic_factor", metric], "points")
-    cases = points["case"].astype(str)
-    if reference not in set(cases):
-        raise ValueError(f"reference case {reference!r} is not in the sweep (cases: {sorted(set(cases))})")
-    keys = ["direction", "value"]
-    points = points.assign(case=cases, direction=points["direction"].astype(str), coexisting=_coexisting(points))
-    ref = points[points["case"] == reference][keys + ["periodicity", "frac_teeth_apart", "coexisting", metric]]
-    ref = ref.rename(columns={"periodicity": "ref_periodicity", "frac_teeth_apart": "ref_apart",
-                              "coexisting": "ref_coexisting", metric: "ref_metric"})
-    both = points[points["case"] != reference].merge(ref, on=keys, how="inner")
-    comparable = ((both["periodicity"].astype(str) == both["ref_periodicity"].astype(str))
-                  & ((both["frac_teeth_apart"] > 0) == (both["ref_apart"] > 0))
-                  & ~both["coexisting"] & ~both["ref_coexisting"])
-    return pd.DataFrame({"case": both["case"], "direction": both["direction"], "value": both["value"],
-                         "change_pct": 100.0 * (both[metric] / both["ref_metric"] - 1.0),
-                         "comparable": comparable.to_numpy()})
 
 
 def coating_change(points: pd.DataFrame, reference: str, stem, *, labels: Mapping[str, str] | None = None,
@@ -684,7 +640,7 @@ def coating_change(points: pd.DataFrame, reference: str, stem, *, labels: Mappin
     """Change (%) of δ's peak-to-peak and of the dynamic factor against ``reference``, stacked.
 
     One line per other (case, direction), over the points where the two runs are the same
-    kind of orbit (:func:`change_against_case`); up-sweeps ▲ solid, down-sweeps ▼ dashed,
+    kind of orbit (:func:`coatgear.analysis.sweep_change.change_against_case`); up-sweeps ▲ solid, down-sweeps ▼ dashed,
     as in :func:`frequency_response`. The other points (grey ×) are drawn at their value or,
     beyond the panel's range (set by the comparable points), on its edge. Natural-frequency
     lines as in :func:`bifurcation_diagram`; a line at 0.

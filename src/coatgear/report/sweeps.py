@@ -13,7 +13,11 @@ What counts as found, along each (case, direction) series in order of the swept 
   period-2 is a period doubling, → chaotic …);
 - **contact loss**: the values where the teeth separate (``frac_teeth_apart`` > 0);
 - **hysteresis**: the values where the up- and down-sweep δ_pp differ by more than
-  :data:`HYSTERESIS_REL` of the larger (coexisting orbits, reached from different sides).
+  :data:`HYSTERESIS_REL` of the larger (coexisting orbits, reached from different sides);
+- **the change against the reference case** (given one, for a sweep of several cases): the
+  range of each other case's change of δ_pp and of the dynamic factor where both runs are
+  one orbit (:func:`coatgear.analysis.sweep_change.change_against_case`), and where they
+  are not.
 
 A 2-D map (``parameter_y``) gives its grid, the extremes of δ_pp and of the dynamic
 factor, and where they are.
@@ -27,10 +31,12 @@ from typing import Mapping
 import numpy as np
 import pandas as pd
 
+from ..analysis.sweep_change import COEXISTING_REL, change_against_case
+
 #: Neighbouring points whose δ_pp differ by more than this factor are a jump.
 JUMP_RATIO = 1.5
 #: Up and down δ_pp differing by more than this fraction of the larger is hysteresis.
-HYSTERESIS_REL = 0.05
+HYSTERESIS_REL = COEXISTING_REL
 
 #: (symbol, factor from the table's value, unit) of each swept parameter, for text.
 PARAMETERS = {"mesh_frequency_Hz": ("f_m", 1e-3, "kHz"), "torque_pinion_Nm": ("T_p", 1.0, "N·m"),
@@ -142,6 +148,39 @@ def _hysteresis_lines(points: pd.DataFrame, parameter: str, labels: Mapping[str,
     return lines
 
 
+def _change_lines(points: pd.DataFrame, parameter: str, labels: Mapping[str, str], reference: str | None) -> list[str]:
+    """Each other case's change of δ_pp and of the dynamic factor against ``reference``."""
+    if not reference or reference not in set(points["case"].astype(str)) or points["case"].nunique() < 2:
+        return []
+    changes = {m: change_against_case(points, reference, m) for m in ("delta_m_p2p", "dynamic_factor")}
+    lines = []
+    for case in _ordered(points, labels):
+        if case == reference:
+            continue
+        head = f"{labels.get(case, case)} against {labels.get(reference, reference)}"
+        parts = []
+        for m, what in (("delta_m_p2p", "δ_pp"), ("dynamic_factor", "dynamic factor")):
+            c = changes[m][changes[m]["case"] == case]
+            ok = c[c["comparable"]]
+            if ok.empty:
+                continue
+            lo, hi = ok.loc[ok["change_pct"].idxmin()], ok.loc[ok["change_pct"].idxmax()]
+            at = {k: f"{_at(parameter, r['value'])}, sweep {r['direction']}" for k, r in (("lo", lo), ("hi", hi))}
+            pct = {k: f"{r['change_pct']:+.2f}".replace("-", "−") for k, r in (("lo", lo), ("hi", hi))}
+            parts.append(f"{what} {pct['lo']} % ({at['lo']}) to {pct['hi']} % ({at['hi']})")
+        c = changes["delta_m_p2p"][changes["delta_m_p2p"]["case"] == case]
+        if not parts:
+            lines.append(f"{head}: no point where both runs are one orbit.")
+            continue
+        grid = np.unique(c["value"].to_numpy(dtype=float))
+        off = np.isin(grid, c.loc[~c["comparable"], "value"].to_numpy(dtype=float))
+        where = (f"; not one orbit (periodicity, contact or coexisting orbits differ) at "
+                 f"{_ranges(parameter, _runs(grid, off))}") if off.any() else ""
+        lines.append(f"{head}, where both runs are one orbit ({int(c['comparable'].sum())} of {len(c)} points): "
+                     + "; ".join(parts) + where + ".")
+    return lines
+
+
 def _map_lines(points: pd.DataFrame, parameter: str, parameter_y: str) -> list[str]:
     lines = [f"Grid: {_values(parameter, points['value'].to_numpy(dtype=float))} × "
              f"{_values(parameter_y, points['value_y'].to_numpy(dtype=float))}; {len(points)} points."]
@@ -161,10 +200,12 @@ def _map_lines(points: pd.DataFrame, parameter: str, parameter_y: str) -> list[s
     return lines
 
 
-def sweep_summary(name: str, points: pd.DataFrame, labels: Mapping[str, str] | None = None) -> SweepSummary:
+def sweep_summary(name: str, points: pd.DataFrame, labels: Mapping[str, str] | None = None,
+                  reference: str | None = None) -> SweepSummary:
     """The report's lines for one sweep's ``points`` table (brute-force sweeps and maps).
 
     ``labels``: case -> label, in the order the cases are listed (the others follow).
+    ``reference``: the case the others' changes are given against (the sweep's uncoated case).
     """
     labels = dict(labels or {})
     if points.empty:
@@ -180,4 +221,5 @@ def sweep_summary(name: str, points: pd.DataFrame, labels: Mapping[str, str] | N
     head = (f"{_values(parameter, points['value'].to_numpy(dtype=float))}; {len(points)} points for {cases} "
             f"({', '.join(directions)}).")
     return SweepSummary(name, (head, *_series_lines(points, parameter, labels),
-                               *_hysteresis_lines(points, parameter, labels)))
+                               *_hysteresis_lines(points, parameter, labels),
+                               *_change_lines(points, parameter, labels, reference)))

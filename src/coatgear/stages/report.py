@@ -53,7 +53,7 @@ def run_details(html_path: Path) -> dict:
 def run_report(summary_path: str | Path, figures: Sequence[tuple[str, str]], sweep_points: Mapping[str, str],
                reference: str | Mapping, provenance: str | Mapping, html_path: str | Path,
                claims_path: str | Path, fe_comparison: str | Path | None = None,
-               fe_figures: Sequence[tuple[str, str]] = ()) -> Path:
+               fe_figures: Sequence[tuple[str, str]] = (), sweep_references: Mapping[str, str] | None = None) -> Path:
     """Judge the paper's claims on the summary; write them (Parquet) and the report (HTML).
 
     ``figures``: (PNG path, title) in the order shown; ``sweep_points``: sweep name ->
@@ -63,7 +63,8 @@ def run_report(summary_path: str | Path, figures: Sequence[tuple[str, str]], swe
     ``provenance``: case keys and the resolved config. The run date, git commit and time
     per stage (from the job logs in ``<html dir>/logs``) go into the HTML only.
     ``fe_comparison`` / ``fe_figures``: the FE-validation table and (PNG path, title) (job inputs),
-    shown in their own section, or None / () (docs/fe.md §5).
+    shown in their own section, or None / () (docs/fe.md §5). ``sweep_references``: sweep name ->
+    the case its other cases' changes are summarised against (its uncoated case), if any.
     """
     from ..report.claims import claims_from_summary
     from ..report.html import provenance_info, render_report
@@ -85,7 +86,7 @@ def run_report(summary_path: str | Path, figures: Sequence[tuple[str, str]], swe
         points, _ = io.read_table(path)
         tables = [Path(path), Path(path).with_name("poincare.parquet")]
         links = [(t.name, os.path.relpath(t, html_path.parent).replace(os.sep, "/")) for t in tables if t.exists()]
-        sweeps.append((sweep_summary(name, points, labels), links))
+        sweeps.append((sweep_summary(name, points, labels, (sweep_references or {}).get(name)), links))
     fe_section = None
     if fe_comparison is not None:
         from ..report.html import fe_validation_html
