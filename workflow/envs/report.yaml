@@ -14,4 +14,5 @@ dependencies:
       - pyarrow==22.0.0
       - python-dateutil==4.0.0
       - pytz==2026.6
+      - scipy==1.17.1
       - tzdata==2026.6
