@@ -277,6 +277,24 @@ def _resonance_legend_proxies(ax) -> None:
     ax.plot([], [], color="0.7", linestyle="-.", linewidth=0.6, label=r"Undamped $f_{nk}$")
 
 
+def _stacked_panels(axes, points: pd.DataFrame, parameter: str, x_range: tuple[float, float]):
+    """The column of panels of a stacked figure, sharing x, with the resonance lines: (panels, raised)."""
+    axs = list(axes[:, 0])
+    for ax in axs[1:]:
+        ax.sharex(axs[0])
+    return axs, _resonance_lines(axs, points, parameter, x_range, label_ax=axs[0])
+
+
+def _finish_stacked(fig, axs, parameter: str, raised) -> None:
+    """x tick labels and label on the bottom panel only; the resonance entries; one legend below."""
+    if raised:
+        _resonance_legend_proxies(axs[0])
+    for ax in axs[:-1]:
+        ax.tick_params(labelbottom=False)
+    axs[-1].set_xlabel(parameter_label(parameter))
+    legend_below(fig, axs[0], ncols=1)  # single column: two columns of these labels overflow it
+
+
 def _titles(ax, letter: str | None, text: str | None, raised: int) -> None:
     """Panel letter (left, bold) and title (centre), lifted above resonance labels if any."""
     pad = 6.0 + _LABEL_ROW_PT * int(raised) - (1.5 if raised else 0.0)  # above every row of line labels
@@ -403,10 +421,7 @@ def frequency_response(points: pd.DataFrame, stem, *, labels: Mapping[str, str] 
     x_range = _x_range(points["value"].to_numpy(dtype=float))
 
     def draw(fig, axes):
-        axs = list(axes[:, 0])
-        for ax in axs[1:]:
-            ax.sharex(axs[0])
-        raised = _resonance_lines(axs, points, parameter, x_range, label_ax=axs[0])
+        axs, raised = _stacked_panels(axes, points, parameter, x_range)
         for ax, col, letter in zip(axs, _RESPONSE_PANELS, "abc"):
             factor, ylab = metric_axis_label(col, _RESPONSE_NAMES[col])
             for c, d in series:
@@ -423,12 +438,7 @@ def frequency_response(points: pd.DataFrame, stem, *, labels: Mapping[str, str] 
             ax.set_ylabel(ylab)
             _titles(ax, letter, None, raised and ax is axs[0])
         axs[2].axhline(1.0, color="0.3", linestyle="-", linewidth=0.6, zorder=0.8)
-        if raised:
-            _resonance_legend_proxies(axs[0])
-        for ax in axs[:-1]:
-            ax.tick_params(labelbottom=False)
-        axs[-1].set_xlabel(parameter_label(parameter))
-        legend_below(fig, axs[0], ncols=1)  # single column: two columns of these labels overflow it
+        _finish_stacked(fig, axs, parameter, raised)
 
     return render(draw, SINGLE_COLUMN_IN, 6.4, stem, nrows=3)
 
@@ -654,10 +664,7 @@ def coating_change(points: pd.DataFrame, reference: str, stem, *, labels: Mappin
     changes = {col: change_against_case(points, reference, col) for col in _CHANGE_PANELS}
 
     def draw(fig, axes):
-        axs = list(axes[:, 0])
-        for ax in axs[1:]:
-            ax.sharex(axs[0])
-        raised = _resonance_lines(axs, points, parameter, x_range, label_ax=axs[0])
+        axs, raised = _stacked_panels(axes, points, parameter, x_range)
         for ax, col, letter in zip(axs, _CHANGE_PANELS, "ab"):
             ch = changes[col]
             ok = ch[ch["comparable"]]
@@ -684,11 +691,6 @@ def coating_change(points: pd.DataFrame, reference: str, stem, *, labels: Mappin
             ax.set_ylim(lo, hi)
             ax.set_ylabel(f"Change of {_CHANGE_NAMES[col]}\nfrom {reference_text} (%)")
             _titles(ax, letter, None, raised and ax is axs[0])
-        if raised:
-            _resonance_legend_proxies(axs[0])
-        for ax in axs[:-1]:
-            ax.tick_params(labelbottom=False)
-        axs[-1].set_xlabel(parameter_label(parameter))
-        legend_below(fig, axs[0], ncols=1)
+        _finish_stacked(fig, axs, parameter, raised)
 
     return render(draw, SINGLE_COLUMN_IN, 4.8, stem, nrows=2)
