@@ -148,6 +148,12 @@ def _hysteresis_lines(points: pd.DataFrame, parameter: str, labels: Mapping[str,
     return lines
 
 
+def _pct_at(row, parameter: str) -> str:
+    """'−5.67 % (2.75 kHz, sweep down)': a change and where it is."""
+    pct = f"{row['change_pct']:+.2f}".replace("-", "−")
+    return f"{pct} % ({_at(parameter, row['value'])}, sweep {row['direction']})"
+
+
 def _change_lines(points: pd.DataFrame, parameter: str, labels: Mapping[str, str], reference: str | None) -> list[str]:
     """Each other case's change of δ_pp and of the dynamic factor against ``reference``."""
     if not reference or reference not in set(points["case"].astype(str)) or points["case"].nunique() < 2:
@@ -158,20 +164,15 @@ def _change_lines(points: pd.DataFrame, parameter: str, labels: Mapping[str, str
         if case == reference:
             continue
         head = f"{labels.get(case, case)} against {labels.get(reference, reference)}"
-        parts = []
-        for m, what in (("delta_m_p2p", "δ_pp"), ("dynamic_factor", "dynamic factor")):
-            c = changes[m][changes[m]["case"] == case]
-            ok = c[c["comparable"]]
-            if ok.empty:
-                continue
-            lo, hi = ok.loc[ok["change_pct"].idxmin()], ok.loc[ok["change_pct"].idxmax()]
-            at = {k: f"{_at(parameter, r['value'])}, sweep {r['direction']}" for k, r in (("lo", lo), ("hi", hi))}
-            pct = {k: f"{r['change_pct']:+.2f}".replace("-", "−") for k, r in (("lo", lo), ("hi", hi))}
-            parts.append(f"{what} {pct['lo']} % ({at['lo']}) to {pct['hi']} % ({at['hi']})")
-        c = changes["delta_m_p2p"][changes["delta_m_p2p"]["case"] == case]
-        if not parts:
+        c = changes["delta_m_p2p"][changes["delta_m_p2p"]["case"] == case]  # "comparable" is the same for both
+        if not c["comparable"].any():
             lines.append(f"{head}: no point where both runs are one orbit.")
             continue
+        parts = []
+        for m, what in (("delta_m_p2p", "δ_pp"), ("dynamic_factor", "dynamic factor")):
+            ok = changes[m][(changes[m]["case"] == case) & changes[m]["comparable"]]
+            lo, hi = ok.loc[ok["change_pct"].idxmin()], ok.loc[ok["change_pct"].idxmax()]
+            parts.append(f"{what} {_pct_at(lo, parameter)} to {_pct_at(hi, parameter)}")
         grid = np.unique(c["value"].to_numpy(dtype=float))
         off = np.isin(grid, c.loc[~c["comparable"], "value"].to_numpy(dtype=float))
         where = (f"; not one orbit (periodicity, contact or coexisting orbits differ) at "
