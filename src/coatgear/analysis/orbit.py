@@ -7,7 +7,7 @@ orbit is found by Newton shooting from the run's end state
 monodromy matrix from the variational equations; Seydel 2010, §7.3). One orbit,
 n mesh periods from its phase-0 state, is then integrated by the same kernel as
 the run, with the exact per-period statistics on the Dormand–Prince dense output
-(:func:`coatgear.dynamics.kernel.integrate_stats`): extrema located on the
+(:func:`coatgear.dynamics.driver.integrate_stats`): extrema located on the
 continuous extension, means and RMS integrated exactly, contact fractions from
 located event times. The metrics row is therefore that of one exact period of
 the attractor — no transient left in the window, no output grid in the values.

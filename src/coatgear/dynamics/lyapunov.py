@@ -14,7 +14,7 @@ from typing import Callable
 
 import numpy as np
 
-from . import kernel
+from . import driver, kernel
 from .params import N_STATE, P_ATOL_V, P_ATOL_X, P_TMESH
 
 
@@ -63,12 +63,12 @@ def gear_advance(p: np.ndarray, curve: np.ndarray, max_steps: int):
     states = np.empty((2, N_STATE))
     modes = np.empty(2, dtype=np.int8)
     counters = np.zeros(6)
-    # integrate_stats with no tracked period is kernel.integrate; called directly it is the
+    # integrate_stats with no tracked period is driver.integrate; called directly it is the
     # specialisation simulate() and run() already compiled into the cache
     no_stats, no_section = np.empty((0, kernel.N_PCOL)), np.empty((0, N_STATE))
 
     def advance(y: np.ndarray) -> np.ndarray:
-        status = kernel.integrate_stats(p, curve, np.ascontiguousarray(y), t_mesh, t_mesh, 2, max_steps, states, modes,
+        status = driver.integrate_stats(p, curve, np.ascontiguousarray(y), t_mesh, t_mesh, 2, max_steps, states, modes,
                                         counters, 1 << 62, no_stats, no_section)
         if status != kernel.STATUS_OK:
             raise FloatingPointError(f"gear_advance: integration status {status}")

@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import kernel, variational as var
+from . import driver, kernel, variational as var
 from .params import P_ATOL_V, P_ATOL_X, P_AT, P_B, P_RTOL, P_TMESH, P_WE, N_STATE
 
 SENS_NONE = np.zeros(3)
@@ -144,7 +144,7 @@ def _flow(p, curve, y0, n_periods, variational, sens, var_error_control, record,
                np.empty((max_records, 7, 10)), np.empty((max_records, 5)))
     Y = np.empty(var.N_AUG)
     counters = np.zeros(var.N_COUNTERS)
-    status = var.integrate_orbit(p, curve, np.ascontiguousarray(y0, dtype=float), int(n_periods), n_aug, sens_arr,
+    status = driver.integrate_orbit(p, curve, np.ascontiguousarray(y0, dtype=float), int(n_periods), n_aug, sens_arr,
                                  var_error_control, locate_kinks, saltation, detect_dips, max_steps, Y, counters, *rec)
     mono = Y[var.I_PHI:var.I_SENS].reshape(10, 10).copy() if n_aug > var.N else None
     s_col = Y[var.I_SENS:].copy() if n_aug == var.N_AUG else None

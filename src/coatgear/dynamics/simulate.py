@@ -9,7 +9,7 @@ import pandas as pd
 
 from ..geometry import MeshGeometry
 from ..stiffness.table import validate_table
-from . import kernel
+from . import driver, kernel
 from .params import (
     N_STATE, STATE_NAMES, DynamicsParams, SolverSettings, mesh_period_s, pack,
 )
@@ -109,7 +109,7 @@ def run_kernel_stats(p, curve, y0, n_periods, samples_per_period, max_steps, sta
             period_stats[first:, 4 * sig + kernel.ST_MIN] = np.inf
             period_stats[first:, 4 * sig + kernel.ST_MAX] = -np.inf
         section = np.full((n_periods + 1, N_STATE), np.nan)
-    status = kernel.integrate_stats(p, curve, y0_kernel, n_periods * t_mesh, dt_out, n_out, max_steps, states, modes,
+    status = driver.integrate_stats(p, curve, y0_kernel, n_periods * t_mesh, dt_out, n_out, max_steps, states, modes,
                                     counters, first, period_stats, section)
     stats = RunStats(int(counters[0]), int(counters[1]), int(counters[2]), int(counters[3]))
     if status == kernel.STATUS_OK and int(counters[5]) != n_out:

@@ -1,0 +1,419 @@
+"""The one integrator driver: steps, accept/reject, breakpoints, located events, dense output.
+
+Every integration of the gear model goes through :func:`drive`: the sampled
+response with exact per-period statistics (:func:`integrate_stats`, and
+:func:`integrate`, which tracks none) and the state with its variational
+equations for orbit shooting (:func:`integrate_orbit`). The adaptive
+Dormand–Prince 5(4) step and its error control, the breakpoints of the
+discrete state (tooth entry and exit, friction reversal), the located backlash
+events with their re-step, the dips through a boundary and back inside one
+step, and the friction kinks exist once, here.
+
+What differs between the two uses is passed as ``orb``: ``None`` for the plain
+state (its steps are :func:`.kernel.dp_step_w`, which also records the mesh force of each
+stage for the statistics), or a tuple of the variational settings and step
+records (its steps are :func:`.variational.aug_step`, with saltation at events,
+Leine & Nijmeijer 2004). numba prunes the branches on ``orb is None`` when it
+compiles (the argument's type is known), so each use compiles to its own
+specialisation without the other's code, and neither pays for the other.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .kernel import (
+    COL_EVENTS, ERROR_EXPONENT, MAX_FACTOR, MIN_FACTOR, MODE_APART, N_PCOL, N_WORK, SAFETY, STATUS_DELTA,
+    STATUS_MAX_STEPS, STATUS_NAN, STATUS_OK, STATUS_UNDERFLOW, branch_at, breakpoint_phases, delta_of, dense_eval,
+    dp_step_w, in_step_dip, mode_of, rhs_call, step_stats,
+)
+from .params import N_STATE, P_B, P_DMAX, P_H0, P_PHI0, P_TMESH
+from . import variational as var
+
+# counters written by drive
+D_ACCEPTED, D_REJECTED, D_RHS, D_EVENTS, D_T, D_MIN_EVENT_SPEED, D_N_REC, D_DIPS, D_N_OUT = range(9)
+N_DRIVE_COUNTERS = 9
+SWITCH_NONE, SWITCH_EVENT, SWITCH_KINK = 0, 1, 2
+
+
+@njit(cache=True, error_model="numpy")
+def _step(orb, t, Y, h, f0, p, curve, nper, in1, lam0, lam1, mode, n_aug, k_st, Y_new, Ytmp, work, bvec, gvec,
+          w_stage):
+    """One DP5(4) step of the plain state (``orb`` None) or of the augmented state; the error norm."""
+    if orb is None:
+        return dp_step_w(t, Y, h, f0, p, curve, nper, in1, lam0, lam1, mode, k_st, Y_new, Ytmp, work, w_stage)
+    return var.aug_step(t, Y, h, f0, p, curve, nper, in1, lam0, lam1, mode, n_aug, orb[0], k_st, Y_new, Ytmp,
+                        work, bvec, gvec, orb[1])
+
+
+@njit(cache=True, error_model="numpy")
+def _rhs_start(orb, t, Y, p, curve, nper, in1, lam0, lam1, mode, n_aug, work, bvec, gvec, f0):
+    """f0 = f(t, Y) at the start of a step after a breakpoint, an event or a kink."""
+    if orb is None:
+        rhs_call(t, Y, p, curve, nper, in1, lam0, lam1, mode, work, f0, 0)
+    else:
+        # row as an int64, not the literal 0: a literal would compile rhs_aug a second time
+        var.rhs_aug(t, Y, p, curve, nper, in1, lam0, lam1, mode, n_aug, orb[0], work, bvec, gvec, f0, np.int64(0))
+
+
+@njit(cache=True, error_model="numpy")
+def _locate_switch(Y, h, k_st, t, p, curve, nper, in1, lam0, lam1, mode, flags0, theta_hi, yout, work):
+    """Bisection on the dense output for the first switch in [0, θ_hi] of an accepted step.
+
+    A backlash event (``flags0`` < 0): the contact mode leaves ``mode``; a friction
+    kink (``flags0`` ≥ 0): a pair's Coulomb clip flags leave ``flags0``
+    (:func:`.variational.clip_flags`). Returns (θ just past the switch, the mode there).
+    """
+    b = p[P_B]
+    t_mesh = p[P_TMESH]
+    lo, hi = 0.0, theta_hi
+    new_mode = mode
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        dense_eval(Y, h, k_st, mid, yout)
+        if flags0 < 0:
+            mode_mid = mode_of(delta_of(t + mid * h, yout, p), b)
+            same = mode_mid == mode
+        else:
+            mode_mid = mode
+            same = var.clip_flags(t + mid * h, yout, p, curve, nper, in1, lam0, lam1, mode, work) == flags0
+        if same:
+            lo = mid
+        else:
+            hi = mid
+            new_mode = mode_mid
+        if (hi - lo) * h < 1e-15 * t_mesh:
+            break
+    return hi, new_mode
+
+
+@njit(cache=True, error_model="numpy")
+def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, dt_out, n_out, states_out, mode_out, stats_from,
+          period_stats, section_out, orb):
+    """Integrate from t = 0 while t < t_stop (steps are clipped to t_end); return a STATUS_* code.
+
+    ``Y0``: the initial state, 10 kernel states (``orb`` None) or the augmented
+    state of :mod:`.variational` (its first ``n_aug`` entries are integrated).
+    ``counters`` (N_DRIVE_COUNTERS, slots D_*): accepted and rejected steps,
+    right-hand-side evaluations, events, t reached, min |δ̇| at an event (orbit
+    only), records, in-step dips, output samples written.
+
+    Plain state (``orb`` None): samples at k·dt_out into ``states_out`` and
+    ``mode_out`` (k < n_out; the loop ends once all are written), exact statistics
+    of every mesh period k ≥ ``stats_from`` into ``period_stats`` and the state at
+    t = k·T_m into ``section_out`` (see :func:`integrate_stats`).
+
+    Augmented state: ``orb`` = (sens, var_err, locate_kinks, saltation,
+    detect_dips, rec_t, rec_h, rec_y, rec_k, rec_disc, Y_end), see
+    :func:`integrate_orbit`; the sampling and statistics arguments are unused.
+    """
+    n = Y0.shape[0]
+    Y = Y0.copy()
+    Y_new = np.empty(n)
+    Ytmp = np.empty(n)
+    yout = np.empty(N_STATE)
+    f0 = np.empty((1, n))
+    work = np.empty(N_WORK)
+    bvec = np.zeros(N_STATE)
+    gvec = np.zeros(N_STATE)
+    k_st = np.empty((7, n))
+    w_stage = np.zeros(7)
+    t_mesh = p[P_TMESH]
+    phi0 = p[P_PHI0]
+    bps = breakpoint_phases(p)
+    nbp = bps.shape[0]
+    b = p[P_B]
+    mode = mode_of(delta_of(0.0, Y, p), b)
+
+    # Position in the breakpoint sequence: period index and breakpoint index.
+    period = np.floor(phi0)
+    ib = 0
+    while ib < nbp and period + bps[ib] <= phi0:
+        ib += 1
+    def_next = True
+    t = 0.0
+    n_acc = 0
+    n_rej = 0
+    n_rhs = 0
+    n_evt = 0
+    n_rec = 0
+    n_dips = 0
+    min_evt_speed = np.inf
+    status = STATUS_OK
+    i_out = 0
+    if orb is None:
+        for i in range(N_STATE):
+            states_out[0, i] = Y[i]
+        mode_out[0] = mode
+        i_out = 1
+        poly = np.empty((8, 5))
+        comp = np.zeros((N_STATE, 4))
+        if section_out.shape[0] > 0:
+            for i in range(N_STATE):
+                section_out[0, i] = Y[i]
+        n_stat_rows = period_stats.shape[0]
+    else:
+        fa = np.empty((1, n))
+        fb = np.empty((1, n))
+        max_rec = orb[5].shape[0]
+
+    h = p[P_H0] if p[P_H0] > 0.0 else 1e-3 * t_mesh
+    h_min = 1e-12 * t_mesh
+    need_f0 = True
+    t_bp = 0.0
+    in1 = lam0 = lam1 = 0.0
+    nper = 0.0
+    while t < t_stop:
+        if orb is None:
+            if i_out >= n_out:
+                break
+        if def_next:
+            # next breakpoint after t, and the discrete state until then
+            if ib >= nbp:
+                ib = 0
+                period += 1.0
+            t_bp = (period + bps[ib] - phi0) * t_mesh
+            prev_phase = bps[ib - 1] if ib > 0 else bps[nbp - 1] - 1.0
+            mid_phase = 0.5 * (prev_phase + bps[ib])
+            nper = period if mid_phase >= 0.0 else period - 1.0
+            in1, lam0, lam1 = branch_at(p, mid_phase - np.floor(mid_phase))
+            def_next = False
+            need_f0 = True
+        if need_f0:
+            _rhs_start(orb, t, Y, p, curve, nper, in1, lam0, lam1, mode, n_aug, work, bvec, gvec, f0)
+            w_stage[0] = work[4] + work[5]
+            n_rhs += 1
+            need_f0 = False
+        if t_bp - t < h_min:
+            # an event step ended (within round-off) on the breakpoint: step over it
+            t = t_bp
+            ib += 1
+            def_next = True
+            continue
+        hit_bp = False
+        h_free = h  # the controller's proposal, restored after a step clipped to a breakpoint
+        if t + h >= t_bp - 1e-14 * t_mesh:
+            h = t_bp - t
+            hit_bp = True
+        if t + h > t_end:
+            h = t_end - t
+            hit_bp = False
+        err = _step(orb, t, Y, h, f0, p, curve, nper, in1, lam0, lam1, mode, n_aug, k_st, Y_new, Ytmp, work, bvec,
+                    gvec, w_stage)
+        n_rhs += 6
+        if not np.isfinite(err):
+            err = 1e10
+        if err > 1.0:
+            n_rej += 1
+            h *= max(MIN_FACTOR, SAFETY * err ** ERROR_EXPONENT)
+            if h < h_min:
+                status = STATUS_UNDERFLOW
+                break
+            continue
+        # Accepted. A backlash boundary crossed inside the step is an event (and, for
+        # the variational state, optionally a friction kink): locate it on the dense
+        # output and shorten the step to it.
+        t_new = t + h
+        d_new = delta_of(t_new, Y_new, p)
+        new_mode = mode_of(d_new, b)
+        h_used = h
+        theta_hi = 1.0
+        detect_dips = True
+        if orb is not None:
+            detect_dips = orb[4]
+        if new_mode == mode and detect_dips:
+            theta_hi, new_mode = in_step_dip(Y, Y_new, h, k_st, p, b, mode, yout)
+            if new_mode != mode:
+                n_dips += 1
+        switch = SWITCH_NONE
+        theta = 1.0
+        if new_mode != mode:
+            switch = SWITCH_EVENT
+            theta, new_mode = _locate_switch(Y, h, k_st, t, p, curve, nper, in1, lam0, lam1, mode, -1, theta_hi,
+                                             yout, work)
+        elif orb is not None:
+            if orb[2] and mode != MODE_APART:
+                flags0 = var.clip_flags(t, Y, p, curve, nper, in1, lam0, lam1, mode, work)
+                if var.clip_flags(t_new, Y_new, p, curve, nper, in1, lam0, lam1, mode, work) != flags0:
+                    switch = SWITCH_KINK
+                    theta, _ = _locate_switch(Y, h, k_st, t, p, curve, nper, in1, lam0, lam1, mode, flags0, 1.0,
+                                              yout, work)
+        kink = False
+        event = switch == SWITCH_EVENT
+        if switch != SWITCH_NONE:
+            h_used = max(theta * h, h_min)
+            if h_used < h:
+                _step(orb, t, Y, h_used, f0, p, curve, nper, in1, lam0, lam1, mode, n_aug, k_st, Y_new, Ytmp, work,
+                      bvec, gvec, w_stage)
+                n_rhs += 6
+                hit_bp = False
+                kink = not event
+            t_new = t + h_used
+            d_new = delta_of(t_new, Y_new, p)
+            if event:
+                n_evt += 1
+        if orb is None:
+            # exact statistics of this step on its dense output
+            k_per = int(np.floor((t + 0.5 * h_used) / t_mesh))
+            if k_per >= stats_from and k_per < n_stat_rows:
+                step_stats(h_used, Y, k_st, p, curve, phi0 + t / t_mesh - nper, in1, mode, poly, comp,
+                           period_stats, k_per, w_stage)
+                if event:
+                    period_stats[k_per, COL_EVENTS] += 1.0
+            k_end = int(np.floor(t_new / t_mesh + 0.5))
+            if 0 < k_end < section_out.shape[0] and abs(t_new - k_end * t_mesh) <= 1e-9 * t_mesh:
+                for i in range(N_STATE):
+                    section_out[k_end, i] = Y_new[i]
+            # outputs in (t, t_new]; the slack keeps the last sample, whose time i·dt_out can
+            # round one ulp past t_end = n_periods·T_m
+            while i_out < n_out and i_out * dt_out <= t_new + 1e-9 * dt_out:
+                dense_eval(Y, h_used, k_st, (i_out * dt_out - t) / h_used, yout)
+                for i in range(N_STATE):
+                    states_out[i_out, i] = yout[i]
+                mode_out[i_out] = mode
+                i_out += 1
+        else:
+            if max_rec > 0:
+                if n_rec < max_rec:
+                    var.record_step(orb[5], orb[6], orb[7], orb[8], orb[9], n_rec, t, h_used, Y, k_st, nper, in1,
+                                    lam0, lam1, mode)
+                    n_rec += 1
+                else:
+                    status = var.STATUS_RECORD_FULL
+        n_acc += 1
+        factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR, SAFETY * err ** ERROR_EXPONENT)
+        for i in range(n_aug):
+            Y[i] = Y_new[i]
+        if orb is not None:
+            if event:
+                if n_aug > N_STATE and orb[3]:
+                    speed = var.apply_saltation(t_new, Y, p, curve, nper, in1, lam0, lam1, mode, new_mode, n_aug,
+                                                work, fa, fb)
+                    n_rhs += 2
+                else:
+                    speed = Y[6] - Y[8] + Y[9]
+                if abs(speed) < min_evt_speed:
+                    min_evt_speed = abs(speed)
+        if hit_bp:
+            t = t_bp
+            ib += 1
+            def_next = True
+        else:
+            t = t_new
+        if new_mode != mode:
+            mode = new_mode
+            need_f0 = True
+        elif kink:
+            need_f0 = True
+        elif not hit_bp:
+            for i in range(n_aug):
+                f0[0, i] = k_st[6, i]
+            w_stage[0] = w_stage[6]
+        if h_used == h:
+            h = max(h * factor, h_free) if h < h_free else h * factor
+        # health checks (δ at the end of the step: t_new == t up to the breakpoint snap)
+        if not np.isfinite(d_new):
+            status = STATUS_NAN
+            break
+        if abs(d_new) > p[P_DMAX]:
+            status = STATUS_DELTA
+            break
+        if n_acc + n_rej >= max_steps:
+            status = STATUS_MAX_STEPS
+            break
+    if orb is not None:
+        for i in range(n_aug):
+            orb[10][i] = Y[i]
+    counters[D_ACCEPTED] = n_acc
+    counters[D_REJECTED] = n_rej
+    counters[D_RHS] = n_rhs
+    counters[D_EVENTS] = n_evt
+    counters[D_T] = t
+    counters[D_MIN_EVENT_SPEED] = min_evt_speed
+    counters[D_N_REC] = n_rec
+    counters[D_DIPS] = n_dips
+    counters[D_N_OUT] = i_out
+    return status
+
+
+@njit(cache=True, error_model="numpy")
+def integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, mode_out, counters,
+                    stats_from, period_stats, section_out):
+    """Integrate the 10 kernel states from t = 0 to t_end, writing n_out samples at k·dt_out.
+
+    Exact statistics of every mesh period k >= stats_from: ``period_stats[k]``
+    (k < period_stats.shape[0], N_PCOL columns) accumulates
+    :func:`.kernel.step_stats` over the steps of period k (initialise min to +inf,
+    max to −inf, the rest to 0); every mesh phase 0 is a breakpoint, so steps never
+    straddle a period boundary (p[P_PHI0] must be 0). ``section_out[k]`` receives
+    the kernel state at t = k·T_m (the step end there), k < section_out.shape[0].
+    The integration itself — steps, events, samples — is the same as without
+    statistics.
+
+    Returns a status code (STATUS_*); counters = (accepted, rejected, rhs
+    evaluations, events, last t reached, output samples written).
+    """
+    c = np.zeros(N_DRIVE_COUNTERS)
+    status = drive(p, curve, y0, N_STATE, t_end, t_end, max_steps, c, dt_out, n_out, states_out, mode_out,
+                   stats_from, period_stats, section_out, None)
+    counters[0] = c[D_ACCEPTED]
+    counters[1] = c[D_REJECTED]
+    counters[2] = c[D_RHS]
+    counters[3] = c[D_EVENTS]
+    counters[4] = c[D_T]
+    counters[5] = c[D_N_OUT]
+    return status
+
+
+@njit(cache=True, error_model="numpy")
+def integrate(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, mode_out, counters):
+    """:func:`integrate_stats` without statistics or section."""
+    return integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, mode_out, counters,
+                           1 << 62, np.empty((0, N_PCOL)), np.empty((0, N_STATE)))
+
+
+@njit(cache=True, error_model="numpy")
+def integrate_orbit(p, curve, y0, n_periods, n_aug, sens, var_err, locate_kinks, saltation, detect_dips,
+                    max_steps, Y_end, counters, rec_t, rec_h, rec_y, rec_k, rec_disc):
+    """Integrate the state and its variational equations over ``n_periods`` mesh periods from t = 0.
+
+    Y_end gets the final augmented state. ``n_aug`` = 10 (state only), 110 (with Φ)
+    or 120 (with Φ and the parameter column, forcing sens = (a, β, c), see
+    :mod:`.variational`). Φ(0) = I, s(0) = 0.
+
+    Step records for dense output (state part only) are written while
+    ``rec_t.shape[0] > 0``: start time, step size, start state, the 7 stages and
+    the discrete state (n_per, in1, λ0, λ1, mode) of each accepted step.
+
+    With ``locate_kinks`` the friction kinks (a pair's normal force N_j = max(mode·W_j, 0)
+    reaching zero: the vector field is continuous but its Jacobian jumps) are
+    located like events and steps end on them, with no saltation (f⁺ = f⁻):
+    otherwise Φ is integrated across a Jacobian jump inside a step (measured:
+    ~1e-6 error in Φ at rtol 1e-12, against ~1e-10 when located).
+    With ``detect_dips`` a backlash boundary crossed and re-crossed within one step
+    (δ̇ changes sign inside the step and δ's extremum lies past ±b) is an event
+    too, as it always is in :func:`integrate_stats`; without it the numerical map is
+    discontinuous near grazing (measured: a jump of 1e-3 in the scaled residual for
+    a 1e-5 perturbation). ``saltation=False`` skips the saltation matrices (a
+    negative control for tests).
+
+    Returns a status (kernel STATUS_*, or STATUS_RECORD_FULL); counters (slots
+    C_* of :mod:`.variational`): accepted, rejected, rhs evaluations, events, t
+    reached, min |δ̇| at an event, records, dips.
+    """
+    Y = np.zeros(var.N_AUG)
+    for i in range(N_STATE):
+        Y[i] = y0[i]
+    if n_aug > N_STATE:
+        for i in range(N_STATE):
+            Y[var.I_PHI + N_STATE * i + i] = 1.0
+    t_end = n_periods * p[P_TMESH]
+    c = np.zeros(N_DRIVE_COUNTERS)
+    status = drive(p, curve, Y, n_aug, t_end, t_end * (1.0 - 1e-15), max_steps, c, np.inf, 0,
+                   np.empty((0, N_STATE)), np.empty(0, dtype=np.int8), 1 << 62, np.empty((0, N_PCOL)),
+                   np.empty((0, N_STATE)),
+                   (sens, var_err, locate_kinks, saltation, detect_dips, rec_t, rec_h, rec_y, rec_k, rec_disc, Y_end))
+    for i in range(var.N_COUNTERS):
+        counters[i] = c[i]
+    return status
