@@ -1,8 +1,9 @@
 """Benchmark: the production kernel against the floor, a minimal Dormand–Prince of the same equations.
 
-The floor (:func:`minimal_dp5`) integrates the same right-hand side
-(:func:`coatgear.dynamics.kernel.rhs`) with the same DP5(4) pair, error norm and
-step controller, stepping onto the same mesh breakpoints; it has no statistics,
+The floor (:func:`minimal_dp5`) integrates the same equations with the same
+Dormand–Prince step (:func:`coatgear.dynamics.driver.dp_step`: the same right-hand
+side, stages and error norm) and step controller, stepping onto the same mesh
+breakpoints; it has no statistics,
 no dense output, no located events (the contact mode is taken from each
 accepted step's end) and returns only the final state. The production kernel
 is what a case's ``simulate`` job runs: :func:`coatgear.dynamics.simulate.run`
@@ -28,7 +29,8 @@ from numba import njit
 
 from coatgear.dynamics import DynamicsParams, SolverSettings
 from coatgear.dynamics import kernel as K
-from coatgear.dynamics.params import P_ATOL_V, P_ATOL_X, P_B, P_H0, P_RTOL, P_TMESH, N_STATE, pack
+from coatgear.dynamics.driver import dp_step
+from coatgear.dynamics.params import P_B, P_H0, P_TMESH, N_STATE, pack
 from coatgear.dynamics.simulate import run, static_initial_state
 from coatgear.geometry import GearPairSpec, mesh_geometry
 from coatgear.stiffness.builtin import BuiltinStiffnessSettings, Material, builtin_stiffness_table
@@ -43,6 +45,8 @@ def minimal_dp5(p, curve, y0, n_periods, out_counters):
     ytmp = np.empty(n)
     work = np.empty(K.N_WORK)
     k = np.empty((7, n))
+    bvec = np.zeros(n)
+    w_stage = np.zeros(7)
     t_mesh = p[P_TMESH]
     bps = K.breakpoint_phases(p)
     nbp = bps.shape[0]
@@ -53,7 +57,6 @@ def minimal_dp5(p, curve, y0, n_periods, out_counters):
     period = 0.0
     ib = 1 if nbp > 0 and bps[0] <= 0.0 else 0
     n_rhs = 0
-    rtol = p[P_RTOL]
     while t < t_end:
         if ib >= nbp:
             ib = 0
@@ -71,25 +74,9 @@ def minimal_dp5(p, curve, y0, n_periods, out_counters):
             if t + h >= t_bp - 1e-14 * t_mesh:
                 h = t_bp - t
                 hit = True
-            for s in range(1, 7):
-                for i in range(n):
-                    acc = 0.0
-                    for j in range(s):
-                        acc += K.DP_A[s, j] * k[j, i]
-                    ytmp[i] = y[i] + h * acc
-                K.rhs(t + K.DP_C[s] * h, ytmp, p, curve, nper, in1, lam0, lam1, mode, work, k, s)
-            for i in range(n):
-                y_new[i] = ytmp[i]
+            err = dp_step(True, None, t, y, h, k, p, curve, nper, in1, lam0, lam1, mode, n, k, y_new, ytmp, work,
+                          bvec, bvec, w_stage)
             n_rhs += 6
-            err2 = 0.0
-            for i in range(n):
-                e = 0.0
-                for s in range(7):
-                    e += K.DP_E[s] * k[s, i]
-                atol = p[P_ATOL_X] if i < 5 else p[P_ATOL_V]
-                r = h * e / (atol + rtol * max(abs(y[i]), abs(y_new[i])))
-                err2 += r * r
-            err = np.sqrt(err2 / n)
             if err > 1.0:
                 h *= max(K.MIN_FACTOR, K.SAFETY * err ** K.ERROR_EXPONENT)
                 continue

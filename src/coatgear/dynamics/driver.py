@@ -9,13 +9,13 @@ discrete state (tooth entry and exit, friction reversal), the located backlash
 events with their re-step, the dips through a boundary and back inside one
 step, and the friction kinks exist once, here.
 
-What differs between the two uses is passed as ``orb``: ``None`` for the plain
-state (its steps are :func:`.kernel.dp_step_w`, which also records the mesh force of each
-stage for the statistics), or a tuple of the variational settings and step
-records (its steps are :func:`.variational.aug_step`, with saltation at events,
-Leine & Nijmeijer 2004). numba prunes the branches on ``orb is None`` when it
-compiles (the argument's type is known), so each use compiles to its own
-specialisation without the other's code, and neither pays for the other.
+What differs between the two uses is passed as one of two tuples, ``plain``
+for the plain state (whose steps also record the mesh force of each stage, for the
+statistics) and ``orb`` for the variational settings and step records (whose
+steps integrate :func:`.variational.rhs_aug`, with saltation at events, Leine &
+Nijmeijer 2004); the other is None. numba prunes a branch on ``x is not None``
+when it compiles if x is None (its type is known), so each use compiles to its
+own specialisation without the other's code, and neither pays for the other.
 """
 
 from __future__ import annotations
@@ -24,9 +24,9 @@ import numpy as np
 from numba import njit
 
 from .kernel import (
-    COL_EVENTS, ERROR_EXPONENT, MAX_FACTOR, MIN_FACTOR, MODE_APART, N_PCOL, N_WORK, SAFETY, STATUS_DELTA,
-    STATUS_MAX_STEPS, STATUS_NAN, STATUS_OK, STATUS_UNDERFLOW, branch_at, breakpoint_phases, delta_of, dense_eval,
-    dp_step_w, in_step_dip, mode_of, rhs_call, step_stats,
+    COL_EVENTS, DP_A, DP_C, ERROR_EXPONENT, MAX_FACTOR, MIN_FACTOR, MODE_APART, N_PCOL, N_WORK, SAFETY,
+    STATUS_DELTA, STATUS_MAX_STEPS, STATUS_NAN, STATUS_OK, STATUS_UNDERFLOW, branch_at, breakpoint_phases, delta_of,
+    dense_eval, in_step_dip, mode_of, rhs, rhs_call, state_error, step_stats,
 )
 from .params import N_STATE, P_B, P_DMAX, P_H0, P_PHI0, P_TMESH
 from . import variational as var
@@ -38,21 +38,47 @@ SWITCH_NONE, SWITCH_EVENT, SWITCH_KINK = 0, 1, 2
 
 
 @njit(cache=True, error_model="numpy")
-def _step(orb, t, Y, h, f0, p, curve, nper, in1, lam0, lam1, mode, n_aug, k_st, Y_new, Ytmp, work, bvec, gvec,
-          w_stage):
-    """One DP5(4) step of the plain state (``orb`` None) or of the augmented state; the error norm."""
-    if orb is None:
-        return dp_step_w(t, Y, h, f0, p, curve, nper, in1, lam0, lam1, mode, k_st, Y_new, Ytmp, work, w_stage)
-    return var.aug_step(t, Y, h, f0, p, curve, nper, in1, lam0, lam1, mode, n_aug, orb[0], k_st, Y_new, Ytmp,
-                        work, bvec, gvec, orb[1])
+def dp_step(plain, orb, t, Y, h, f0, p, curve, nper, in1, lam0, lam1, mode, n_aug, k_st, Y_new, Ytmp, work, bvec,
+            gvec, w_stage):
+    """One Dormand–Prince step of size h from (t, Y) with f0 = f(t, Y); returns the scaled error norm.
+
+    Fills the 7 stages and Y_new (the first ``n_aug`` entries). Exactly one of
+    ``plain`` and ``orb`` is None (see :func:`drive`). The plain state also records the total mesh force W of stages 1 … 6 in
+    w_stage[1:7] (the statistics integrate W by the step's own quadrature). The
+    norm is the RMS over the 10 states; the variational state takes the max of
+    that and Φ's norm (:func:`.variational.phi_error`) when ``orb[1]`` asks for it.
+    """
+    for i in range(n_aug):
+        k_st[0, i] = f0[0, i]
+    for s in range(1, 7):
+        for i in range(n_aug):
+            acc = 0.0
+            for j in range(s):
+                acc += DP_A[s, j] * k_st[j, i]
+            Ytmp[i] = Y[i] + h * acc
+        if plain is not None:
+            rhs(t + DP_C[s] * h, Ytmp, p, curve, nper, in1, lam0, lam1, mode, work, k_st, s)
+            w_stage[s] = work[4] + work[5]
+        if orb is not None:
+            var.rhs_aug(t + DP_C[s] * h, Ytmp, p, curve, nper, in1, lam0, lam1, mode, n_aug, orb[0], work, bvec,
+                        gvec, k_st, s)
+    for i in range(n_aug):
+        Y_new[i] = Ytmp[i]
+    err = state_error(h, Y, Y_new, k_st, p)
+    if orb is not None:
+        if orb[1] and n_aug > N_STATE:
+            ev = var.phi_error(h, Y, Y_new, k_st, p)
+            if ev > err:
+                err = ev
+    return err
 
 
-@njit(cache=True, error_model="numpy")
-def _rhs_start(orb, t, Y, p, curve, nper, in1, lam0, lam1, mode, n_aug, work, bvec, gvec, f0):
+@njit(cache=True, error_model="numpy", inline="always")
+def _rhs_start(plain, orb, t, Y, p, curve, nper, in1, lam0, lam1, mode, n_aug, work, bvec, gvec, f0):
     """f0 = f(t, Y) at the start of a step after a breakpoint, an event or a kink."""
-    if orb is None:
+    if plain is not None:
         rhs_call(t, Y, p, curve, nper, in1, lam0, lam1, mode, work, f0, 0)
-    else:
+    if orb is not None:
         # row as an int64, not the literal 0: a literal would compile rhs_aug a second time
         var.rhs_aug(t, Y, p, curve, nper, in1, lam0, lam1, mode, n_aug, orb[0], work, bvec, gvec, f0, np.int64(0))
 
@@ -61,9 +87,10 @@ def _rhs_start(orb, t, Y, p, curve, nper, in1, lam0, lam1, mode, n_aug, work, bv
 def _locate_switch(Y, h, k_st, t, p, curve, nper, in1, lam0, lam1, mode, flags0, theta_hi, yout, work):
     """Bisection on the dense output for the first switch in [0, θ_hi] of an accepted step.
 
-    A backlash event (``flags0`` < 0): the contact mode leaves ``mode``; a friction
-    kink (``flags0`` ≥ 0): a pair's Coulomb clip flags leave ``flags0``
-    (:func:`.variational.clip_flags`). Returns (θ just past the switch, the mode there).
+    A backlash event (``flags0`` None): the contact mode leaves ``mode``; a friction
+    kink: a pair's Coulomb clip flags leave ``flags0`` (:func:`.variational.clip_flags`;
+    its own specialisation, which the plain state never compiles). Returns (θ just
+    past the switch, the mode there).
     """
     b = p[P_B]
     t_mesh = p[P_TMESH]
@@ -72,11 +99,12 @@ def _locate_switch(Y, h, k_st, t, p, curve, nper, in1, lam0, lam1, mode, flags0,
     for _ in range(60):
         mid = 0.5 * (lo + hi)
         dense_eval(Y, h, k_st, mid, yout)
-        if flags0 < 0:
+        mode_mid = mode
+        same = True
+        if flags0 is None:
             mode_mid = mode_of(delta_of(t + mid * h, yout, p), b)
             same = mode_mid == mode
-        else:
-            mode_mid = mode
+        if flags0 is not None:
             same = var.clip_flags(t + mid * h, yout, p, curve, nper, in1, lam0, lam1, mode, work) == flags0
         if same:
             lo = mid
@@ -89,24 +117,28 @@ def _locate_switch(Y, h, k_st, t, p, curve, nper, in1, lam0, lam1, mode, flags0,
 
 
 @njit(cache=True, error_model="numpy")
-def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, dt_out, n_out, states_out, mode_out, stats_from,
-          period_stats, section_out, orb):
+def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, plain, orb):
     """Integrate from t = 0 while t < t_stop (steps are clipped to t_end); return a STATUS_* code.
 
-    ``Y0``: the initial state, 10 kernel states (``orb`` None) or the augmented
-    state of :mod:`.variational` (its first ``n_aug`` entries are integrated).
+    Exactly one of ``plain`` and ``orb`` is None: numba prunes the branches on
+    ``plain is not None`` and ``orb is not None`` when it compiles, so each use has
+    its own specialisation without the other's code.
+
+    ``Y0``: the initial state, 10 kernel states (``plain``) or the augmented
+    state of :mod:`.variational` (``orb``; its first ``n_aug`` entries are integrated).
     ``counters`` (N_DRIVE_COUNTERS, slots D_*): accepted and rejected steps,
     right-hand-side evaluations, events, t reached, min |δ̇| at an event (orbit
     only), records, in-step dips, output samples written.
 
-    Plain state (``orb`` None): samples at k·dt_out into ``states_out`` and
+    Plain state: ``plain`` = (dt_out, n_out, states_out, mode_out, stats_from,
+    period_stats, section_out): samples at k·dt_out into ``states_out`` and
     ``mode_out`` (k < n_out; the loop ends once all are written), exact statistics
     of every mesh period k ≥ ``stats_from`` into ``period_stats`` and the state at
     t = k·T_m into ``section_out`` (see :func:`integrate_stats`).
 
     Augmented state: ``orb`` = (sens, var_err, locate_kinks, saltation,
     detect_dips, rec_t, rec_h, rec_y, rec_k, rec_disc, Y_end), see
-    :func:`integrate_orbit`; the sampling and statistics arguments are unused.
+    :func:`integrate_orbit`.
     """
     n = Y0.shape[0]
     Y = Y0.copy()
@@ -142,7 +174,8 @@ def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, dt_out, n_out
     min_evt_speed = np.inf
     status = STATUS_OK
     i_out = 0
-    if orb is None:
+    if plain is not None:
+        dt_out, n_out, states_out, mode_out, stats_from, period_stats, section_out = plain
         for i in range(N_STATE):
             states_out[0, i] = Y[i]
         mode_out[0] = mode
@@ -153,7 +186,7 @@ def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, dt_out, n_out
             for i in range(N_STATE):
                 section_out[0, i] = Y[i]
         n_stat_rows = period_stats.shape[0]
-    else:
+    if orb is not None:
         fa = np.empty((1, n))
         fb = np.empty((1, n))
         max_rec = orb[5].shape[0]
@@ -165,7 +198,7 @@ def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, dt_out, n_out
     in1 = lam0 = lam1 = 0.0
     nper = 0.0
     while t < t_stop:
-        if orb is None:
+        if plain is not None:
             if i_out >= n_out:
                 break
         if def_next:
@@ -181,7 +214,7 @@ def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, dt_out, n_out
             def_next = False
             need_f0 = True
         if need_f0:
-            _rhs_start(orb, t, Y, p, curve, nper, in1, lam0, lam1, mode, n_aug, work, bvec, gvec, f0)
+            _rhs_start(plain, orb, t, Y, p, curve, nper, in1, lam0, lam1, mode, n_aug, work, bvec, gvec, f0)
             w_stage[0] = work[4] + work[5]
             n_rhs += 1
             need_f0 = False
@@ -199,8 +232,8 @@ def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, dt_out, n_out
         if t + h > t_end:
             h = t_end - t
             hit_bp = False
-        err = _step(orb, t, Y, h, f0, p, curve, nper, in1, lam0, lam1, mode, n_aug, k_st, Y_new, Ytmp, work, bvec,
-                    gvec, w_stage)
+        err = dp_step(plain, orb, t, Y, h, f0, p, curve, nper, in1, lam0, lam1, mode, n_aug, k_st, Y_new, Ytmp, work,
+                      bvec, gvec, w_stage)
         n_rhs += 6
         if not np.isfinite(err):
             err = 1e10
@@ -230,7 +263,7 @@ def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, dt_out, n_out
         theta = 1.0
         if new_mode != mode:
             switch = SWITCH_EVENT
-            theta, new_mode = _locate_switch(Y, h, k_st, t, p, curve, nper, in1, lam0, lam1, mode, -1, theta_hi,
+            theta, new_mode = _locate_switch(Y, h, k_st, t, p, curve, nper, in1, lam0, lam1, mode, None, theta_hi,
                                              yout, work)
         elif orb is not None:
             if orb[2] and mode != MODE_APART:
@@ -244,8 +277,8 @@ def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, dt_out, n_out
         if switch != SWITCH_NONE:
             h_used = max(theta * h, h_min)
             if h_used < h:
-                _step(orb, t, Y, h_used, f0, p, curve, nper, in1, lam0, lam1, mode, n_aug, k_st, Y_new, Ytmp, work,
-                      bvec, gvec, w_stage)
+                dp_step(plain, orb, t, Y, h_used, f0, p, curve, nper, in1, lam0, lam1, mode, n_aug, k_st, Y_new,
+                        Ytmp, work, bvec, gvec, w_stage)
                 n_rhs += 6
                 hit_bp = False
                 kink = not event
@@ -253,7 +286,7 @@ def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, dt_out, n_out
             d_new = delta_of(t_new, Y_new, p)
             if event:
                 n_evt += 1
-        if orb is None:
+        if plain is not None:
             # exact statistics of this step on its dense output
             k_per = int(np.floor((t + 0.5 * h_used) / t_mesh))
             if k_per >= stats_from and k_per < n_stat_rows:
@@ -273,10 +306,10 @@ def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, dt_out, n_out
                     states_out[i_out, i] = yout[i]
                 mode_out[i_out] = mode
                 i_out += 1
-        else:
+        if orb is not None:
             if max_rec > 0:
                 if n_rec < max_rec:
-                    var.record_step(orb[5], orb[6], orb[7], orb[8], orb[9], n_rec, t, h_used, Y, k_st, nper, in1,
+                    var.record_step(orb[5], orb[6], orb[7], orb[8], orb[9], np.int64(n_rec), t, h_used, Y, k_st, nper, in1,
                                     lam0, lam1, mode)
                     n_rec += 1
                 else:
@@ -337,7 +370,6 @@ def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, dt_out, n_out
     return status
 
 
-@njit(cache=True, error_model="numpy")
 def integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, mode_out, counters,
                     stats_from, period_stats, section_out):
     """Integrate the 10 kernel states from t = 0 to t_end, writing n_out samples at k·dt_out.
@@ -355,25 +387,19 @@ def integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, m
     evaluations, events, last t reached, output samples written).
     """
     c = np.zeros(N_DRIVE_COUNTERS)
-    status = drive(p, curve, y0, N_STATE, t_end, t_end, max_steps, c, dt_out, n_out, states_out, mode_out,
-                   stats_from, period_stats, section_out, None)
-    counters[0] = c[D_ACCEPTED]
-    counters[1] = c[D_REJECTED]
-    counters[2] = c[D_RHS]
-    counters[3] = c[D_EVENTS]
-    counters[4] = c[D_T]
-    counters[5] = c[D_N_OUT]
+    status = drive(p, curve, np.ascontiguousarray(y0, dtype=np.float64), N_STATE, float(t_end), float(t_end),
+                   int(max_steps), c,
+                   (float(dt_out), int(n_out), states_out, mode_out, int(stats_from), period_stats, section_out), None)
+    counters[:6] = c[[D_ACCEPTED, D_REJECTED, D_RHS, D_EVENTS, D_T, D_N_OUT]]
     return status
 
 
-@njit(cache=True, error_model="numpy")
 def integrate(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, mode_out, counters):
     """:func:`integrate_stats` without statistics or section."""
     return integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, mode_out, counters,
                            1 << 62, np.empty((0, N_PCOL)), np.empty((0, N_STATE)))
 
 
-@njit(cache=True, error_model="numpy")
 def integrate_orbit(p, curve, y0, n_periods, n_aug, sens, var_err, locate_kinks, saltation, detect_dips,
                     max_steps, Y_end, counters, rec_t, rec_h, rec_y, rec_k, rec_disc):
     """Integrate the state and its variational equations over ``n_periods`` mesh periods from t = 0.
@@ -403,17 +429,14 @@ def integrate_orbit(p, curve, y0, n_periods, n_aug, sens, var_err, locate_kinks,
     reached, min |δ̇| at an event, records, dips.
     """
     Y = np.zeros(var.N_AUG)
-    for i in range(N_STATE):
-        Y[i] = y0[i]
+    Y[:N_STATE] = y0[:N_STATE]
     if n_aug > N_STATE:
-        for i in range(N_STATE):
-            Y[var.I_PHI + N_STATE * i + i] = 1.0
-    t_end = n_periods * p[P_TMESH]
+        Y[var.I_PHI:var.I_SENS] = np.eye(N_STATE).ravel()
+    t_end = n_periods * float(p[P_TMESH])
     c = np.zeros(N_DRIVE_COUNTERS)
-    status = drive(p, curve, Y, n_aug, t_end, t_end * (1.0 - 1e-15), max_steps, c, np.inf, 0,
-                   np.empty((0, N_STATE)), np.empty(0, dtype=np.int8), 1 << 62, np.empty((0, N_PCOL)),
-                   np.empty((0, N_STATE)),
-                   (sens, var_err, locate_kinks, saltation, detect_dips, rec_t, rec_h, rec_y, rec_k, rec_disc, Y_end))
-    for i in range(var.N_COUNTERS):
-        counters[i] = c[i]
+    # Python scalars of fixed types: one specialisation of drive serves every call
+    status = drive(p, curve, Y, int(n_aug), t_end, t_end * (1.0 - 1e-15), int(max_steps), c, None,
+                   (sens, bool(var_err), bool(locate_kinks), bool(saltation), bool(detect_dips), rec_t, rec_h, rec_y,
+                    rec_k, rec_disc, Y_end))
+    counters[:var.N_COUNTERS] = c[:var.N_COUNTERS]
     return status

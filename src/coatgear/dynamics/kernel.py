@@ -218,35 +218,12 @@ def rhs_call(t, y, p, curve, period_index, in1, lam0, lam1, mode, work, dydt, ro
     rhs(t, y, p, curve, period_index, in1, lam0, lam1, mode, work, dydt, row)
 
 
-@njit(cache=True, error_model="numpy")
-def dp_step(t, y, h, f0, p, curve, nper, in1, lam0, lam1, mode, k_stages, y_new, ytmp, work):
-    """One Dormand–Prince step of size h from (t, y) with f0 = f(t, y).
-
-    Fills the 7 stages and y_new; returns the scaled RMS error norm.
-    """
-    return dp_step_w(t, y, h, f0, p, curve, nper, in1, lam0, lam1, mode, k_stages, y_new, ytmp, work, np.empty(7))
-
-
-@njit(cache=True, error_model="numpy")
-def dp_step_w(t, y, h, f0, p, curve, nper, in1, lam0, lam1, mode, k_stages, y_new, ytmp, work, w_stage):
-    """:func:`dp_step`, also recording the total mesh force W of stages 1 … 6 in w_stage[1:7]."""
-    n = y.shape[0]
-    for i in range(n):
-        k_stages[0, i] = f0[0, i]
-    for s in range(1, 7):
-        for i in range(n):
-            acc = 0.0
-            for j in range(s):
-                acc += DP_A[s, j] * k_stages[j, i]
-            ytmp[i] = y[i] + h * acc
-        rhs(t + DP_C[s] * h, ytmp, p, curve, nper, in1, lam0, lam1, mode, work, k_stages, s)
-        w_stage[s] = work[4] + work[5]
-        if s == 6:
-            for i in range(n):
-                y_new[i] = ytmp[i]
+@njit(cache=True, error_model="numpy", inline="always")
+def state_error(h, y, y_new, k_stages, p):
+    """Scaled RMS norm of a step's error estimate over the 10 states (Hairer, Nørsett & Wanner, II.4)."""
     err2 = 0.0
     rtol = p[P_RTOL]
-    for i in range(n):
+    for i in range(N_STATE):
         e = 0.0
         for s in range(7):
             e += DP_E[s] * k_stages[s, i]
@@ -254,7 +231,7 @@ def dp_step_w(t, y, h, f0, p, curve, nper, in1, lam0, lam1, mode, k_stages, y_ne
         scale = atol + rtol * max(abs(y[i]), abs(y_new[i]))
         r = h * e / scale
         err2 += r * r
-    return np.sqrt(err2 / n)
+    return np.sqrt(err2 / N_STATE)
 
 
 @njit(cache=True, error_model="numpy")
@@ -545,7 +522,7 @@ def mode_of(delta_m, b_m):
     return MODE_APART
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def in_step_dip(y, y_new, h, k_stages, p, b, mode, yout):
     """(θ, mode) of a backlash boundary crossed and re-crossed inside one accepted step.
 

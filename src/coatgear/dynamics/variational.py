@@ -57,7 +57,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .kernel import DP_A, DP_C, DP_E, MODE_APART, N_WORK, dense_eval, mesh_state, rhs, stiffness_at
+from .kernel import DP_E, MODE_APART, N_WORK, dense_eval, mesh_state, rhs, stiffness_at
 from .params import (
     P_ATOL_V, P_ATOL_X, P_CM, P_CT, P_INV_MG, P_INV_MP, P_KB, P_CB, P_LOA, P_MU, P_PB, P_PHI0, P_RBG_IG,
     P_RBP_IP, P_RTOL, P_SSTART, P_TMESH, ZONE_DOUBLE, ZONE_LEAVING, ZONE_SINGLE,
@@ -159,56 +159,30 @@ def rhs_aug(t, Y, p, curve, nper, in1, lam0, lam1, mode, n_aug, sens, work, bvec
         dY[row, I_SENS + 9] += sens[1] * work[3] + sens[2]
 
 
-@njit(cache=True, error_model="numpy")
-def aug_step(t, Y, h, f0, p, curve, nper, in1, lam0, lam1, mode, n_aug, sens, k_st, Y_new, Ytmp, work, bvec,
-          gvec, var_err):
-    """One DP5(4) step of the augmented system; returns the error norm.
+@njit(cache=True, error_model="numpy", inline="always")
+def phi_error(h, Y, Y_new, k_st, p):
+    """Scaled RMS norm of a step's error estimate over Φ, per column.
 
-    The norm is the RMS over the state (as :func:`.kernel.dp_step`); with
-    ``var_err`` the max of that and the RMS over Φ scaled per column, so that
-    a perturbation x_scale_j e_j is integrated to the state's tolerance.
+    Φ_ij x_j is measured against rtol·(x_i + |Φ_ij| x_j), x = atol/rtol, so that a
+    perturbation x_j e_j is integrated to the state's tolerance; the driver's
+    step takes the max of this and the state's norm when asked to (``var_err``).
     """
-    for i in range(n_aug):
-        k_st[0, i] = f0[0, i]
-    for s in range(1, 7):
-        for i in range(n_aug):
-            acc = 0.0
-            for j in range(s):
-                acc += DP_A[s, j] * k_st[j, i]
-            Ytmp[i] = Y[i] + h * acc
-        rhs_aug(t + DP_C[s] * h, Ytmp, p, curve, nper, in1, lam0, lam1, mode, n_aug, sens, work, bvec, gvec, k_st, s)
-    for i in range(n_aug):
-        Y_new[i] = Ytmp[i]
     rtol = p[P_RTOL]
-    err2 = 0.0
+    ev2 = 0.0
     for i in range(N):
-        e = 0.0
-        for s in range(7):
-            e += DP_E[s] * k_st[s, i]
-        atol = p[P_ATOL_X] if i < 5 else p[P_ATOL_V]
-        r = h * e / (atol + rtol * max(abs(Y[i]), abs(Y_new[i])))
-        err2 += r * r
-    err = np.sqrt(err2 / N)
-    if var_err and n_aug > N:
-        ev2 = 0.0
-        for i in range(N):
-            xi = p[P_ATOL_X] if i < 5 else p[P_ATOL_V]
-            for j in range(N):
-                xj = p[P_ATOL_X] if j < 5 else p[P_ATOL_V]
-                q = I_PHI + N * i + j
-                e = 0.0
-                for s in range(7):
-                    e += DP_E[s] * k_st[s, q]
-                # Φ_ij x_j against rtol·(x_i + |Φ_ij| x_j), x = atol/rtol
-                r = h * e * xj / (xi + rtol * max(abs(Y[q]), abs(Y_new[q])) * xj)
-                ev2 += r * r
-        ev = np.sqrt(ev2 / (N * N))
-        if ev > err:
-            err = ev
-    return err
+        xi = p[P_ATOL_X] if i < 5 else p[P_ATOL_V]
+        for j in range(N):
+            xj = p[P_ATOL_X] if j < 5 else p[P_ATOL_V]
+            q = I_PHI + N * i + j
+            e = 0.0
+            for s in range(7):
+                e += DP_E[s] * k_st[s, q]
+            r = h * e * xj / (xi + rtol * max(abs(Y[q]), abs(Y_new[q])) * xj)
+            ev2 += r * r
+    return np.sqrt(ev2 / (N * N))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def record_step(rec_t, rec_h, rec_y, rec_k, rec_disc, k, t, h, Y, k_st, nper, in1, lam0, lam1, mode):
     """Row k of the step records: start time, size, start state, the 7 stages (state part) and discrete state."""
     rec_t[k] = t
@@ -224,7 +198,7 @@ def record_step(rec_t, rec_h, rec_y, rec_k, rec_disc, k, t, h, Y, k_st, nper, in
     rec_disc[k, 4] = mode
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def apply_saltation(t, Y, p, curve, nper, in1, lam0, lam1, mode, new_mode, n_aug, work, fa, fb):
     """Multiply Φ (and s) by the saltation matrix of a backlash event at (t, Y); returns δ̇ there.
 
