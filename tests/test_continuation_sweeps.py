@@ -10,7 +10,7 @@ import pytest
 
 from coatgear import io
 from coatgear.config import ConfigError, plan_cases, plan_workflow, validate_config
-from coatgear.config.sweeps import plan_sweeps, with_defaults
+from coatgear.config.plan import plan_sweeps, with_defaults
 from coatgear.figures.catalog import sweep_figures
 from coatgear.stages.continuation import BIFURCATION_COLUMNS, gather, run_continuation
 

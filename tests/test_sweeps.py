@@ -7,7 +7,9 @@ import pytest
 
 from coatgear import io
 from coatgear.config import ConfigError, plan_cases, validate_config
-from coatgear.config.sweeps import apply_parameter, plan_sweep, plan_sweeps, sweep_values, with_defaults
+from coatgear.config.plan import plan_sweeps, with_defaults
+from coatgear.config.sweep_spec import apply_parameter
+from coatgear.config.sweeps import plan_sweep, sweep_values
 from coatgear.analysis import combined_label
 from coatgear.stages.sweep import gather, run_batch
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from coatgear.config import ConfigError, plan_workflow, read_yaml, validate_config
 from coatgear.config.codehash import source_hash
-from coatgear.config.sweeps import parameter_of
+from coatgear.config.sweep_spec import parameter_of
 from coatgear.figures.catalog import CASE_FIGURES, FIGURE_FORMATS, sweep_figures
 from coatgear.io import canonical_json
 from coatgear.stages.job import Annotation

@@ -4,7 +4,7 @@
 # One keyed job per coating thickness (content key: parameters + code, like every stiffness stage),
 # then a gather job and the figure. The report shows the validation only with these files as its
 # inputs (see fe_report_inputs), so it can never show FE numbers of other code or config.
-from coatgear.config.plan import stage_key
+from coatgear.config.keys import stage_key
 from coatgear.stages.fe_validation import check_fe_validation, fe_validation_parts
 from coatgear.figures.catalog import FE_VALIDATION_FIGURES
 

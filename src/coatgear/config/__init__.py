@@ -2,8 +2,11 @@
 
 - :mod:`.schema` — the schema (package data), duplicate-key-refusing YAML, number
   normalisation, validation with every error at once, defaults;
-- :mod:`.plan` — resolved cases and the content key of every stage;
-- :mod:`.sweeps` — sweep points, batches and their keys;
+- :mod:`.plan` — resolved cases, the sweeps of each section, the whole plan (the one module
+  that assembles it);
+- :mod:`.keys` — content keys and the stage parameters they hash;
+- :mod:`.sweeps`, :mod:`.continuation` — brute-force and continuation sweeps: defaults, checks,
+  jobs and their keys; :mod:`.sweep_spec` — what both read (method, swept parameters);
 - :mod:`.convert`, :mod:`.convert_dynamics` — config units to the library's SI dataclasses;
 - :mod:`.codehash` — which code can change a stage's bytes;
 - :mod:`.reference` — config/README.md from the schema.

@@ -1,4 +1,4 @@
-"""Planning of continuation sweeps (``method: continuation``): their checks, jobs and keys.
+"""Continuation sweeps (``method: continuation``): their defaults, checks, jobs and keys.
 
 A continuation sweep follows the periodic orbits of each of its cases from
 ``start`` to ``stop`` by pseudo-arclength continuation
@@ -10,6 +10,7 @@ dynamics parameters at ``start``, the continuation settings and the code of
 parameter and its brute-force solver settings (``span_mesh_periods``,
 ``samples_per_mesh_period``, ``initial_state``) do not enter it: the run starts
 from the static state at ``start`` and never writes a response.
+:func:`coatgear.config.plan.plan_sweeps` gathers them with the brute-force sweeps.
 """
 
 from __future__ import annotations
@@ -18,26 +19,14 @@ import copy
 
 from .codehash import source_hash
 from .convert_continuation import SETTINGS_FIELDS
-from .plan import content_hash, dynamics_params_of, stiffness_params_of
+from .keys import content_hash, dynamics_params_of, stiffness_params_of
 from .schema import ConfigError
+from .sweep_spec import BRUTE_FORCE_KEYS, apply_parameter, is_continuation
 
-#: Keys only a brute-force sweep takes.
-BRUTE_FORCE_KEYS = ("step", "values", "parameter_y", "start_y", "step_y", "stop_y", "values_y", "continuation",
-                    "span_mesh_periods", "transient_mesh_periods", "samples_per_mesh_period", "lyapunov",
-                    "lyapunov_periods", "batch_size")
-#: Keys only a continuation sweep takes.
-CONTINUATION_KEYS = ("period", "max_period", "branch_switch", "settle_mesh_periods", "arclength_step",
-                     "arclength_step_min", "arclength_step_max", "newton_tol", "max_newton", "max_points", "nodes",
-                     "coating_E_GPa_values", "compare_with")
 #: Parameters the continuation follows.
 CONTINUATION_PARAMETERS = ("mesh_frequency_Hz", "torque_pinion_Nm", "coating_E_GPa")
 #: The rtol of a continuation sweep unless it sets one (the corrector's 1e-7 needs it).
 CONTINUATION_RTOL = 1.0e-9
-
-
-
-def is_continuation(spec: dict) -> bool:
-    return spec.get("method", "brute_force") == "continuation"
 
 
 def continuation_defaults(name: str, spec: dict, props: dict, where: str = "sweeps",
@@ -141,8 +130,6 @@ def job_settings(spec: dict) -> dict:
 def plan_continuation(name: str, spec: dict, plans: dict, section: str = "sweeps",
                       code: str | None = None) -> tuple[dict, list]:
     """Jobs ``{key: job}`` and runs ``[{key, case, coating_E_GPa}]`` (in order) of one continuation sweep."""
-    from .sweeps import apply_parameter
-
     code = code or source_hash("continuation")
     at = f"{section}.{name}"
     settings = job_settings(spec)
@@ -181,7 +168,6 @@ def check_continuation_points(at: str, spec: dict, plans: dict) -> list[str]:
     from ..geometry import mesh_geometry
     from .convert import gear_pair_spec
     from .limits import check_operating_point
-    from .sweeps import apply_parameter
 
     case = plans[spec["cases"][0]]
     geom = mesh_geometry(gear_pair_spec(case.resolved["gear_pair"]))

@@ -1,4 +1,4 @@
-"""Case planning: resolved cases, the parameters and content key of each stage, the whole plan.
+"""The plan: resolved cases, the parameters and content key of each stage, the sweeps, the whole plan.
 
 A case is the base configuration deep-merged with the case's overrides. Each
 pipeline stage gets a *key*: a hash of everything that can change its bytes —
@@ -10,58 +10,26 @@ nothing and a code change recomputes only the stages it touches.
 Planning also checks, before any job runs, what can be checked without
 computing: the torque balance, that the geometry meshes, that a stiffness table
 reads and validates. Every problem is collected and raised at once.
+
+This is the one module that assembles: the keys come from :mod:`.keys`, each
+sweep's defaults, checks and jobs from :mod:`.sweeps` (brute force) or
+:mod:`.continuation`, which import neither this module nor each other.
 """
 
 from __future__ import annotations
 
-import hashlib
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..io import canonical_json, file_sha256
-from .codehash import source_hash
+from .continuation import check_compare_with, check_continuation_points, continuation_defaults, plan_continuation
 from .convert import balanced_torque_gear_Nm, gear_pair_spec
 from .convert_operating import resolve_operating, speed_keys_problem
-from .schema import BASE_SECTIONS, ConfigError, deep_merge
-
-
-def content_hash(obj) -> str:
-    return hashlib.sha256(canonical_json(obj).encode()).hexdigest()[:20]
-
-
-def stage_key(stage: str, params: dict) -> str:
-    return content_hash({"stage": stage, "params": params, "code": source_hash(stage)})
-
-
-def is_uncoated(resolved: dict) -> bool:
-    c, s = resolved["coating"], resolved["substrate"]
-    return c["thickness_um"] == 0 or (c["E_GPa"] == s["E_GPa"] and c["poisson"] == s["poisson"])
-
-
-def _model_settings(stiffness: dict, ingested: bool) -> dict:
-    """The ``stiffness`` settings the selected model (and an ingested table's resampling) uses."""
-    keep = {"builtin": ("model", "n_phase", "plane"), "fe": ("model", "plane", "fe")}[stiffness["model"]]
-    if ingested:
-        keep += ("n_phase",)
-    return {k: stiffness[k] for k in keep}
-
-
-def stiffness_params_of(resolved: dict, table_ref: dict | None) -> dict:
-    """The stiffness stage's inputs of a resolved case: only what the selected model uses
-    (an uncoated pair ignores the coating's thickness, the built-in model the FE settings)."""
-    return {
-        "gear_pair": resolved["gear_pair"], "substrate": resolved["substrate"],
-        "coating": None if is_uncoated(resolved) else resolved["coating"],
-        "stiffness": _model_settings(resolved["stiffness"], table_ref is not None),
-        "torque_pinion_Nm": resolved["operating"]["torque_pinion_Nm"], "table": table_ref,
-    }
-
-
-def dynamics_params_of(resolved: dict, stiffness_key: str | None) -> dict:
-    """The dynamics stage's inputs of a resolved case."""
-    return {"stiffness_key": stiffness_key, "gear_pair": resolved["gear_pair"], "operating": resolved["operating"],
-            "dynamics": resolved["dynamics"], "solver": resolved["solver"]}
+from .keys import dynamics_params_of, stage_key, stiffness_params_of
+from .schema import BASE_SECTIONS, ConfigError, deep_merge, load_schema
+from .sweep_spec import is_continuation
+from .sweeps import brute_force_defaults, check_points, plan_sweep
 
 
 @dataclass(frozen=True)
@@ -228,6 +196,66 @@ def plan_cases(cfg: dict, base_dir: Path = Path(".")) -> dict[str, CasePlan]:
 
 
 @dataclass(frozen=True)
+class SweepPlan:
+    """The sweeps of one config section: specs with defaults, batches by key, chunks by sweep."""
+
+    specs: dict = field(default_factory=dict)  # name -> spec with defaults (brute-force sweeps)
+    batches: dict = field(default_factory=dict)  # batch key -> SweepBatch (identical physics shares one)
+    chunks: dict = field(default_factory=dict)  # name -> [chunk dicts, in order]
+    # continuation sweeps (method: continuation), kept apart: they have runs, not batches
+    continuation: dict = field(default_factory=dict)  # name -> spec with defaults
+    continuation_jobs: dict = field(default_factory=dict)  # run key -> job (identical physics shares one)
+    continuation_runs: dict = field(default_factory=dict)  # name -> [{key, case, coating_E_GPa}, in order]
+
+
+def with_defaults(name: str, spec: dict, where: str = "sweeps", limits: dict | None = None) -> dict:
+    """A sweep spec with the schema's defaults filled and checked, by its method
+    (:func:`.sweeps.brute_force_defaults` or :func:`.continuation.continuation_defaults`)."""
+    props = load_schema()["$defs"]["sweep"]["properties"]
+    defaults = continuation_defaults if is_continuation(spec) else brute_force_defaults
+    return defaults(name, spec, props, where, limits)
+
+
+def plan_sweeps(cfg: dict, plans: dict, section: str = "sweeps") -> SweepPlan:
+    """All sweeps of a config section; ConfigError lists every problem."""
+    out = SweepPlan()
+    problems = []
+    for name, spec in sorted(cfg.get(section, {}).items()):
+        if is_continuation(spec):
+            try:
+                full = with_defaults(name, spec, section, cfg.get("limits"))
+                jobs, runs = plan_continuation(name, full, plans, section)
+            except ConfigError as exc:
+                problems.append(str(exc))
+                continue
+            errors = check_compare_with(name, full, section, cfg)
+            errors += check_continuation_points(f"{section}.{name}", full, plans)
+            if errors:
+                problems += errors
+                continue
+            out.continuation[name] = full
+            out.continuation_jobs.update(jobs)
+            out.continuation_runs[name] = runs
+            continue
+        try:
+            full = with_defaults(name, spec, section, cfg.get("limits"))
+            sweep_batches, sweep_chunks = plan_sweep(name, full, plans)
+        except ConfigError as exc:
+            problems.append(str(exc))
+            continue
+        errors = check_points(f"{section}.{name}", sweep_batches, plans, full["cases"][0])
+        if errors:
+            problems += errors
+            continue
+        out.specs[name] = full
+        out.batches.update({b.key: b for b in sweep_batches})
+        out.chunks[name] = [c.as_dict() for c in sweep_chunks]
+    if problems:
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
+    return out
+
+
+@dataclass(frozen=True)
 class WorkflowPlan:
     """Everything the workflow needs, resolved once: cases, stage specs by key, sweeps."""
 
@@ -283,8 +311,6 @@ def coating_series(cases: dict, reference: str) -> dict:
 
 def plan_workflow(cfg: dict, base_dir: Path = Path(".")) -> WorkflowPlan:
     """The whole plan of a validated configuration (ConfigError lists every problem)."""
-    from .sweeps import plan_sweeps
-
     from .limits import check_job_count
 
     cases, warnings = _plan_cases(cfg, base_dir)

@@ -1,4 +1,5 @@
-"""Planning of parameter sweeps beyond the paper: speed, load and coating sweeps, continuation, maps.
+"""Brute-force sweeps beyond the paper (speed, load and coating sweeps, chained points, maps): their
+defaults, checks, points, batches and keys.
 
 A sweep varies one parameter (or two, for a map) of a base case. Every point is
 content-addressed like a case: its key hashes the point's resolved stiffness and
@@ -6,28 +7,22 @@ dynamics parameters (with the solver settings the sweep runs it with), the
 sweep's analysis settings, the code, and — in a continuation sweep, where each
 point starts from the previous point's final state — the previous point's key.
 Points are run in batches (``batch_size`` points per job) so a 1,000-point sweep
-is a few tens of jobs, not thousands. Running them is :mod:`coatgear.stages.sweep`.
+is a few tens of jobs, not thousands. Running them is :mod:`coatgear.stages.sweep`;
+:func:`coatgear.config.plan.plan_sweeps` gathers every sweep of a config section.
 """
 
 from __future__ import annotations
 
 import copy
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from .codehash import source_hash
-from .convert import mesh_frequency_of, speed_for_mesh_frequency
-from .plan import content_hash, dynamics_params_of, stiffness_params_of
-from .schema import ConfigError, load_schema
+from .keys import content_hash, dynamics_params_of, stiffness_params_of
+from .schema import ConfigError
+from .sweep_spec import CONTINUATION_KEYS, apply_parameter, parameter_of
 
-PARAMETERS = {
-    # name: (section, key) of the resolved case it overrides
-    "mesh_frequency_Hz": ("operating", "speed_pinion_rad_per_s"),
-    "torque_pinion_Nm": ("operating", "torque_pinion_Nm"),
-    "coating_E_GPa": ("coating", "E_GPa"),
-    "coating_thickness_um": ("coating", "thickness_um"),
-}
 # Solver settings a sweep sets for its points (the rest comes from the base case).
 SWEEP_SOLVER_KEYS = ("rtol", "span_mesh_periods", "samples_per_mesh_period")
 # Settings of the per-point analysis.
@@ -44,25 +39,6 @@ def sweep_values(spec: dict, axis: str = "") -> list[float]:
     start, step, stop = spec[f"start{axis}"], spec[f"step{axis}"], spec[f"stop{axis}"]
     n = int(np.floor((stop - start) / step + 1e-9)) + 1
     return [float(np.round(start + i * step, 12)) for i in range(n)]
-
-
-def apply_parameter(resolved: dict, parameter: str, value: float) -> dict:
-    """The resolved case with one swept parameter set (torque keeps the gear ratio).
-
-    Only the changed section is copied; the others are shared with *resolved*, so
-    treat the result as read-only.
-    """
-    section = PARAMETERS[parameter][0]
-    out = {**resolved, section: dict(resolved[section])}
-    if parameter == "mesh_frequency_Hz":
-        out["operating"]["speed_pinion_rad_per_s"] = speed_for_mesh_frequency(value, out["gear_pair"]["z_pinion"])
-    elif parameter == "torque_pinion_Nm":
-        ratio = out["operating"]["torque_gear_Nm"] / out["operating"]["torque_pinion_Nm"]
-        out["operating"]["torque_pinion_Nm"] = value
-        out["operating"]["torque_gear_Nm"] = value * ratio
-    else:
-        out[section][PARAMETERS[parameter][1]] = value
-    return out
 
 
 @dataclass(frozen=True)
@@ -155,14 +131,6 @@ def plan_sweep(name: str, spec: dict, plans: dict, code: str | None = None) -> t
     return batches, chunks
 
 
-def parameter_of(resolved: dict, parameter: str) -> float:
-    """A case's value of a sweepable parameter, in the parameter's unit."""
-    if parameter == "mesh_frequency_Hz":
-        return mesh_frequency_of(resolved["operating"]["speed_pinion_rad_per_s"], resolved["gear_pair"]["z_pinion"])
-    section, key = PARAMETERS[parameter]
-    return float(resolved[section][key])
-
-
 def case_marks(spec: dict, plans: dict) -> list:
     """(x, y, label) of every configured built-in case on a design map's axes (e.g. the paper's cases)."""
     if "parameter_y" not in spec:
@@ -171,21 +139,15 @@ def case_marks(spec: dict, plans: dict) -> list:
             for name, p in sorted(plans.items()) if p.resolved["stiffness_table"] is None]
 
 
-def with_defaults(name: str, spec: dict, where: str = "sweeps", limits: dict | None = None) -> dict:
-    """A sweep spec with the schema's defaults filled; checks what the schema cannot.
+def brute_force_defaults(name: str, spec: dict, props: dict, where: str = "sweeps",
+                         limits: dict | None = None) -> dict:
+    """A brute-force sweep's spec with the schema's defaults (*props*) filled; checks what the schema cannot.
 
-    A continuation sweep (``method: continuation``) gets its own defaults and checks
-    (:func:`.continuation.continuation_defaults`); the checks below are the brute
-    force's. The number of points is checked against ``limits.max_sweep_points`` before any
+    The number of points is checked against ``limits.max_sweep_points`` before any
     point is listed.
     """
     from .limits import sweep_point_count
 
-    from .continuation import CONTINUATION_KEYS, continuation_defaults, is_continuation
-
-    props = load_schema()["$defs"]["sweep"]["properties"]
-    if is_continuation(spec):
-        return continuation_defaults(name, spec, props, where, limits)
     wrong = [k for k in CONTINUATION_KEYS if k in spec]
     if wrong:
         raise ConfigError("\n  ".join(f"{where}.{name}.{k}: only for method: continuation" for k in wrong))
@@ -218,7 +180,7 @@ def with_defaults(name: str, spec: dict, where: str = "sweeps", limits: dict | N
     return out
 
 
-def _check_points(where: str, batches: list, plans: dict, case: str) -> list[str]:
+def check_points(where: str, batches: list, plans: dict, case: str) -> list[str]:
     """Operating-point errors of a sweep's points (the first per sweep: one line, not thousands)."""
     from ..geometry import mesh_geometry
     from .convert import gear_pair_spec
@@ -231,57 +193,3 @@ def _check_points(where: str, batches: list, plans: dict, case: str) -> list[str
             if errors:
                 return [errors[0] + " (at a point of this sweep)"]
     return []
-
-
-@dataclass(frozen=True)
-class SweepPlan:
-    """The sweeps of one config section: specs with defaults, batches by key, chunks by sweep."""
-
-    specs: dict = field(default_factory=dict)  # name -> spec with defaults (brute-force sweeps)
-    batches: dict = field(default_factory=dict)  # batch key -> SweepBatch (identical physics shares one)
-    chunks: dict = field(default_factory=dict)  # name -> [chunk dicts, in order]
-    # continuation sweeps (method: continuation), kept apart: they have runs, not batches
-    continuation: dict = field(default_factory=dict)  # name -> spec with defaults
-    continuation_jobs: dict = field(default_factory=dict)  # run key -> job (identical physics shares one)
-    continuation_runs: dict = field(default_factory=dict)  # name -> [{key, case, coating_E_GPa}, in order]
-
-
-def plan_sweeps(cfg: dict, plans: dict, section: str = "sweeps") -> SweepPlan:
-    """All sweeps of a config section; ConfigError lists every problem."""
-    out = SweepPlan()
-    problems = []
-    from .continuation import check_compare_with, check_continuation_points, is_continuation, plan_continuation
-
-    for name, spec in sorted(cfg.get(section, {}).items()):
-        if is_continuation(spec):
-            try:
-                full = with_defaults(name, spec, section, cfg.get("limits"))
-                jobs, runs = plan_continuation(name, full, plans, section)
-            except ConfigError as exc:
-                problems.append(str(exc))
-                continue
-            errors = check_compare_with(name, full, section, cfg)
-            errors += check_continuation_points(f"{section}.{name}", full, plans)
-            if errors:
-                problems += errors
-                continue
-            out.continuation[name] = full
-            out.continuation_jobs.update(jobs)
-            out.continuation_runs[name] = runs
-            continue
-        try:
-            full = with_defaults(name, spec, section, cfg.get("limits"))
-            sweep_batches, sweep_chunks = plan_sweep(name, full, plans)
-        except ConfigError as exc:
-            problems.append(str(exc))
-            continue
-        errors = _check_points(f"{section}.{name}", sweep_batches, plans, full["cases"][0])
-        if errors:
-            problems += errors
-            continue
-        out.specs[name] = full
-        out.batches.update({b.key: b for b in sweep_batches})
-        out.chunks[name] = [c.as_dict() for c in sweep_chunks]
-    if problems:
-        raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
-    return out

@@ -19,7 +19,7 @@ from .. import io
 from ..config.convert import gear_pair_spec
 from ..config.stiffness_models import stiffness_table
 from ..config.convert_dynamics import dynamics_params, solver_settings
-from ..config.plan import content_hash
+from ..config.keys import content_hash
 from ..geometry import mesh_geometry
 from .job import logger
 

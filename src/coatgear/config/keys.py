@@ -1,0 +1,53 @@
+"""Content keys and the stage inputs they hash: what cases, sweep points and continuation runs share.
+
+A key is a hash of everything that can change a stage's bytes (its parameters, the
+keys of its inputs, the code that runs it: :mod:`.codehash`). The planners
+(:mod:`.plan`, :mod:`.sweeps`, :mod:`.continuation`) build their keys from these
+helpers; a stage that only needs the hash (:mod:`coatgear.stages.sweep`) imports
+this module, not a planner, so editing the planning code does not rekey it.
+"""
+
+from __future__ import annotations
+
+import hashlib
+
+from ..io import canonical_json
+from .codehash import source_hash
+
+
+def content_hash(obj) -> str:
+    return hashlib.sha256(canonical_json(obj).encode()).hexdigest()[:20]
+
+
+def stage_key(stage: str, params: dict) -> str:
+    return content_hash({"stage": stage, "params": params, "code": source_hash(stage)})
+
+
+def is_uncoated(resolved: dict) -> bool:
+    c, s = resolved["coating"], resolved["substrate"]
+    return c["thickness_um"] == 0 or (c["E_GPa"] == s["E_GPa"] and c["poisson"] == s["poisson"])
+
+
+def _model_settings(stiffness: dict, ingested: bool) -> dict:
+    """The ``stiffness`` settings the selected model (and an ingested table's resampling) uses."""
+    keep = {"builtin": ("model", "n_phase", "plane"), "fe": ("model", "plane", "fe")}[stiffness["model"]]
+    if ingested:
+        keep += ("n_phase",)
+    return {k: stiffness[k] for k in keep}
+
+
+def stiffness_params_of(resolved: dict, table_ref: dict | None) -> dict:
+    """The stiffness stage's inputs of a resolved case: only what the selected model uses
+    (an uncoated pair ignores the coating's thickness, the built-in model the FE settings)."""
+    return {
+        "gear_pair": resolved["gear_pair"], "substrate": resolved["substrate"],
+        "coating": None if is_uncoated(resolved) else resolved["coating"],
+        "stiffness": _model_settings(resolved["stiffness"], table_ref is not None),
+        "torque_pinion_Nm": resolved["operating"]["torque_pinion_Nm"], "table": table_ref,
+    }
+
+
+def dynamics_params_of(resolved: dict, stiffness_key: str | None) -> dict:
+    """The dynamics stage's inputs of a resolved case."""
+    return {"stiffness_key": stiffness_key, "gear_pair": resolved["gear_pair"], "operating": resolved["operating"],
+            "dynamics": resolved["dynamics"], "solver": resolved["solver"]}
