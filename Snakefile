@@ -28,21 +28,32 @@ os.environ.setdefault("COATGEAR_SOURCE", str(workflow.current_basedir))
 report: "workflow/report/workflow.rst"
 
 
+# The shared plan first, then each rule file after its helpers (<name>_common.smk): a rule calls
+# them while it is parsed. Later rule files use earlier helpers too (sweeps_full lists the
+# continuation outputs, the report every sweep's), and the integrity check reads them all.
 include: "workflow/rules/common.smk"
+include: "workflow/rules/stiffness_common.smk"
 include: "workflow/rules/stiffness.smk"
+include: "workflow/rules/dynamics_common.smk"
 include: "workflow/rules/dynamics.smk"
+include: "workflow/rules/analysis_common.smk"
 include: "workflow/rules/analysis.smk"
+include: "workflow/rules/continuation_common.smk"
 include: "workflow/rules/continuation.smk"
+include: "workflow/rules/sweeps_common.smk"
 include: "workflow/rules/sweeps.smk"
 include: "workflow/rules/fe_common.smk"
 include: "workflow/rules/fe.smk"
+include: "workflow/rules/report_common.smk"
 include: "workflow/rules/report.smk"
+include: "workflow/rules/integrity.smk"
 
 
 rule all:
     default_target: True
     input:
-        store_files(),
+        case_store_files(),
+        sweep_store_files(SWEEPS),
         case_files(),
         "results/summary.parquet",
         case_figure_files(),

@@ -1,5 +1,6 @@
 # Continuation sweeps (method: continuation): one keyed job per case (and coating modulus), gathered per
-# sweep into branches and bifurcations, and one figure job per sweep (their plan and paths: common.smk).
+# sweep into branches and bifurcations, and one figure job per sweep (their runs and paths:
+# continuation_common.smk).
 
 
 rule continuation:

@@ -1,4 +1,5 @@
 # Parameter sweeps: batched, content-addressed points; continuation chains batch to batch.
+# Their batches, paths, figure context and resources: sweeps_common.smk.
 
 
 rule sweep_batch:
@@ -19,7 +20,7 @@ rule sweep_batch:
         runtime=sweep_batch_runtime_min,
     params:
         batch=lambda wc: canonical(ALL_BATCHES[wc.bkey].as_dict()),
-        names=lambda wc: names_of(wc.bkey),
+        names=lambda wc: batch_names(wc.bkey),
     message:
         "sweep batch: {params.names} [{wildcards.bkey}]"
     script:
