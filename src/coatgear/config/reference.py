@@ -72,8 +72,10 @@ case's label, its own value of the continued parameter and its brute-force solve
 ## `snakemake --lint`
 
 `snakemake --lint` finds nothing, and `snakefmt --check .` would change nothing (CI runs both).
-The rule files hold rules only; every helper function is in `workflow/rules/common.smk`. Every
-rule that runs a script names a conda environment, `workflow/envs/{compute,figures,report}.yaml`,
+The rule files hold rules only (the linter wants rules and functions apart): each one's helpers
+sit beside it in `workflow/rules/<name>_common.smk`, included just before it, and only what every
+rule file uses (the plan, wildcard constraints, report entries) is in `workflow/rules/common.smk`.
+Every rule that runs a script names a conda environment, `workflow/envs/{compute,figures,report}.yaml`,
 pinned to `requirements.lock` (a test keeps them equal) and used only with
 `--software-deployment-method conda`; coatgear itself goes into each environment from the
 workflow's own source tree (`workflow/envs/*.post-deploy.sh`). Without that flag every rule
