@@ -15,12 +15,16 @@
 #   logs/{rule}/...                               one log per job
 import os
 
+from coatgear.config.codehash import source_hash
+
 
 configfile: "config/config.yaml"
 
 
-os.environ.setdefault("NUMBA_CACHE_DIR", os.path.abspath(".cache/numba"))
 os.environ.setdefault("COATGEAR_CACHE_DIR", os.path.abspath(".cache/coatgear"))  # parsed imports of the code hash
+# One numba cache per state of the kernels' source: numba checks a cached function against
+# its own file only, so a cached caller in one module would keep an edited callee's old code.
+os.environ.setdefault("NUMBA_CACHE_DIR", os.path.abspath(f".cache/numba/{source_hash('dynamics')}"))
 # The source tree the per-rule conda environments install coatgear from (workflow/envs/*.post-deploy.sh).
 os.environ.setdefault("COATGEAR_SOURCE", str(workflow.current_basedir))
 

@@ -38,15 +38,19 @@ SWITCH_NONE, SWITCH_EVENT, SWITCH_KINK = 0, 1, 2
 
 
 @njit(cache=True, error_model="numpy")
-def dp_step(plain, orb, t, Y, h, f0, p, curve, nper, in1, lam0, lam1, mode, n_aug, k_st, Y_new, Ytmp, work, bvec,
-            gvec, w_stage):
+def dp_step(w_stage, var_args, t, Y, h, f0, p, curve, nper, in1, lam0, lam1, mode, n_aug, k_st, Y_new, Ytmp, work,
+            bvec, gvec):
     """One Dormand–Prince step of size h from (t, Y) with f0 = f(t, Y); returns the scaled error norm.
 
     Fills the 7 stages and Y_new (the first ``n_aug`` entries). Exactly one of
-    ``plain`` and ``orb`` is None (see :func:`drive`). The plain state also records the total mesh force W of stages 1 … 6 in
-    w_stage[1:7] (the statistics integrate W by the step's own quadrature). The
-    norm is the RMS over the 10 states; the variational state takes the max of
-    that and Φ's norm (:func:`.variational.phi_error`) when ``orb[1]`` asks for it.
+    ``w_stage`` and ``var_args`` is None, and numba prunes the other's branch (see
+    :func:`drive`). The plain state records the total mesh force W of stages 1 … 6
+    in w_stage[1:7] (the statistics integrate W by the step's own quadrature); the
+    variational state takes ``var_args`` = (sens, var_err) of :func:`integrate_orbit`.
+    Small arguments on purpose: this is called every step, and a tuple argument is
+    passed by value. The norm is the RMS over the 10 states; the variational state
+    takes the max of that and Φ's norm (:func:`.variational.phi_error`) when
+    var_err asks for it.
     """
     for i in range(n_aug):
         k_st[0, i] = f0[0, i]
@@ -56,17 +60,17 @@ def dp_step(plain, orb, t, Y, h, f0, p, curve, nper, in1, lam0, lam1, mode, n_au
             for j in range(s):
                 acc += DP_A[s, j] * k_st[j, i]
             Ytmp[i] = Y[i] + h * acc
-        if plain is not None:
+        if w_stage is not None:
             rhs(t + DP_C[s] * h, Ytmp, p, curve, nper, in1, lam0, lam1, mode, work, k_st, s)
             w_stage[s] = work[4] + work[5]
-        if orb is not None:
-            var.rhs_aug(t + DP_C[s] * h, Ytmp, p, curve, nper, in1, lam0, lam1, mode, n_aug, orb[0], work, bvec,
+        if var_args is not None:
+            var.rhs_aug(t + DP_C[s] * h, Ytmp, p, curve, nper, in1, lam0, lam1, mode, n_aug, var_args[0], work, bvec,
                         gvec, k_st, s)
     for i in range(n_aug):
         Y_new[i] = Ytmp[i]
     err = state_error(h, Y, Y_new, k_st, p)
-    if orb is not None:
-        if orb[1] and n_aug > N_STATE:
+    if var_args is not None:
+        if var_args[1] and n_aug > N_STATE:
             ev = var.phi_error(h, Y, Y_new, k_st, p)
             if ev > err:
                 err = ev
@@ -151,6 +155,11 @@ def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, plain, orb):
     gvec = np.zeros(N_STATE)
     k_st = np.empty((7, n))
     w_stage = np.zeros(7)
+    # the integrated width: a constant for the plain state, so its loops unroll as the floor's do
+    if plain is not None:
+        step_w, step_var, width = w_stage, None, N_STATE
+    if orb is not None:
+        step_w, step_var, width = None, (orb[0], orb[1]), n_aug
     t_mesh = p[P_TMESH]
     phi0 = p[P_PHI0]
     bps = breakpoint_phases(p)
@@ -214,7 +223,7 @@ def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, plain, orb):
             def_next = False
             need_f0 = True
         if need_f0:
-            _rhs_start(plain, orb, t, Y, p, curve, nper, in1, lam0, lam1, mode, n_aug, work, bvec, gvec, f0)
+            _rhs_start(plain, orb, t, Y, p, curve, nper, in1, lam0, lam1, mode, width, work, bvec, gvec, f0)
             w_stage[0] = work[4] + work[5]
             n_rhs += 1
             need_f0 = False
@@ -232,8 +241,8 @@ def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, plain, orb):
         if t + h > t_end:
             h = t_end - t
             hit_bp = False
-        err = dp_step(plain, orb, t, Y, h, f0, p, curve, nper, in1, lam0, lam1, mode, n_aug, k_st, Y_new, Ytmp, work,
-                      bvec, gvec, w_stage)
+        err = dp_step(step_w, step_var, t, Y, h, f0, p, curve, nper, in1, lam0, lam1, mode, width, k_st, Y_new, Ytmp,
+                      work, bvec, gvec)
         n_rhs += 6
         if not np.isfinite(err):
             err = 1e10
@@ -277,8 +286,8 @@ def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, plain, orb):
         if switch != SWITCH_NONE:
             h_used = max(theta * h, h_min)
             if h_used < h:
-                dp_step(plain, orb, t, Y, h_used, f0, p, curve, nper, in1, lam0, lam1, mode, n_aug, k_st, Y_new,
-                        Ytmp, work, bvec, gvec, w_stage)
+                dp_step(step_w, step_var, t, Y, h_used, f0, p, curve, nper, in1, lam0, lam1, mode, width, k_st,
+                        Y_new, Ytmp, work, bvec, gvec)
                 n_rhs += 6
                 hit_bp = False
                 kink = not event
@@ -316,12 +325,12 @@ def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, plain, orb):
                     status = var.STATUS_RECORD_FULL
         n_acc += 1
         factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR, SAFETY * err ** ERROR_EXPONENT)
-        for i in range(n_aug):
+        for i in range(width):
             Y[i] = Y_new[i]
         if orb is not None:
             if event:
-                if n_aug > N_STATE and orb[3]:
-                    speed = var.apply_saltation(t_new, Y, p, curve, nper, in1, lam0, lam1, mode, new_mode, n_aug,
+                if width > N_STATE and orb[3]:
+                    speed = var.apply_saltation(t_new, Y, p, curve, nper, in1, lam0, lam1, mode, new_mode, width,
                                                 work, fa, fb)
                     n_rhs += 2
                 else:
@@ -340,7 +349,7 @@ def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, plain, orb):
         elif kink:
             need_f0 = True
         elif not hit_bp:
-            for i in range(n_aug):
+            for i in range(width):
                 f0[0, i] = k_st[6, i]
             w_stage[0] = w_stage[6]
         if h_used == h:
@@ -356,7 +365,7 @@ def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, plain, orb):
             status = STATUS_MAX_STEPS
             break
     if orb is not None:
-        for i in range(n_aug):
+        for i in range(width):
             orb[10][i] = Y[i]
     counters[D_ACCEPTED] = n_acc
     counters[D_REJECTED] = n_rej

@@ -383,6 +383,9 @@ def step_stats(h, y, k_stages, p, curve, phase_t, in1, mode, poly, comp, stats, 
     ``phase_t`` is the mesh phase at t on the step's branch (as in :func:`rhs`).
     """
     n = y.shape[0]
+    sh = 0.0
+    if mode != MODE_APART:
+        sh = -p[P_B] if mode == MODE_DRIVE else p[P_B]
     # dense output y(θ) = y + h Σ_s k_s Σ_j P[s, j] θ^(j+1) (Shampine 1986; DP_P[1] = 0)
     for i in range(n):
         if i == 7:
@@ -424,7 +427,17 @@ def step_stats(h, y, k_stages, p, curve, phase_t, in1, mode, poly, comp, stats, 
         # |p(θ) − a0| <= Σ|a_j| on [0, 1]: search the interior only if the step could
         # reach beyond the period's running extremes (or δ's own, which f(δ) needs)
         reach = abs(poly[sig, 1]) + abs(poly[sig, 2]) + abs(poly[sig, 3]) + abs(poly[sig, 4])
-        if sig == SIG_DELTA or a0 - reach < stats[k, c + ST_MIN] or a0 + reach > stats[k, c + ST_MAX]:
+        search = a0 - reach < stats[k, c + ST_MIN] or a0 + reach > stats[k, c + ST_MAX]
+        if sig == SIG_DELTA and not search and mode != MODE_APART:
+            # δ's extremes matter also where they could move those of f(δ) = δ ∓ b (a margin
+            # far above the round-off of the bound: skipping never changes an extreme)
+            cf = 4 * SIG_F
+            r = reach + 1e-12 * (abs(a0) + reach)
+            search = a0 + sh - r < stats[k, cf + ST_MIN] or a0 + sh + r > stats[k, cf + ST_MAX]
+        # p'(θ) = a1 + 2a2 θ + 3a3 θ² + 4a4 θ³ keeps the sign of a1 on [0, 1] if |a1| exceeds the
+        # rest's bound: then the step is monotone, the ends are its extremes and nothing is searched
+        slope_bound = 2.0 * abs(poly[sig, 2]) + 3.0 * abs(poly[sig, 3]) + 4.0 * abs(poly[sig, 4])
+        if search and abs(poly[sig, 1]) <= slope_bound * (1.0 + 1e-12):
             g_prev = poly[sig, 1]
             th_prev = 0.0
             for j in range(GL_X.shape[0] + 1):
@@ -457,7 +470,6 @@ def step_stats(h, y, k_stages, p, curve, phase_t, in1, mode, poly, comp, stats, 
     if mode == MODE_APART:
         f_lo = f_hi = f_i1 = f_i2 = 0.0
     else:
-        sh = -p[P_B] if mode == MODE_DRIVE else p[P_B]
         f_lo, f_hi = d_lo + sh, d_hi + sh
         f_i1 = d_i1 + sh
         f_i2 = d_i2 + 2.0 * sh * d_i1 + sh * sh
@@ -522,7 +534,7 @@ def mode_of(delta_m, b_m):
     return MODE_APART
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def in_step_dip(y, y_new, h, k_stages, p, b, mode, yout):
     """(θ, mode) of a backlash boundary crossed and re-crossed inside one accepted step.
 
@@ -534,6 +546,25 @@ def in_step_dip(y, y_new, h, k_stages, p, b, mode, yout):
     r0 = y[6] - y[8] + y[9]  # δ̇ = ẏ_p − ẏ_g + v̇ at the step's start and end
     r1 = y_new[6] - y_new[8] + y_new[9]
     if r0 * r1 >= 0.0:
+        return 1.0, mode
+    # On the step δ is the dense output's quartic δ0 + h Σ_j c_j θ^j, so it stays within
+    # R = h Σ|c_j| of δ0: if no boundary of another mode lies that near (with a margin far
+    # above the round-off between the two ways of evaluating it), the extremum cannot be
+    # in another mode and the bisection below is skipped (most sign changes of δ̇ are
+    # oscillations well inside the contact).
+    reach = 0.0
+    for j in range(4):
+        c = 0.0
+        for s in range(7):
+            c += (k_stages[s, 1] - k_stages[s, 3] + k_stages[s, 4]) * DP_P[s, j]
+        reach += abs(c)
+    d0 = y[1] - y[3] + y[4]
+    reach = h * reach * (1.0 + 1e-9) + 1e-12 * abs(d0)
+    if mode == MODE_DRIVE and d0 - reach > b:
+        return 1.0, mode
+    if mode == MODE_BACK and d0 + reach < -b:
+        return 1.0, mode
+    if mode == MODE_APART and d0 - reach > -b and d0 + reach < b:
         return 1.0, mode
     lo, hi = 0.0, 1.0
     for _ in range(60):
