@@ -150,13 +150,14 @@ def main():
     print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f}; "
           f"{args.periods} mesh periods, {args.samples} samples per period, rtol {solver.rtol:g}; "
           f"best of {args.repeats}")
-    print(f"{'':34s}{'wall [s]':>10s}{'CPU [s]':>10s}{'RHS evals':>12s}{'ns/eval':>10s}")
-    rows = (("floor: minimal DP5 (same rhs)", w_min, c_min, n_min),
-            ("production kernel (stats, section, samples)", w_kern, c_kern, n_prod),
-            ("production case run() (with tables)", w_prod, c_prod, n_prod))
+    print(f"{'':40s}{'wall [s]':>10s}{'CPU [s]':>10s}{'RHS evals':>12s}{'ns/eval wall':>14s}{'ns/eval CPU':>13s}")
+    rows = (("floor: minimal DP5, same equations", w_min, c_min, n_min),
+            ("production kernel: stats, section, samples", w_kern, c_kern, n_prod),
+            ("production run(): kernel and tables", w_prod, c_prod, n_prod))
     for label, w, c, n in rows:
-        print(f"{label[:34]:34s}{w:10.4f}{c:10.4f}{n:12d}{1e9 * w / n:10.1f}")
-    print(f"kernel per RHS evaluation: {(w_kern / n_prod) / (w_min / n_min):.3f}x the floor (target <= 1.2x)")
+        print(f"{label[:40]:40s}{w:10.4f}{c:10.4f}{n:12d}{1e9 * w / n:14.1f}{1e9 * c / n:13.1f}")
+    print(f"kernel per RHS evaluation: {(w_kern / n_prod) / (w_min / n_min):.3f}x the floor in wall time, "
+          f"{(c_kern / n_prod) / (c_min / n_min):.3f}x in CPU time (target <= 1.2x)")
     print(f"final displacements, production vs floor: {agree:.1e} relative")
 
 
