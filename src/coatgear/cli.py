@@ -21,6 +21,7 @@ configuration error.
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import subprocess
 import sys
@@ -207,11 +208,19 @@ def cmd_show(args) -> int:
 
 
 # --------------------------------------------------------------------------- parser
-def _positive(text: str) -> float:
+def _finite(text: str) -> float:
+    """A finite number (NaN and infinities refused here, not at job time)."""
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+    return value
+
+
+def _positive(text: str) -> float:
+    value = _finite(text)
     if not value > 0:
         raise argparse.ArgumentTypeError(f"{text!r} must be positive")
     return value
@@ -235,10 +244,18 @@ def _workflow_options(p: argparse.ArgumentParser) -> None:
                    help="everything after this is passed to Snakemake as it is (e.g. --keep-going)")
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with a command-line error in one line (the usage is what ``--help`` is for); exit 2."""
+
+    def error(self, message: str):
+        self.exit(EXIT_USAGE, f"coatgear: {self.prog.removeprefix('coatgear').strip() or 'usage'}: {message} "
+                              f"(see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     from ._version import __version__
 
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="coatgear", formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Coated spur-gear pairs: mesh stiffness -> 6-DOF nonlinear dynamics -> metrics, figures, report "
                     "(Xiao et al., Coatings 2020).",
@@ -267,7 +284,7 @@ def build_parser() -> argparse.ArgumentParser:
     speed.add_argument("--mesh-frequency", type=_positive, metavar="HZ", help="mesh frequency f_m = z_p n_p/60, Hz")
     run.add_argument("--torque", type=_positive, metavar="NM", help="pinion (drive) torque, N m; T_g = T_p z_g/z_p")
     run.add_argument("--coating-E", type=_positive, metavar="GPA", help="coating Young's modulus, GPa")
-    run.add_argument("--thickness", type=float, metavar="UM", help="coating thickness, um (0: uncoated)")
+    run.add_argument("--thickness", type=_finite, metavar="UM", help="coating thickness, um (0: uncoated)")
     _workflow_options(run)
     run.set_defaults(func=cmd_run)
 

@@ -11,6 +11,7 @@ resolves to identical values and identical content keys.
 from __future__ import annotations
 
 import copy
+import math
 from functools import lru_cache
 from pathlib import Path
 
@@ -113,6 +114,40 @@ def normalise(value, schema: dict, root: dict):
     return value
 
 
+def _resolve(schema: dict, root: dict) -> dict:
+    return root["$defs"][schema["$ref"].split("/")[-1]] if "$ref" in schema else schema
+
+
+def non_finite(value, schema: dict, root: dict, path: str, out: dict) -> dict:
+    """``{config path: message}`` of every NaN or infinite number in *value*.
+
+    A range check ("minimum 0") is false for NaN, so the schema alone lets NaN through,
+    and reports an infinity only as out of range; this names both as what they are. A
+    float anywhere is checked, and a string where the schema wants a number (``--config
+    solver.rtol=nan``, an integer key given ``1e400``).
+    """
+    schema = _resolve(schema, root)
+    if isinstance(value, dict):
+        props = schema.get("properties", {})
+        extra = schema.get("additionalProperties")
+        for k, v in value.items():
+            non_finite(v, props.get(k, extra if isinstance(extra, dict) else {}), root,
+                       f"{path}.{k}" if path else str(k), out)
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            non_finite(v, schema.get("items", {}), root, f"{path}.{i}", out)
+    else:
+        x = value
+        if isinstance(value, str) and _types(schema) & {"integer", "number"}:
+            try:
+                x = float(value.strip())
+            except ValueError:
+                return out
+        if isinstance(x, float) and not math.isfinite(x):
+            out[path] = f"{path}: must be a finite number, got {x!r}"
+    return out
+
+
 def _errors(instance: dict, schema: dict, prefix: str) -> list[str]:
     validator = jsonschema.Draft202012Validator(schema)
     out = []
@@ -160,10 +195,17 @@ def validate_config(config: dict) -> dict:
             cases[name] = {s: normalise(v, sections[s], schema) if s in BASE_SECTIONS else v
                            for s, v in override.items()}
     problems = _errors(cfg, schema, "")
+    infinite = non_finite({k: v for k, v in cfg.items() if k != "cases"}, schema, schema, "", {})
     for name, override in cases.items():
         for section, value in (override.items() if isinstance(override, dict) else ()):
+            where = f"cases.{name}.{section}"
             if section in BASE_SECTIONS:
-                problems += _errors(value, sections[section], f"cases.{name}.{section}")
+                problems += _errors(value, sections[section], where)
+                non_finite(value, sections[section], schema, where, infinite)
+            else:
+                non_finite(value, {}, schema, where, infinite)
+    # a NaN or an infinity is named as such, once, not also as out of range or of the wrong type
+    problems = [p for p in problems if p.split(": ", 1)[0] not in infinite] + list(infinite.values())
     ref = cfg.get("reference_case", sections["reference_case"]["default"])
     if cases and ref not in cases:
         problems.append(f"reference_case: no case named {ref!r} (cases: {sorted(cases)})")
