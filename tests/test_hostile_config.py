@@ -142,3 +142,106 @@ def snakemake_dry_run(workdir: Path, config: dict) -> subprocess.CompletedProces
     env = dict(os.environ, MPLBACKEND="Agg", COATGEAR_CACHE_DIR=str(workdir / ".cache"))
     return subprocess.run([sys.executable, "-m", "snakemake", "-s", str(SNAKEFILE), "-n", "-j1"], cwd=workdir,
                           env=env, capture_output=True, text=True, timeout=300)
+
+
+# --------------------------------------------------------------------------- names
+BAD_NAMES = {
+    "../../escaped": "a name starts with a letter or a digit and holds only letters, digits and _ . - @ ,",
+    "..": "a name starts with a letter or a digit",
+    "a/b": "holds only letters, digits and _ . - @ ,",
+    "a..b": "a name must not contain '..'",
+    "soft..": "a name must not contain '..'",
+    "-x": "a name starts with a letter or a digit",
+    "": "a name starts with a letter or a digit",
+    "café": "holds only letters, digits",
+    "a b": "holds only letters, digits",
+    "x" * 65: "it is 65 characters long, and a name is at most 64 characters",
+    "y" * 300: "(300 characters) does not match the rule for names (they become folder names): it is 300 characters "
+               "long, and a name is at most 64 characters",
+    "c" * 20: "it ends in 'c' repeated 20 times, and Snakemake refuses",
+    "run" + "ab" * 20: "it ends in 'ab' repeated 20 times",
+}
+
+
+def named(section: str, name) -> dict:
+    cfg = copy.deepcopy(MINIMAL)
+    if section == "cases":
+        cfg["cases"][name] = {}
+    else:
+        cfg[section] = {name: copy.deepcopy(SWEEP)}
+    return cfg
+
+
+@pytest.mark.parametrize("section", ["cases", "sweeps", "sweeps_full"])
+@pytest.mark.parametrize("name", list(BAD_NAMES), ids=lambda n: repr(n[:20]))
+def test_every_name_that_becomes_a_path_follows_one_rule_said_in_words(section, name):
+    with pytest.raises(ConfigError) as err:
+        validate_config(named(section, name))
+    [line] = problems(err.value)
+    assert line.startswith(f"{section}: ") and "does not match the rule for names (they become folder names): " \
+        in line and BAD_NAMES[name] in line, line
+    assert "^[" not in line  # words, not a regular expression
+
+
+@pytest.mark.parametrize("name", ["a", "soft", "soft@3000rpm,100Nm", "v1.2-b_c", "a" + "0123456789" * 6 + "xyz", "c" * 19, "0"])
+def test_good_names_are_accepted(name):
+    validate_config(named("cases", name))
+    validate_config(named("sweeps", name))
+
+
+def test_the_derived_case_name_limit_is_the_name_limit():
+    from coatgear import api
+    from coatgear.config.schema import MAX_NAME
+
+    assert api.MAX_CASE_NAME == MAX_NAME == 64
+
+
+def test_non_string_yaml_keys_are_refused_by_config_path(tmp_path, capsys):
+    path = tmp_path / "keys.yaml"
+    path.write_text("cases:\n  soft: {}\n  1: {}\n  ~: {}\n  yes: {}\n  2.5: {}\nreference_case: soft\n"
+                    "gear_pair: {3: 4}\nsweeps:\n  null: {parameter: mesh_frequency_Hz, values: [1000.0], "
+                    "cases: [soft]}\n")
+    assert cli.main(["check", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.splitlines() == [f"coatgear: {path}: {line}" for line in (
+        'cases: the name 1 (line 3) is a YAML integer, not a string; write it in quotes ("1") to use it as a name',
+        'cases: the name ~ (line 4) is a YAML null (null, ~ or nothing), not a string; write it in quotes ("~") '
+        'to use it as a name',
+        'cases: the name yes (line 5) is a YAML boolean (true, false, yes, no, on, off), not a string; write it in '
+        'quotes ("yes") to use it as a name',
+        'cases: the name 2.5 (line 6) is a YAML number, not a string; write it in quotes ("2.5") to use it as a name',
+        "gear_pair: the key 3 (line 8) is a YAML integer, not a string",
+        'sweeps: the name null (line 10) is a YAML null (null, ~ or nothing), not a string; write it in quotes '
+        '("null") to use it as a name')]
+    # a mapping given directly (Snakemake's own loader, the API) is checked the same way
+    with pytest.raises(ConfigError) as exc:
+        validate_config({"cases": {"soft": {}, 7: {}, None: {}}, "reference_case": "soft"})
+    assert problems(exc.value) == [
+        'cases: the name 7 is a YAML integer, not a string; write it in quotes ("7") to use it as a name',
+        'cases: the name None is a YAML null (null, ~ or nothing), not a string; write it in quotes ("None") to '
+        'use it as a name']
+
+
+def test_one_and_true_are_two_keys_and_a_sequence_key_is_refused(tmp_path):
+    from coatgear.config import read_yaml
+
+    (tmp_path / "a.yaml").write_text("cases:\n  1: {}\n  true: {}\n")
+    with pytest.raises(ConfigError) as err:
+        read_yaml(tmp_path / "a.yaml")
+    assert len(problems(err.value)) == 2  # both refused; not one silently kept
+    (tmp_path / "b.yaml").write_text("cases:\n  ? [a, b]\n  : {}\n")
+    with pytest.raises(ConfigError, match=r"b.yaml:2: a key is a YAML sequence; a key must be a string"):
+        read_yaml(tmp_path / "b.yaml")
+
+
+def test_snakemake_refuses_a_sweep_named_to_escape_results_at_plan_time(tmp_path):
+    work = tmp_path / "a" / "b"
+    work.mkdir(parents=True)
+    proc = snakemake_dry_run(work, {"cases": {"soft": {}}, "reference_case": "soft",
+                                    "sweeps": {"../../escaped": SWEEP, "..": SWEEP}})
+    assert proc.returncode == 1, proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert "coatgear: invalid configuration:\n" in proc.stderr
+    assert "config/config.yaml: sweeps: '../../escaped' does not match the rule for names" in proc.stderr
+    assert "config/config.yaml: sweeps: '..' does not match the rule for names" in proc.stderr
+    assert not (work / "results").exists() and not (tmp_path / "escaped").exists()

@@ -16,9 +16,13 @@ everything is SI.
 
 A **case** (`cases.<name>`) overrides only the sections it names — `coating`, `substrate`,
 `gear_pair`, `operating`, `dynamics`, `solver`, `stiffness`, `stiffness_table`, `analysis` —
-and may carry a `label` for figures. Case names: letters, digits, `_ . - @ ,`, at most 64
-characters (they become directory names, and every filesystem accepts that length); the
-command line names a case it derives `<case>@<value><unit>,…` (README, “Command line”). A case's
+and may carry a `label` for figures. Case names, and sweep names (`sweeps.<name>`), follow one
+rule, as they become folder names: a string (quote a name YAML would read as a number, null or
+boolean: `"1":`), at most 64 characters (every filesystem accepts that length), starting with a
+letter or digit, of letters, digits and `_ . - @ ,` only, with no `..` (so nothing is written
+outside `results/`), and not ending in a part repeated 20 times (Snakemake refuses such a
+wildcard). The command line names a case it derives `<case>@<value><unit>,…` (README, “Command
+line”), under the same rule. A case's
 `operating.torque_gear_Nm` defaults to, and must equal, `torque_pinion_Nm · z_gear/z_pinion`
 (the model runs at constant mean speed); its speed may be given in rad/s, rpm or as a mesh
 frequency (see `operating`).

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import copy
 import math
+import re
 from functools import lru_cache
 from pathlib import Path
 
@@ -25,6 +26,82 @@ BASE_SECTIONS = ("gear_pair", "substrate", "coating", "stiffness", "stiffness_ta
 
 class ConfigError(ValueError):
     """Every problem found in a configuration, one per line, each with its path and value."""
+
+
+#: Names that become paths (cases, derived cases, sweeps): at most this many characters, every
+#: filesystem accepts that length for a directory name.
+MAX_NAME = 64
+NAME_CHARS = "letters, digits and _ . - @ ,"
+_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.@,-]*\Z")
+_PERIODIC = re.compile(r"(.+?)\1{19,}\Z")  # Snakemake refuses a wildcard value ending in a part repeated 20 times
+NAMED_SECTIONS = ("cases", "sweeps", "sweeps_full")
+
+
+def _yaml_kind(value) -> str:
+    if isinstance(value, YamlKey):
+        return _yaml_kind(value.value)
+    if isinstance(value, bool):
+        return "a YAML boolean (true, false, yes, no, on, off)"
+    if value is None:
+        return "a YAML null (null, ~ or nothing)"
+    if isinstance(value, int):
+        return "a YAML integer"
+    if isinstance(value, float):
+        return "a YAML number"
+    return {list: "a YAML sequence", dict: "a YAML mapping"}.get(type(value), f"a {type(value).__name__}")
+
+
+def _shown_key(key) -> str:
+    if isinstance(key, YamlKey):
+        return f"{key.text or '(empty)'} (line {key.line})"
+    return repr(key)
+
+
+def name_problem(where: str, name) -> str | None:
+    """Why *name* (of a case, derived case or sweep under *where*) cannot name a folder, or None.
+
+    One rule for every name that becomes a path: a string of at most :data:`MAX_NAME`
+    characters, starting with a letter or digit, of :data:`NAME_CHARS` only, with no ``..``
+    (so ``results/sweeps/<name>`` stays inside its folder), and not ending in a part repeated
+    20 times (Snakemake refuses such a wildcard value as periodic).
+    """
+    if not isinstance(name, str):
+        return (f"{where}: the name {_shown_key(name)} is {_yaml_kind(name)}, not a string; write it in quotes "
+                f"(\"{name.text if isinstance(name, YamlKey) else name}\") to use it as a name")
+    shown = repr(name) if len(name) <= 80 else f"{name[:40]!r}… ({len(name)} characters)"
+    rule = f"{where}: {shown} does not match the rule for names (they become folder names)"
+    if len(name) > MAX_NAME:
+        return f"{rule}: it is {len(name)} characters long, and a name is at most {MAX_NAME} characters"
+    if not _NAME.match(name):
+        return f"{rule}: a name starts with a letter or a digit and holds only {NAME_CHARS}"
+    if ".." in name:
+        return f"{rule}: a name must not contain '..'"
+    m = _PERIODIC.search(name)
+    if m:
+        return (f"{rule}: it ends in {m.group(1)!r} repeated {len(m.group(0)) // len(m.group(1))} times, and "
+                f"Snakemake refuses a name that ends in a part repeated 20 times or more")
+    return None
+
+
+def key_problems(value, path: str = "") -> list[str]:
+    """Every mapping key of *value* that is not a string (YAML ``1:``, ``null:``, ``yes:``), by config path,
+    and every name of a case or sweep that cannot name a folder (:func:`name_problem`)."""
+    out = []
+    if isinstance(value, dict):
+        for k, v in value.items():
+            if path in NAMED_SECTIONS:
+                problem = name_problem(path, k)
+                if problem:
+                    out.append(problem)
+                    continue
+            elif not isinstance(k, str):
+                out.append(f"{path or '<top>'}: the key {_shown_key(k)} is {_yaml_kind(k)}, not a string")
+                continue
+            out += key_problems(v, f"{path}.{k}" if path else k)
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            out += key_problems(v, f"{path}.{i}")
+    return out
 
 
 @lru_cache(maxsize=1)
@@ -41,15 +118,47 @@ class _StrictLoader(yaml.SafeLoader):
     """SafeLoader that refuses a key given twice in one mapping (YAML would keep the last)."""
 
 
+class YamlKey:
+    """A mapping key YAML read as something other than a string (``1:``, ``null:``, ``yes:``), kept
+    apart from its look-alikes (``1`` and ``true`` would be one Python key) until it is refused by path."""
+
+    __slots__ = ("value", "line", "text")
+
+    def __init__(self, value, line: int, text: str):
+        self.value, self.line, self.text = value, line, text
+
+    def __hash__(self):
+        return hash((type(self.value), self.value))
+
+    def __eq__(self, other):
+        return isinstance(other, YamlKey) and type(other.value) is type(self.value) and other.value == self.value
+
+    def __repr__(self):
+        return repr(self.value)
+
+
 def _strict_mapping(loader: _StrictLoader, node: yaml.MappingNode, deep: bool = False) -> dict:
     seen = {}
     for key_node, _ in node.value:
+        if key_node.tag == "tag:yaml.org,2002:merge":  # `<<: *anchor`: its keys may be overridden here
+            continue
         key = loader.construct_object(key_node, deep=deep)
-        if key in seen:
-            raise ConfigError(f"{loader.name}:{key_node.start_mark.line + 1}: key {key!r} is given twice "
-                              f"(first on line {seen[key] + 1}); YAML would silently keep the second")
-        seen[key] = key_node.start_mark.line
-    return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
+        line = key_node.start_mark.line + 1
+        if isinstance(key, (list, dict, set)):
+            raise ConfigError(f"{loader.name}:{line}: a key is {_yaml_kind(key)}; a key must be a string")
+        ident = (type(key), key)  # 1 and true are two keys, though 1 == True
+        if ident in seen:
+            raise ConfigError(f"{loader.name}:{line}: key {key!r} is given twice "
+                              f"(first on line {seen[ident]}); YAML would silently keep the second")
+        seen[ident] = line
+    loader.flatten_mapping(node)
+    mapping = {}
+    for key_node, value_node in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        if not isinstance(key, str):
+            key = YamlKey(key, key_node.start_mark.line + 1, str(key_node.value))
+        mapping[key] = loader.construct_object(value_node, deep=deep)
+    return mapping
 
 
 _StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _strict_mapping)
@@ -65,11 +174,15 @@ def read_yaml(path: str | Path) -> dict:
     loader = _StrictLoader(text)
     loader.name = str(path)
     try:
-        return loader.get_single_data() or {}
+        data = loader.get_single_data() or {}
     except yaml.YAMLError as exc:
         raise ConfigError(f"{path}: not valid YAML: {exc}") from None
     finally:
         loader.dispose()
+    problems = key_problems(data)
+    if problems:
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(f"{path}: {p}" for p in problems))
+    return data
 
 
 def _number(value, integer: bool):
@@ -188,6 +301,9 @@ def validate_config(config: dict) -> dict:
     """
     schema = load_schema()
     sections = schema["properties"]
+    problems = key_problems(config or {})
+    if problems:  # before anything compares or sorts the keys
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(dict.fromkeys(problems)))
     cfg = normalise(copy.deepcopy(config or {}), schema, schema)
     cases = cfg.get("cases") if isinstance(cfg.get("cases"), dict) else {}
     for name, override in cases.items():

@@ -157,7 +157,6 @@ properties:
     type: object
     description: "Named coating cases: each overrides sections of the base (coating, operating, dynamics, solver, stiffness, stiffness_table, analysis)."
     minProperties: 1
-    propertyNames: {pattern: "^[A-Za-z0-9][A-Za-z0-9_.@,-]{0,63}$"}
     additionalProperties:
       type: object
       additionalProperties: false
