@@ -10,6 +10,7 @@ from __future__ import annotations
 import copy
 import math
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -245,3 +246,120 @@ def test_snakemake_refuses_a_sweep_named_to_escape_results_at_plan_time(tmp_path
     assert "config/config.yaml: sweeps: '../../escaped' does not match the rule for names" in proc.stderr
     assert "config/config.yaml: sweeps: '..' does not match the rule for names" in proc.stderr
     assert not (work / "results").exists() and not (tmp_path / "escaped").exists()
+
+
+# --------------------------------------------------------------------------- the config file itself
+def _alias_bomb(levels: int = 9) -> str:
+    lines = ["l0: &l0 [lol, lol, lol, lol, lol, lol, lol, lol, lol, lol]"]
+    lines += [f"l{i}: &l{i} [{', '.join([f'*l{i - 1}'] * 10)}]" for i in range(1, levels)]
+    return "\n".join(lines) + "\ncases: {soft: {}}\n"
+
+
+FILES = {  # name: (bytes, the one message after "<path>: ")
+    "list.yaml": (b"- a\n- b\n", "the configuration must be a mapping of sections (gear_pair:, cases:, …), not a "
+                                 "YAML sequence"),
+    "scalar.yaml": (b"hello\n", "the configuration must be a mapping of sections (gear_pair:, cases:, …), not a "
+                                "YAML string"),
+    "number.yaml": (b"42\n", "the configuration must be a mapping of sections (gear_pair:, cases:, …), not a "
+                             "YAML integer"),
+    "utf16.yaml": ("cases: {soft: {}}\n".encode("utf-16"), "the configuration is UTF-16 text; save it as UTF-8"),
+    "utf16le.yaml": ("cases: {soft: {}}\n".encode("utf-16-le"), "the configuration is not text (it holds NUL "
+                                                                 "bytes: a binary or UTF-16 file?); save it as UTF-8"),
+    "utf32.yaml": ("cases: {soft: {}}\n".encode("utf-32"), "the configuration is UTF-32 text; save it as UTF-8"),
+    "binary.yaml": (bytes(range(256)) * 4, "the configuration is not text (it holds NUL bytes: a binary or UTF-16 "
+                                           "file?); save it as UTF-8"),
+    "latin1.yaml": ("cases: {café: {}}\n".encode("latin-1"), "the configuration is not UTF-8 text (byte 0xe9 at "
+                                                              "offset 11); save it as UTF-8"),
+    "big.yaml": (b"cases: {soft: {}}\n" + b"#" * 1_500_000 + b"\n", "the configuration is 1.5 MB; at most 1 MB is "
+                                                                    "read"),
+    "bomb.yaml": (_alias_bomb().encode(), re.compile(r"YAML aliases \(\*name\) would expand the configuration from "
+                                                     r"\d+ to 1\.\d+e\+09 nodes; at most 100,000 more are allowed "
+                                                     r"\(an alias bomb\?\)")),
+    "recursive.yaml": (b"cases: &c {soft: *c}\n", None),
+    "deep.yaml": (b"a: " + b"[" * 3000 + b"]" * 3000 + b"\n", "the configuration is nested too deeply"),
+}
+
+
+def _within(seconds: float, fn, *args):
+    """fn(*args) in a daemon thread: its result, or a failure (not a hung test run) if it takes longer."""
+    import threading
+
+    out = {}
+
+    def work():
+        try:
+            out["value"] = fn(*args)
+        except BaseException as exc:  # noqa: BLE001 - handed to the test
+            out["error"] = exc
+
+    worker = threading.Thread(target=work, daemon=True)
+    worker.start()
+    worker.join(timeout=seconds)
+    assert not worker.is_alive(), f"{getattr(fn, '__name__', fn)}{args} took more than {seconds} s"
+    if "error" in out:
+        raise out["error"]
+    return out["value"]
+
+
+@pytest.mark.parametrize("name", list(FILES))
+def test_a_hostile_config_file_is_refused_in_one_line_within_a_second(name, tmp_path, capsys):
+    data, message = FILES[name]
+    path = tmp_path / name
+    path.write_bytes(data)
+    assert _within(1.0, cli.main, ["check", str(path)]) == 2
+    [line] = capsys.readouterr().err.splitlines()
+    if message is None:  # a recursive alias: named by line
+        assert line == f"coatgear: {path}:1: an alias refers to a node that holds it (a recursive structure); a " \
+                       f"configuration is a tree"
+    elif isinstance(message, re.Pattern):
+        assert message.fullmatch(line.removeprefix(f"coatgear: {path}: ")), line
+    else:
+        assert line == f"coatgear: {path}: {message}"
+
+
+def test_paths_that_are_not_files_are_refused_without_being_opened(tmp_path, capsys):
+    from coatgear.config import read_yaml
+
+    fifo = tmp_path / "fifo.yaml"
+    os.mkfifo(fifo)
+    (tmp_path / "dir.yaml").mkdir()
+    (tmp_path / "link.yaml").symlink_to(tmp_path / "gone.yaml")
+    cases = [(fifo, "a FIFO (named pipe)"), (tmp_path / "dir.yaml", "a directory"),
+             (Path("/dev/null"), "a character device"), (tmp_path / "link.yaml", "a broken symbolic link")]
+    for path, kind in cases:
+        with pytest.raises(ConfigError) as err:
+            _within(5.0, read_yaml, path)
+        assert str(err.value) == f"{path}: the configuration is {kind}, not a file"
+    assert _within(5.0, cli.main, ["check", str(fifo)]) == 2
+    assert capsys.readouterr().err == f"coatgear: {fifo}: the configuration is a FIFO (named pipe), not a file\n"
+
+
+def test_a_config_that_is_not_a_mapping_is_refused_by_validate_config_too():
+    for value in ([1, 2], "text", 3):
+        with pytest.raises(ConfigError) as err:
+            validate_config(value)
+        assert str(err.value).startswith("<top>: the configuration must be a mapping of sections")
+
+
+def test_utf8_with_a_bom_and_merge_keys_are_valid_yaml(tmp_path):
+    from coatgear.config import load_config
+
+    text = (
+        "coating: &c {thickness_um: 20.0, poisson: 0.3}\n"
+        "cases:\n"
+        "  soft: {coating: {<<: *c, E_GPa: 105.0}}\n"
+        "  stiff:\n    coating:\n      <<: *c\n      E_GPa: 420.0\n      thickness_um: 30.0\n"
+        "reference_case: soft\n")
+    path = tmp_path / "merge.yaml"
+    path.write_bytes(text.encode("utf-8-sig"))
+    cfg = load_config(path)
+    assert cfg["cases"]["soft"]["coating"] == {"thickness_um": 20.0, "poisson": 0.3, "E_GPa": 105.0}
+    assert cfg["cases"]["stiff"]["coating"] == {"thickness_um": 30.0, "poisson": 0.3, "E_GPa": 420.0}
+    # a key given twice is still refused beside a merge key, and an alias may be used a few times
+    path.write_text("coating: &c {poisson: 0.3}\ncases:\n  soft: {coating: {<<: *c, E_GPa: 1.0, E_GPa: 2.0}}\n")
+    with pytest.raises(ConfigError, match="key 'E_GPa' is given twice"):
+        load_config(path)
+    path.write_text("v: &v [1.0, 2.0, 3.0]\n" + "".join(f"x{i}: *v\n" for i in range(1000)))
+    from coatgear.config import read_yaml
+
+    assert len(read_yaml(path)) == 1001

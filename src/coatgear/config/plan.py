@@ -27,7 +27,7 @@ from .continuation import check_compare_with, check_continuation_points, continu
 from .convert import balanced_torque_gear_Nm, gear_pair_spec
 from .convert_operating import resolve_operating, speed_keys_problem
 from .keys import dynamics_params_of, stage_key, stiffness_params_of
-from .schema import BASE_SECTIONS, ConfigError, deep_merge, load_schema
+from .schema import BASE_SECTIONS, ConfigError, deep_merge, file_kind, load_schema
 from .sweep_spec import is_continuation
 from .sweeps import brute_force_defaults, check_points, plan_sweep
 
@@ -54,21 +54,6 @@ class CasePlan:
         return {"stiffness": self.stiffness_key, "dynamics": self.dynamics_key, "analysis": self.analysis_key}[stage]
 
 
-def _file_kind(path: Path) -> str | None:
-    """What a path is if it is not a regular file ("a directory", "a FIFO", …), or None."""
-    import stat
-
-    if not path.exists():
-        return "a broken symbolic link" if path.is_symlink() else None
-    mode = path.stat().st_mode
-    for test, kind in ((stat.S_ISDIR, "a directory"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
-                       (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
-                       (stat.S_ISSOCK, "a socket")):
-        if test(mode):
-            return kind
-    return None if stat.S_ISREG(mode) else "not a regular file"
-
-
 def _table_ref(name: str, table: dict | None, base_dir: Path) -> dict | None:
     """The table file's identity for the stiffness key: its spec and the sha256 of its bytes."""
     if table is None:
@@ -76,7 +61,7 @@ def _table_ref(name: str, table: dict | None, base_dir: Path) -> dict | None:
     path = Path(table["path"])
     path = path if path.is_absolute() else base_dir / path
     where = f"cases.{name}.stiffness_table.path"
-    kind = _file_kind(path)
+    kind = file_kind(path)
     if kind is not None:
         raise ConfigError(f"{where}: {table['path']!r} is {kind}, not a table file")
     if not path.is_file():

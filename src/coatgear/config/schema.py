@@ -48,7 +48,7 @@ def _yaml_kind(value) -> str:
         return "a YAML integer"
     if isinstance(value, float):
         return "a YAML number"
-    return {list: "a YAML sequence", dict: "a YAML mapping"}.get(type(value), f"a {type(value).__name__}")
+    return {list: "a YAML sequence", dict: "a YAML mapping", str: "a YAML string"}.get(type(value), f"a {type(value).__name__}")
 
 
 def _shown_key(key) -> str:
@@ -114,8 +114,37 @@ def load_schema() -> dict:
     return yaml.load(SCHEMA_PATH.read_text(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
 
 
-class _StrictLoader(yaml.SafeLoader):
-    """SafeLoader that refuses a key given twice in one mapping (YAML would keep the last)."""
+#: A configuration file larger than this is refused before it is read (config/config.yaml is 4 kB).
+MAX_CONFIG_BYTES = 1_000_000
+#: Nodes that YAML aliases (``*name``) may add to a document beyond its own: enough for any use of
+#: anchors and merge keys, not for an alias bomb ("billion laughs"), refused before it is expanded.
+MAX_ALIAS_NODES = 100_000
+
+
+def file_kind(path: Path) -> str | None:
+    """What a path is if it is not a regular file ("a directory", "a FIFO (named pipe)", …), or None.
+
+    From ``stat`` alone: a FIFO is never opened (opening one waits for a writer).
+    """
+    import stat
+
+    try:
+        mode = path.stat().st_mode
+    except FileNotFoundError:
+        return "a broken symbolic link" if path.is_symlink() else None
+    except OSError as exc:
+        return f"a path the system cannot use ({exc.strerror})"
+    for test, kind in ((stat.S_ISDIR, "a directory"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
+                       (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+                       (stat.S_ISSOCK, "a socket")):
+        if test(mode):
+            return kind
+    return None if stat.S_ISREG(mode) else "not a regular file"
+
+
+class _StrictLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
+    """SafeLoader (libyaml's parser where PyYAML has it) that refuses a key given twice in one mapping
+    (YAML would keep the last)."""
 
 
 class YamlKey:
@@ -164,25 +193,100 @@ def _strict_mapping(loader: _StrictLoader, node: yaml.MappingNode, deep: bool = 
 _StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _strict_mapping)
 
 
-def read_yaml(path: str | Path) -> dict:
-    """A YAML configuration file, refusing duplicate keys; ConfigError names the file."""
-    path = Path(path)
+def _decoded(path: Path, data: bytes) -> str:
+    """The text of a configuration file: UTF-8, with or without a byte-order mark; ConfigError otherwise."""
+    for bom, name in ((b"\xff\xfe\x00\x00", "UTF-32"), (b"\x00\x00\xfe\xff", "UTF-32"), (b"\xff\xfe", "UTF-16"),
+                      (b"\xfe\xff", "UTF-16")):
+        if data.startswith(bom):
+            raise ConfigError(f"{path}: the configuration is {name} text; save it as UTF-8")
+    if b"\x00" in data:
+        raise ConfigError(f"{path}: the configuration is not text (it holds NUL bytes: a binary or UTF-16 file?); "
+                          f"save it as UTF-8")
     try:
-        text = path.read_text()
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"{path}: the configuration is not UTF-8 text (byte 0x{data[exc.start]:02x} at offset "
+                          f"{exc.start}); save it as UTF-8") from None
+
+
+def _check_aliases(path: Path, root) -> None:
+    """Refuse a document whose aliases would expand it by more than :data:`MAX_ALIAS_NODES` nodes, or
+    that refers to itself; counted on the composed nodes, each once, before anything is expanded."""
+    sizes = {}
+
+    def size(node) -> int:
+        key = id(node)
+        if key in sizes:
+            if sizes[key] is None:
+                raise ConfigError(f"{path}:{node.start_mark.line + 1}: an alias refers to a node that holds it "
+                                  f"(a recursive structure); a configuration is a tree")
+            return sizes[key]
+        sizes[key] = None
+        if isinstance(node, yaml.SequenceNode):
+            n = 1 + sum(size(c) for c in node.value)
+        elif isinstance(node, yaml.MappingNode):
+            n = 1 + sum(size(k) + size(v) for k, v in node.value)
+        else:
+            n = 1
+        sizes[key] = n
+        return n
+
+    total = size(root)
+    if total - len(sizes) > MAX_ALIAS_NODES:
+        raise ConfigError(f"{path}: YAML aliases (*name) would expand the configuration from {len(sizes):,} to "
+                          f"{total:.3g} nodes; at most {MAX_ALIAS_NODES:,} more are allowed (an alias bomb?)")
+
+
+def read_yaml(path: str | Path) -> dict:
+    """A YAML configuration file, refusing duplicate keys; ConfigError names the file.
+
+    Refused in one line, before anything can hang or blow up: a path that is not a regular file
+    (a FIFO is never opened), a file above :data:`MAX_CONFIG_BYTES`, text that is not UTF-8 (a BOM
+    is fine), aliases expanding beyond :data:`MAX_ALIAS_NODES`, and a top level that is not a mapping.
+    YAML merge keys (``<<: *anchor``) are read as YAML defines them.
+    """
+    path = Path(path)
+    kind = file_kind(path)
+    if kind is not None:
+        raise ConfigError(f"{path}: the configuration is {kind}, not a file")
+    try:
+        if path.stat().st_size > MAX_CONFIG_BYTES:
+            raise ConfigError(f"{path}: the configuration is {path.stat().st_size / 1e6:.3g} MB; at most "
+                              f"{MAX_CONFIG_BYTES / 1e6:g} MB is read")
+        with path.open("rb") as f:
+            data = f.read(MAX_CONFIG_BYTES + 1)
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read the configuration: {exc.strerror}") from None
+    if len(data) > MAX_CONFIG_BYTES:
+        raise ConfigError(f"{path}: the configuration is larger than {MAX_CONFIG_BYTES / 1e6:g} MB, the most read")
+    text = _decoded(path, data)
     loader = _StrictLoader(text)
     loader.name = str(path)
     try:
-        data = loader.get_single_data() or {}
+        node = loader.get_single_node()
+        if node is None:
+            return {}
+        _check_aliases(path, node)
+        data = loader.construct_document(node)
     except yaml.YAMLError as exc:
         raise ConfigError(f"{path}: not valid YAML: {exc}") from None
+    except RecursionError:
+        raise ConfigError(f"{path}: the configuration is nested too deeply") from None
     finally:
         loader.dispose()
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: {top_level_problem(data)}")
     problems = key_problems(data)
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(f"{path}: {p}" for p in problems))
     return data
+
+
+def top_level_problem(data) -> str:
+    return (f"the configuration must be a mapping of sections (gear_pair:, cases:, …), not "
+            f"{_yaml_kind(data)}")
 
 
 def _number(value, integer: bool):
@@ -301,6 +405,8 @@ def validate_config(config: dict) -> dict:
     """
     schema = load_schema()
     sections = schema["properties"]
+    if config is not None and not isinstance(config, dict):
+        raise ConfigError(f"<top>: {top_level_problem(config)}")
     problems = key_problems(config or {})
     if problems:  # before anything compares or sorts the keys
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(dict.fromkeys(problems)))
