@@ -363,3 +363,59 @@ def test_utf8_with_a_bom_and_merge_keys_are_valid_yaml(tmp_path):
     from coatgear.config import read_yaml
 
     assert len(read_yaml(path)) == 1001
+
+
+# --------------------------------------------------------------------------- reference case and physical bounds
+@pytest.mark.parametrize("ref, kind", [(["soft"], "a YAML sequence"), (1, "a YAML integer"),
+                                       (None, "a YAML null (null, ~ or nothing)"), ({"a": 1}, "a YAML mapping"),
+                                       (True, "a YAML boolean (true, false, yes, no, on, off)")])
+def test_reference_case_must_be_a_string_naming_a_case(ref, kind):
+    with pytest.raises(ConfigError) as err:
+        validate_config(dict(MINIMAL, reference_case=ref))
+    assert problems(err.value) == [f"reference_case: must be the name of a case (a string), got {kind} {ref!r} "
+                                   f"(cases: ['soft'])"]
+    with pytest.raises(ConfigError) as err:
+        validate_config(dict(MINIMAL, reference_case="nosuch"))
+    assert problems(err.value) == ["reference_case: no case named 'nosuch' (cases: ['soft'])"]
+
+
+def test_face_width_is_at_most_30_modules_named_by_the_key_the_user_wrote(tmp_path):
+    from coatgear.config import plan_workflow
+
+    cfg = {"gear_pair": {"face_width_mm": 1.0e6}, "reference_case": "soft",
+           "cases": {"soft": {}, "stiff": {"coating": {"E_GPa": 420.0}},
+                     "wide": {"gear_pair": {"face_width_mm": 136.0}},
+                     "fine": {"gear_pair": {"module_mm": 1.0, "face_width_mm": 135.0}}}}
+    with pytest.raises(ConfigError) as err:
+        plan_workflow(validate_config(cfg), tmp_path)
+    lines = problems(err.value)
+    assert lines[0] == ("gear_pair.face_width_mm=1e+06: the face is 2.222e+05 modules wide (module_mm=4.5); at most "
+                        "30 modules, 135 mm (the model spreads the load evenly across the face; config/README.md, "
+                        "gear_pair)")  # once, for the base key, though two cases inherit it
+    assert lines[1].startswith("cases.wide.gear_pair.face_width_mm=136: the face is 30.22 modules wide")
+    assert lines[2].startswith("cases.fine.gear_pair.face_width_mm=135: the face is 135 modules wide (module_mm=1)")
+    assert len(lines) == 3
+    ok = {"gear_pair": {"face_width_mm": 135.0}, "reference_case": "soft", "cases": {"soft": {}}}
+    plan_workflow(validate_config(ok), tmp_path)  # exactly 30 modules: accepted
+    from coatgear.config.reference import reference_markdown
+
+    assert "at most 30 module_mm (b/m <= 30)" in reference_markdown()
+
+
+def _body_keys() -> list[str]:
+    props = load_schema()["properties"]["dynamics"]["properties"]
+    keys = [k for k in props if k.startswith(("mass_", "inertia_")) or k.endswith("stiffness_N_per_m")]
+    assert len(keys) >= 5
+    return keys
+
+
+@pytest.mark.parametrize("key", _body_keys())
+@pytest.mark.parametrize("value", [0.0, -1.0, math.nan, math.inf, "-inf", 0])
+def test_masses_inertias_and_stiffnesses_are_finite_and_positive(key, value):
+    for where, cfg in ((f"dynamics.{key}", dict(MINIMAL, dynamics={key: value})),
+                       (f"cases.soft.dynamics.{key}", {"reference_case": "soft",
+                                                       "cases": {"soft": {"dynamics": {key: value}}}})):
+        with pytest.raises(ConfigError) as err:
+            validate_config(cfg)
+        [line] = problems(err.value)
+        assert line.startswith(f"{where}: ") and ("finite" in line or "less than or equal to the minimum of 0" in line)

@@ -3,8 +3,11 @@
 Refused (errors): a mesh frequency above :data:`MAX_MESH_FREQUENCY_HZ` (far above
 the first gear-body modes, where a lumped 6-DOF model with rigid blanks says
 nothing), a nominal line load above :data:`MAX_LINE_LOAD_N_PER_MM` (several times
-the contact-stress capacity of hardened steel), and plans beyond the ``limits``
-budgets. Warned: values that are valid but unusual for a spur pair of this kind.
+the contact-stress capacity of hardened steel), a face width above
+:data:`MAX_FACE_WIDTH_MODULES` modules (the model spreads the load evenly across the
+face, which a spur face carries only up to some 10-20 modules; beyond, misalignment
+and shaft bending concentrate it, ISO 6336's face load factor), and plans beyond the
+``limits`` budgets. Warned: values that are valid but unusual for a spur pair of this kind.
 """
 
 from __future__ import annotations
@@ -14,6 +17,7 @@ import math
 MAX_MESH_FREQUENCY_HZ = 50_000.0
 WARN_MESH_FREQUENCY_HZ = 20_000.0
 MAX_LINE_LOAD_N_PER_MM = 5_000.0
+MAX_FACE_WIDTH_MODULES = 30.0  # b/m; the paper's pair: 20 mm / 4.5 mm = 4.4
 WARN_LINE_LOAD_N_PER_MM = (5.0, 1_500.0)
 RESPONSE_COLUMNS = 27  # columns of a response table (time, phase, 10 states, 15 mesh quantities)
 PAPER_SPAN_PER_TOOTH = 50  # 100 pi / omega_p is 50 z_p mesh periods
@@ -61,6 +65,16 @@ def check_operating_point(where: str, resolved: dict, base_radius_pinion_m: floa
         warnings.append(f"{where}.operating.torque_pinion_Nm={torque:g}: nominal line load {w:.4g} N/mm is "
                         f"outside the usual {WARN_LINE_LOAD_N_PER_MM[0]:g}-{WARN_LINE_LOAD_N_PER_MM[1]:g} N/mm")
     return errors, warnings
+
+
+def check_face_width(where: str, gear_pair: dict) -> str | None:
+    """An error if the face is wider than :data:`MAX_FACE_WIDTH_MODULES` modules; *where* is the gear_pair's path."""
+    b, m = gear_pair["face_width_mm"], gear_pair["module_mm"]
+    if b <= MAX_FACE_WIDTH_MODULES * m:
+        return None
+    return (f"{where}.face_width_mm={b:g}: the face is {b / m:.4g} modules wide (module_mm={m:g}); at most "
+            f"{MAX_FACE_WIDTH_MODULES:g} modules, {MAX_FACE_WIDTH_MODULES * m:g} mm (the model spreads the load evenly "
+            f"across the face; config/README.md, gear_pair)")
 
 
 def check_response_size(where: str, resolved: dict, limits: dict) -> list[str]:

@@ -124,11 +124,17 @@ def _check_geometry(where: str, gear_pair: dict):
 
 def _check_buildable(plans: dict[str, CasePlan], cfg: dict, base_dir: Path) -> tuple[list[str], list[str]]:
     """(errors, warnings): geometry that meshes, valid operating points, bounded sizes, tables that validate."""
-    from .limits import check_operating_point, check_response_size
+    from .limits import check_face_width, check_operating_point, check_response_size
 
     problems, warnings, geometries, seen_tables = [], [], {}, set()
     for name, plan in plans.items():
         gp = plan.resolved["gear_pair"]
+        own = cfg["cases"][name].get("gear_pair") or {}
+        wide = check_face_width(f"cases.{name}.gear_pair" if {"face_width_mm", "module_mm"} & set(own)
+                                else "gear_pair", gp)  # the key the user wrote: the case's, or the base's
+        if wide:
+            problems.append(wide)
+            continue
         key = canonical_json(gp)
         if key not in geometries:
             geometries[key] = _check_geometry(f"cases.{name}.gear_pair", gp)
@@ -155,7 +161,7 @@ def _check_buildable(plans: dict[str, CasePlan], cfg: dict, base_dir: Path) -> t
             problem = check_fe_case(plan.stiffness_params, geom)
             if problem:
                 problems.append(f"cases.{name}: {problem}")
-    return problems, warnings
+    return list(dict.fromkeys(problems)), warnings
 
 
 def _plan_cases(cfg: dict, base_dir: Path) -> tuple[dict[str, CasePlan], list[str]]:

@@ -429,7 +429,11 @@ def validate_config(config: dict) -> dict:
     # a NaN or an infinity is named as such, once, not also as out of range or of the wrong type
     problems = [p for p in problems if p.split(": ", 1)[0] not in infinite] + list(infinite.values())
     ref = cfg.get("reference_case", sections["reference_case"]["default"])
-    if cases and ref not in cases:
+    if not isinstance(ref, str):
+        problems = [p for p in problems if not p.startswith("reference_case: ")]
+        problems.append(f"reference_case: must be the name of a case (a string), got {_yaml_kind(ref)} {ref!r} "
+                        f"(cases: {sorted(cases)})")
+    elif cases and ref not in cases:
         problems.append(f"reference_case: no case named {ref!r} (cases: {sorted(cases)})")
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(dict.fromkeys(problems)))

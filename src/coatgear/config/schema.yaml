@@ -22,7 +22,7 @@ properties:
       centre_distance_mm: {type: number, exclusiveMinimum: 0, default: 91.5, description: "working centre distance, mm"}
       tip_diameter_pinion_mm: {type: number, exclusiveMinimum: 0, default: 88.77, description: "pinion tip diameter, mm"}
       tip_diameter_gear_mm: {type: number, exclusiveMinimum: 0, default: 112.5, description: "gear tip diameter, mm"}
-      face_width_mm: {type: number, exclusiveMinimum: 0, default: 20.0, description: "face width, mm"}
+      face_width_mm: {type: number, exclusiveMinimum: 0, default: 20.0, description: "face width, mm; at most 30 module_mm (b/m <= 30): the model takes the load as spread evenly across the face, which a spur gear's face carries only up to some 10-20 modules (ISO 6336 face load factors grow beyond); 30 leaves room for unusual pairs and refuses a typo such as 20000"}
       bore_diameter_pinion_mm: {type: number, exclusiveMinimum: 0, default: 45.0, description: "pinion bore, mm (paper section 3)"}
       bore_diameter_gear_mm: {type: number, exclusiveMinimum: 0, default: 65.0, description: "gear bore, mm"}
       rack_addendum_coeff: {type: number, exclusiveMinimum: 0, default: 1.0, description: "basic rack h_aP/m (ISO 53 A)"}
