@@ -419,3 +419,68 @@ def test_masses_inertias_and_stiffnesses_are_finite_and_positive(key, value):
             validate_config(cfg)
         [line] = problems(err.value)
         assert line.startswith(f"{where}: ") and ("finite" in line or "less than or equal to the minimum of 0" in line)
+
+
+# --------------------------------------------------------------------------- stiffness tables
+EXAMPLE = (REPO / "config" / "examples" / "fe_table.yaml")
+
+
+def _table_config(path) -> dict:
+    table = dict(yaml.safe_load(EXAMPLE.read_text())["cases"]["fe_table"]["stiffness_table"], path=path)
+    return {"reference_case": "soft", "cases": {"soft": {}, "fe": {"stiffness_table": table}}}
+
+
+def _table_problems(cfg: dict, base_dir: Path) -> list[str]:
+    from coatgear.config import plan_cases
+
+    with pytest.raises(ConfigError) as err:
+        _within(10.0, plan_cases, validate_config(cfg), base_dir)
+    return problems(err.value)
+
+
+def test_a_table_path_the_system_cannot_open_is_refused_in_one_line(tmp_path):
+    where = "cases.fe.stiffness_table.path"
+    os.mkfifo(tmp_path / "fifo.csv")
+    (tmp_path / "dir.csv").mkdir()
+    long = "t" * 5000 + ".csv"
+    for path, message in [
+        (5, "must be a file name (a non-empty string), got 5"), ("", "must be a file name (a non-empty string), got ''"),
+        (["a.csv"], "must be a file name (a non-empty string), got ['a.csv']"),
+        ("fifo.csv", "'fifo.csv' is a FIFO (named pipe), not a table file"),
+        ("dir.csv", "'dir.csv' is a directory, not a table file"),
+        ("/dev/zero", "'/dev/zero' is a character device, not a table file"),
+        (long, f"{long[:40]!r}… (5004 characters) is a path the system cannot use (File name too long), not a "
+               f"table file"),
+        ("a\x00b.csv", "'a\\x00b.csv' holds a NUL character, which no file name can"),
+    ]:
+        assert _table_problems(_table_config(path), tmp_path) == [f"{where}: {message}"], path
+
+
+def test_a_table_with_more_than_a_million_rows_is_refused(tmp_path):
+    import numpy as np
+    import pandas as pd
+
+    n = 1_000_001
+    theta = np.linspace(0.0, 22.5, n)
+    pd.DataFrame({"theta_p_deg": theta, "k_mesh_N_per_mm": 3.6e5 + 0 * theta}).to_csv(tmp_path / "long.csv",
+                                                                                      index=False)
+    assert _table_problems(_table_config("long.csv"), tmp_path) == [
+        "cases.fe.stiffness_table.path: 'long.csv' has more than 1,000,000 rows; a stiffness table has at most "
+        "1,000,000 (a mesh period is resampled to a few hundred phases; resample it)"]
+    pd.read_csv(tmp_path / "long.csv").to_parquet(tmp_path / "long.parquet")
+    assert _table_problems(_table_config("long.parquet"), tmp_path) == [
+        "cases.fe.stiffness_table.path: 'long.parquet' has 1,000,001 rows; a stiffness table has at most "
+        "1,000,000 (a mesh period is resampled to a few hundred phases; resample it)"]
+    # a table of exactly the limit is not refused for its length
+    pd.read_csv(tmp_path / "long.csv").iloc[:1_000_000].to_parquet(tmp_path / "limit.parquet")
+    assert not any("rows" in p for p in _refusal_lines(_table_config("limit.parquet"), tmp_path))
+
+
+def _refusal_lines(cfg: dict, base_dir: Path) -> list[str]:
+    from coatgear.config import plan_cases
+
+    try:
+        _within(30.0, plan_cases, validate_config(cfg), base_dir)
+    except ConfigError as exc:
+        return problems(exc)
+    return []

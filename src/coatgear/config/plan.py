@@ -58,15 +58,54 @@ def _table_ref(name: str, table: dict | None, base_dir: Path) -> dict | None:
     """The table file's identity for the stiffness key: its spec and the sha256 of its bytes."""
     if table is None:
         return None
-    path = Path(table["path"])
-    path = path if path.is_absolute() else base_dir / path
     where = f"cases.{name}.stiffness_table.path"
+    given = table["path"]
+    if not isinstance(given, str) or not given:
+        raise ConfigError(f"{where}: must be a file name (a non-empty string), got {given!r}")
+    shown = repr(given) if len(given) <= 80 else f"{given[:40]!r}… ({len(given)} characters)"
+    if "\x00" in given:
+        raise ConfigError(f"{where}: {shown} holds a NUL character, which no file name can")
+    path = Path(given)
+    path = path if path.is_absolute() else base_dir / path
     kind = file_kind(path)
     if kind is not None:
-        raise ConfigError(f"{where}: {table['path']!r} is {kind}, not a table file")
+        raise ConfigError(f"{where}: {shown} is {kind}, not a table file")
     if not path.is_file():
         raise ConfigError(f"{where}: no such file {table['path']!r}")
+    rows = _table_rows(path, table)
+    if rows is None or rows > MAX_TABLE_ROWS:
+        count = f"more than {MAX_TABLE_ROWS:,}" if rows is None else f"{rows:,}"
+        raise ConfigError(f"{where}: {shown} has {count} rows; a stiffness table has at most {MAX_TABLE_ROWS:,} "
+                          f"(a mesh period is resampled to a few hundred phases; resample it)")
     return {"spec": table, "sha256": file_sha256(path)}
+
+
+#: Rows a stiffness table may have: a table of millions of rows is a mistake (a raw time series, a
+#: wrong file), not more precision, and would be parsed at plan time and in every job that reads it.
+MAX_TABLE_ROWS = 1_000_000
+
+
+def _table_rows(path: Path, table: dict) -> int | None:
+    """Data rows of a table file, never parsed whole: a Parquet file's row count from its metadata, a
+    CSV's non-blank, non-comment lines after the header; None for a CSV of more than :data:`MAX_TABLE_ROWS`
+    (not counted further)."""
+    fmt = table.get("format") or ("parquet" if path.suffix.lower() in (".parquet", ".pq") else "csv")
+    if fmt == "parquet":
+        import pyarrow.parquet as pq
+
+        try:
+            return pq.ParquetFile(path).metadata.num_rows
+        except Exception:  # noqa: BLE001 - unreadable: the table check names it
+            return 0
+    rows = -1  # the header
+    with path.open("rb") as f:
+        for line in f:
+            text = line.strip()
+            if text and not text.startswith(b"#"):
+                rows += 1
+                if rows > MAX_TABLE_ROWS:
+                    return None
+    return max(rows, 0)
 
 
 def _check_torque(name: str, resolved: dict) -> None:
