@@ -484,3 +484,38 @@ def _refusal_lines(cfg: dict, base_dir: Path) -> list[str]:
     except ConfigError as exc:
         return problems(exc)
     return []
+
+
+# --------------------------------------------------------------------------- sweeps validated like cases
+def _plan_problems(cfg: dict) -> list[str]:
+    from coatgear.config import plan_workflow
+
+    with pytest.raises(ConfigError) as err:
+        plan_workflow(validate_config(cfg))
+    return problems(err.value)
+
+
+@pytest.mark.parametrize("sweep, line", [
+    ({"parameter": "coating_E_GPa", "values": [105.0, 210.0, -100.0]},
+     "sweeps.s: point 3 coating_E_GPa = -100: must be > 0 (as coating.E_GPa of a case)"),
+    ({"parameter": "coating_E_GPa", "start": 100.0, "step": 1000.0, "stop": 3100.0},
+     "sweeps.s: point 4 coating_E_GPa = 3100: must be <= 2000 (as coating.E_GPa of a case)"),
+    ({"parameter": "coating_thickness_um", "start": -10.0, "step": 10.0, "stop": 30.0},
+     "sweeps.s: point 1 coating_thickness_um = -10: must be >= 0 (as coating.thickness_um of a case)"),
+    ({"parameter": "torque_pinion_Nm", "values": [-60.0]},
+     "sweeps.s: point 1 torque_pinion_Nm = -60: must be > 0 (as operating.torque_pinion_Nm of a case)"),
+    ({"parameter": "mesh_frequency_Hz", "values": [0.0, 1000.0]},
+     "sweeps.s: point 1 mesh_frequency_Hz = 0: must be > 0 (as operating.mesh_frequency_Hz of a case)"),
+    ({"parameter": "mesh_frequency_Hz", "values": [1000.0], "parameter_y": "coating_E_GPa", "values_y": [-1.0]},
+     "sweeps.s: point 1 coating_E_GPa = -1: must be > 0 (as coating.E_GPa of a case)"),
+    ({"parameter": "torque_pinion_Nm", "values": [50.0, 60.0, 50.0]},
+     "sweeps.s.values: point 3 torque_pinion_Nm = 50 repeats point 1; give each value once"),
+    ({"parameter": "mesh_frequency_Hz", "values": [1000.0], "parameter_y": "torque_pinion_Nm",
+      "values_y": [60.0, 60.0]}, "sweeps.s.values_y: point 2 torque_pinion_Nm = 60 repeats point 1; give each value once"),
+    ({"method": "continuation", "parameter": "mesh_frequency_Hz", "start": 500.0, "stop": 1000.0,
+      "coating_E_GPa_values": [100.0, 5000.0]},
+     "sweeps.s.coating_E_GPa_values: point 2 coating_E_GPa = 5000: must be <= 2000 (as coating.E_GPa of a case)"),
+], ids=lambda v: v if isinstance(v, str) and len(v) < 30 else None)
+def test_every_sweep_point_is_checked_against_the_range_of_the_key_it_sets(sweep, line):
+    cfg = {"reference_case": "soft", "cases": {"soft": {}}, "sweeps": {"s": dict(sweep, cases=["soft"])}}
+    assert _plan_problems(cfg) == [line]

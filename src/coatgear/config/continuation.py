@@ -21,7 +21,7 @@ from .codehash import source_hash
 from .convert_continuation import SETTINGS_FIELDS
 from .keys import content_hash, dynamics_params_of, stiffness_params_of
 from .schema import ConfigError
-from .sweep_spec import BRUTE_FORCE_KEYS, apply_parameter, is_continuation
+from .sweep_spec import BRUTE_FORCE_KEYS, RANGE_OF, apply_parameter, bound_problem, is_continuation
 
 #: Parameters the continuation follows.
 CONTINUATION_PARAMETERS = ("mesh_frequency_Hz", "torque_pinion_Nm", "coating_E_GPa")
@@ -47,6 +47,8 @@ def continuation_defaults(name: str, spec: dict, props: dict, where: str = "swee
     for key in ("start", "stop"):
         if out[key] <= 0:
             problems.append(f"{at}.{key}={out[key]:g}: must be positive ({par})")
+        elif par in RANGE_OF and bound_problem(par, out[key]):
+            problems.append(f"{at}.{key}={out[key]:g}: {par} {bound_problem(par, out[key])}")
     if par == "mesh_frequency_Hz":
         from .limits import MAX_MESH_FREQUENCY_HZ
 
@@ -78,6 +80,8 @@ def continuation_defaults(name: str, spec: dict, props: dict, where: str = "swee
                             f"parameter)")
         elif len(set(values)) != len(values):
             problems.append(f"{at}.coating_E_GPa_values={values}: a modulus is given twice")
+        problems += [f"{at}.coating_E_GPa_values: point {i} coating_E_GPa = {v:g}: {bound_problem('coating_E_GPa', v)}"
+                     for i, v in enumerate(values, 1) if bound_problem("coating_E_GPa", v)]
     n_jobs = len(out["cases"]) * len(values or [None])
     budget = (limits or {}).get("max_jobs")
     if budget is not None and n_jobs > budget:

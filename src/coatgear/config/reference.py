@@ -33,7 +33,11 @@ _README_SWEEPS = """## Sweeps (`sweeps.<name>`, `sweeps_full.<name>`)
 `sweeps` run with `snakemake -j2 all` (keep them small); `sweeps_full` only with the named
 target `snakemake -j2 sweeps_full`. Give the values either as `values: [...]` or as
 `start`, `step`, `stop` (inclusive). A map adds `parameter_y` with `values_y` or `start_y`,
-`step_y`, `stop_y`.
+`step_y`, `stop_y`. Every point is checked at plan time against the range of the case key it
+sets (`coating_E_GPa` as `coating.E_GPa`, `coating_thickness_um` as `coating.thickness_um`,
+`torque_pinion_Nm` and `mesh_frequency_Hz` as in `operating`), named by its number counted from 1
+(`sweeps.m: point 3 coating_E_GPa = -100: must be > 0 …`); a value given twice is refused;
+`values` run in the order given (unsorted is allowed: a chained sweep follows that order).
 
 A sweep is one of two kinds (`method`). **`brute_force`** (the default) simulates every
 point of the grid; with `continuation: true` it runs up and down, each point from the

@@ -26,6 +26,53 @@ CONTINUATION_KEYS = ("period", "max_period", "branch_switch", "settle_mesh_perio
                      "coating_E_GPa_values", "compare_with")
 
 
+#: The case key each swept parameter sets: every sweep value must lie in that key's range.
+RANGE_OF = {"mesh_frequency_Hz": ("operating", "mesh_frequency_Hz"), "torque_pinion_Nm": ("operating", "torque_pinion_Nm"),
+            "coating_E_GPa": ("coating", "E_GPa"), "coating_thickness_um": ("coating", "thickness_um")}
+_BOUNDS = (("exclusiveMinimum", lambda v, b: v > b, ">"), ("minimum", lambda v, b: v >= b, ">="),
+           ("exclusiveMaximum", lambda v, b: v < b, "<"), ("maximum", lambda v, b: v <= b, "<="))
+
+
+def bound_problem(parameter: str, value: float) -> str | None:
+    """Why *value* of a swept parameter is outside the range of the case key it sets, or None."""
+    from .schema import load_schema
+
+    section, key = RANGE_OF[parameter]
+    prop = load_schema()["properties"][section]["properties"][key]
+    for bound, ok, word in _BOUNDS:
+        if bound in prop and not ok(value, prop[bound]):
+            return f"must be {word} {prop[bound]:g} (as {section}.{key} of a case)"
+    return None
+
+
+def grid_problems(at: str, spec: dict) -> list[str]:
+    """Every sweep value outside its parameter's range, and every value given twice, one line each:
+    ``sweeps.m: point 3 coating_E_GPa = -100: must be > 0`` (points counted from 1, x axis first).
+    A start/step/stop axis is checked at its first and last point (the values between lie between)."""
+    out = []
+    for suffix in ("", "_y"):
+        par = spec.get(f"parameter{suffix}")
+        if par is None:
+            continue
+        if f"values{suffix}" in spec:
+            points = list(enumerate(spec[f"values{suffix}"], 1))
+            first = {}
+            for i, v in points:
+                if v in first:
+                    out.append(f"{at}.values{suffix}: point {i} {par} = {v:g} repeats point {first[v]}; give each "
+                               f"value once")
+                first.setdefault(v, i)
+        else:
+            start, step, stop = spec[f"start{suffix}"], spec[f"step{suffix}"], spec[f"stop{suffix}"]
+            n = max(1, int((stop - start) / step + 1e-9) + 1)
+            points = [(1, start)] + ([(n, start + (n - 1) * step)] if n > 1 else [])
+        for i, v in points:
+            problem = bound_problem(par, v)
+            if problem:
+                out.append(f"{at}: point {i} {par} = {v:g}: {problem}")
+    return out
+
+
 def is_continuation(spec: dict) -> bool:
     return spec.get("method", "brute_force") == "continuation"
 

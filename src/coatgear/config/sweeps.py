@@ -21,7 +21,7 @@ import numpy as np
 from .codehash import source_hash
 from .keys import content_hash, dynamics_params_of, stiffness_params_of
 from .schema import ConfigError
-from .sweep_spec import CONTINUATION_KEYS, apply_parameter, parameter_of
+from .sweep_spec import CONTINUATION_KEYS, apply_parameter, grid_problems, parameter_of
 
 # Solver settings a sweep sets for its points (the rest comes from the base case).
 SWEEP_SOLVER_KEYS = ("rtol", "span_mesh_periods", "samples_per_mesh_period")
@@ -162,6 +162,9 @@ def brute_force_defaults(name: str, spec: dict, props: dict, where: str = "sweep
     n = sweep_point_count(out)
     if n == 0:
         raise ConfigError(f"{where}.{name}: the range start..stop holds no point")
+    problems = grid_problems(f"{where}.{name}", out)
+    if problems:
+        raise ConfigError("\n  ".join(problems))
     from .limits import MAX_MESH_FREQUENCY_HZ
 
     for suffix in ("", "_y"):
