@@ -519,3 +519,28 @@ def _plan_problems(cfg: dict) -> list[str]:
 def test_every_sweep_point_is_checked_against_the_range_of_the_key_it_sets(sweep, line):
     cfg = {"reference_case": "soft", "cases": {"soft": {}}, "sweeps": {"s": dict(sweep, cases=["soft"])}}
     assert _plan_problems(cfg) == [line]
+
+
+# --------------------------------------------------------------------------- show reads only verified files
+def test_show_reports_a_corrupted_store_file_with_the_command_that_recomputes_it(tmp_path, monkeypatch, capsys):
+    import pandas as pd
+
+    from coatgear import io
+    from coatgear.api import plan_single
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "config").mkdir()
+    (tmp_path / "config" / "config.yaml").write_text(yaml.safe_dump({"cases": {"uncoated": {}},
+                                                                     "reference_case": "uncoated"}))
+    plan = plan_single({"cases": {"uncoated": {}}, "reference_case": "uncoated"}, "uncoated")
+    store = tmp_path / "results" / "store"
+    metrics = store / "analysis" / plan.analysis_key / "metrics.parquet"
+    stiffness = store / "stiffness" / f"{plan.stiffness_key}.parquet"
+    for path in (metrics, stiffness):
+        path.parent.mkdir(parents=True, exist_ok=True)
+        io.write_table(pd.DataFrame({"x": [1.0]}), path)
+    metrics.write_bytes(b"garbage, not Parquet")
+    assert cli.main(["show", "uncoated"]) == 1
+    [line] = capsys.readouterr().err.splitlines()
+    assert line.startswith(f"coatgear: case 'uncoated': {metrics.relative_to(tmp_path)} is 20 bytes, ") and \
+        "(truncated or edited); it is not shown. Recompute it: coatgear run uncoated" in line, line

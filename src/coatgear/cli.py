@@ -14,7 +14,7 @@ computed here is not computed again there, and the other way round. A derived ca
 named ``<case>@<value><unit>,…`` (``soft@3000rpm``, ``uncoated@2000Hz,100Nm``);
 such a name is also accepted wherever a CASE is.
 
-Exit codes: 0 success, 1 the run failed (or ``show``: not computed yet), 2 usage or
+Exit codes: 0 success, 1 the run failed (or ``show``: not computed yet, or corrupted), 2 usage or
 configuration error.
 """
 
@@ -199,6 +199,13 @@ def cmd_show(args) -> int:
              f"run: coatgear run {args.case}" + ("" if args.configfile == DEFAULT_CONFIG
                                                   else f" --configfile {args.configfile}"))
         return EXIT_FAILED
+    rerun = f"coatgear run {args.case}" + ("" if args.configfile == DEFAULT_CONFIG else f" --configfile {args.configfile}")
+    for path in (metrics, stiffness):  # only verified files are read: a corrupted one is named, not parsed
+        problem = io.integrity_problem(path)
+        if problem:
+            _say(f"case {args.case!r}: {path} {problem}; it is not shown. Recompute it: {rerun} (the workflow "
+                 f"sets the untrusted file aside in results/quarantine/ first)")
+            return EXIT_FAILED
     m, _ = io.read_table(metrics)
     k, _ = io.read_table(stiffness)
     print(format_summary(engineering_summary(m, k, plan.resolved), f"{args.case}: {plan.label}",
@@ -259,7 +266,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="coatgear", formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Coated spur-gear pairs: mesh stiffness -> 6-DOF nonlinear dynamics -> metrics, figures, report "
                     "(Xiao et al., Coatings 2020).",
-        epilog="Exit codes: 0 success, 1 run failed (show: not computed yet), 2 usage or configuration error.\n"
+        epilog="Exit codes: 0 success, 1 run failed (show: not computed yet, or corrupted), 2 usage or configuration error.\n"
                "Examples:\n"
                "  coatgear check\n"
                "  coatgear run soft --rpm 3000 --torque 100\n"
