@@ -544,3 +544,14 @@ def test_show_reports_a_corrupted_store_file_with_the_command_that_recomputes_it
     [line] = capsys.readouterr().err.splitlines()
     assert line.startswith(f"coatgear: case 'uncoated': {metrics.relative_to(tmp_path)} is 20 bytes, ") and \
         "(truncated or edited); it is not shown. Recompute it: coatgear run uncoated" in line, line
+
+
+def test_a_geometry_error_of_the_base_pair_names_the_base_key_once():
+    cfg = {"gear_pair": {"tip_diameter_pinion_mm": 60.0}, "reference_case": "soft",
+           "cases": {"soft": {}, "stiff": {"coating": {"E_GPa": 420.0}}}}
+    [line] = _plan_problems(cfg)
+    assert line.startswith("gear_pair.tip_diameter_pinion_mm=60: tip circle inside the base circle"), line
+    cfg["cases"]["stiff"]["gear_pair"] = {"tip_diameter_pinion_mm": 61.0}
+    lines = _plan_problems(cfg)
+    assert [ln.split(":")[0] for ln in lines] == ["gear_pair.tip_diameter_pinion_mm=60",
+                                                 "cases.stiff.gear_pair.tip_diameter_pinion_mm=61"], lines

@@ -176,7 +176,8 @@ def _check_buildable(plans: dict[str, CasePlan], cfg: dict, base_dir: Path) -> t
             continue
         key = canonical_json(gp)
         if key not in geometries:
-            geometries[key] = _check_geometry(f"cases.{name}.gear_pair", gp)
+            # a pair the case does not touch is the base's: named by the base key the user wrote
+            geometries[key] = _check_geometry(f"cases.{name}.gear_pair" if own else "gear_pair", gp)
             if geometries[key][1]:
                 problems.append(geometries[key][1])
         geom = geometries[key][0]
