@@ -26,7 +26,7 @@ REPO = Path(__file__).resolve().parents[1]
 SNAKEFILE = REPO / "Snakefile"
 MINIMAL = {"reference_case": "soft", "cases": {"soft": {}}}
 SWEEP = {"parameter": "mesh_frequency_Hz", "cases": ["soft"], "values": [1000.0]}
-NON_FINITE = (math.nan, math.inf, -math.inf, "nan", "-inf")  # strings: what `--config key=nan` passes
+NON_FINITE = (math.nan, math.inf, -math.inf, "nan", "-inf", ".nan", "-.inf", ".Inf")  # strings: what `--config` passes
 
 
 def problems(exc: ConfigError) -> list[str]:
@@ -99,7 +99,8 @@ def test_every_numeric_key_refuses_nan_and_infinity_by_its_config_path(path):
     for value in NON_FINITE:
         with pytest.raises(ConfigError) as err:
             validate_config(config_with(path, value))
-        assert problems(err.value) == [f"{w}: must be a finite number, got {float(value)!r}" for w in wheres], value
+        x = float(value.replace(".", "")) if isinstance(value, str) else value
+        assert problems(err.value) == [f"{w}: must be a finite number, got {x!r}" for w in wheres], value
 
 
 def test_a_non_finite_number_is_refused_wherever_it_stands():
@@ -137,12 +138,21 @@ def test_cli_options_refuse_nan_and_infinity(option, value, tmp_path, monkeypatc
     assert not (tmp_path / "results").exists()
 
 
-def snakemake_dry_run(workdir: Path, config: dict) -> subprocess.CompletedProcess:
+def snakemake_dry_run(workdir: Path, config: dict, *args: str) -> subprocess.CompletedProcess:
     (workdir / "config").mkdir(exist_ok=True)
     (workdir / "config" / "config.yaml").write_text(yaml.safe_dump(config))
     env = dict(os.environ, MPLBACKEND="Agg", COATGEAR_CACHE_DIR=str(workdir / ".cache"))
-    return subprocess.run([sys.executable, "-m", "snakemake", "-s", str(SNAKEFILE), "-n", "-j1"], cwd=workdir,
+    return subprocess.run([sys.executable, "-m", "snakemake", "-s", str(SNAKEFILE), "-n", "-j1", *args], cwd=workdir,
                           env=env, capture_output=True, text=True, timeout=300)
+
+
+def test_snakemake_refuses_nan_from_the_config_file_and_from_config_at_plan_time(tmp_path):
+    proc = snakemake_dry_run(tmp_path, {"cases": {"soft": {"coating": {"E_GPa": math.nan}}}, "reference_case": "soft"},
+                             "--config", "solver={rtol: .nan}")
+    assert proc.returncode == 1 and "Traceback" not in proc.stderr, proc.stderr
+    assert "coatgear: invalid configuration:\n  solver.rtol: must be a finite number, got nan\n  " \
+           "cases.soft.coating.E_GPa: must be a finite number, got nan\n" in proc.stderr, proc.stderr
+    assert not (tmp_path / "results").exists()
 
 
 # --------------------------------------------------------------------------- names

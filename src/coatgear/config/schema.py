@@ -356,8 +356,10 @@ def non_finite(value, schema: dict, root: dict, path: str, out: dict) -> dict:
     else:
         x = value
         if isinstance(value, str) and _types(schema) & {"integer", "number"}:
+            text = value.strip().lower()
+            text = {".nan": "nan", ".inf": "inf", "+.inf": "inf", "-.inf": "-inf"}.get(text, text)  # YAML's spellings
             try:
-                x = float(value.strip())
+                x = float(text)
             except ValueError:
                 return out
         if isinstance(x, float) and not math.isfinite(x):
