@@ -27,7 +27,7 @@ from .continuation import check_compare_with, check_continuation_points, continu
 from .convert import balanced_torque_gear_Nm, gear_pair_spec
 from .convert_operating import resolve_operating, speed_keys_problem
 from .keys import dynamics_params_of, stage_key, stiffness_params_of
-from .schema import BASE_SECTIONS, ConfigError, deep_merge, load_schema
+from .schema import BASE_SECTIONS, ConfigError, deep_merge, file_kind, load_schema
 from .sweep_spec import is_continuation
 from .sweeps import brute_force_defaults, check_points, plan_sweep
 
@@ -54,34 +54,58 @@ class CasePlan:
         return {"stiffness": self.stiffness_key, "dynamics": self.dynamics_key, "analysis": self.analysis_key}[stage]
 
 
-def _file_kind(path: Path) -> str | None:
-    """What a path is if it is not a regular file ("a directory", "a FIFO", …), or None."""
-    import stat
-
-    if not path.exists():
-        return "a broken symbolic link" if path.is_symlink() else None
-    mode = path.stat().st_mode
-    for test, kind in ((stat.S_ISDIR, "a directory"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
-                       (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
-                       (stat.S_ISSOCK, "a socket")):
-        if test(mode):
-            return kind
-    return None if stat.S_ISREG(mode) else "not a regular file"
-
-
 def _table_ref(name: str, table: dict | None, base_dir: Path) -> dict | None:
     """The table file's identity for the stiffness key: its spec and the sha256 of its bytes."""
     if table is None:
         return None
-    path = Path(table["path"])
-    path = path if path.is_absolute() else base_dir / path
     where = f"cases.{name}.stiffness_table.path"
-    kind = _file_kind(path)
+    given = table["path"]
+    if not isinstance(given, str) or not given:
+        raise ConfigError(f"{where}: must be a file name (a non-empty string), got {given!r}")
+    shown = repr(given) if len(given) <= 80 else f"{given[:40]!r}… ({len(given)} characters)"
+    if "\x00" in given:
+        raise ConfigError(f"{where}: {shown} holds a NUL character, which no file name can")
+    path = Path(given)
+    path = path if path.is_absolute() else base_dir / path
+    kind = file_kind(path)
     if kind is not None:
-        raise ConfigError(f"{where}: {table['path']!r} is {kind}, not a table file")
+        raise ConfigError(f"{where}: {shown} is {kind}, not a table file")
     if not path.is_file():
         raise ConfigError(f"{where}: no such file {table['path']!r}")
+    rows = _table_rows(path, table)
+    if rows is None or rows > MAX_TABLE_ROWS:
+        count = f"more than {MAX_TABLE_ROWS:,}" if rows is None else f"{rows:,}"
+        raise ConfigError(f"{where}: {shown} has {count} rows; a stiffness table has at most {MAX_TABLE_ROWS:,} "
+                          f"(a mesh period is resampled to a few hundred phases; resample it)")
     return {"spec": table, "sha256": file_sha256(path)}
+
+
+#: Rows a stiffness table may have: a table of millions of rows is a mistake (a raw time series, a
+#: wrong file), not more precision, and would be parsed at plan time and in every job that reads it.
+MAX_TABLE_ROWS = 1_000_000
+
+
+def _table_rows(path: Path, table: dict) -> int | None:
+    """Data rows of a table file, never parsed whole: a Parquet file's row count from its metadata, a
+    CSV's non-blank, non-comment lines after the header; None for a CSV of more than :data:`MAX_TABLE_ROWS`
+    (not counted further)."""
+    fmt = table.get("format") or ("parquet" if path.suffix.lower() in (".parquet", ".pq") else "csv")
+    if fmt == "parquet":
+        import pyarrow.parquet as pq
+
+        try:
+            return pq.ParquetFile(path).metadata.num_rows
+        except Exception:  # noqa: BLE001 - unreadable: the table check names it
+            return 0
+    rows = -1  # the header
+    with path.open("rb") as f:
+        for line in f:
+            text = line.strip()
+            if text and not text.startswith(b"#"):
+                rows += 1
+                if rows > MAX_TABLE_ROWS:
+                    return None
+    return max(rows, 0)
 
 
 def _check_torque(name: str, resolved: dict) -> None:
@@ -139,14 +163,21 @@ def _check_geometry(where: str, gear_pair: dict):
 
 def _check_buildable(plans: dict[str, CasePlan], cfg: dict, base_dir: Path) -> tuple[list[str], list[str]]:
     """(errors, warnings): geometry that meshes, valid operating points, bounded sizes, tables that validate."""
-    from .limits import check_operating_point, check_response_size
+    from .limits import check_face_width, check_operating_point, check_response_size
 
     problems, warnings, geometries, seen_tables = [], [], {}, set()
     for name, plan in plans.items():
         gp = plan.resolved["gear_pair"]
+        own = cfg["cases"][name].get("gear_pair") or {}
+        wide = check_face_width(f"cases.{name}.gear_pair" if {"face_width_mm", "module_mm"} & set(own)
+                                else "gear_pair", gp)  # the key the user wrote: the case's, or the base's
+        if wide:
+            problems.append(wide)
+            continue
         key = canonical_json(gp)
         if key not in geometries:
-            geometries[key] = _check_geometry(f"cases.{name}.gear_pair", gp)
+            # a pair the case does not touch is the base's: named by the base key the user wrote
+            geometries[key] = _check_geometry(f"cases.{name}.gear_pair" if own else "gear_pair", gp)
             if geometries[key][1]:
                 problems.append(geometries[key][1])
         geom = geometries[key][0]
@@ -170,7 +201,7 @@ def _check_buildable(plans: dict[str, CasePlan], cfg: dict, base_dir: Path) -> t
             problem = check_fe_case(plan.stiffness_params, geom)
             if problem:
                 problems.append(f"cases.{name}: {problem}")
-    return problems, warnings
+    return list(dict.fromkeys(problems)), warnings
 
 
 def _plan_cases(cfg: dict, base_dir: Path) -> tuple[dict[str, CasePlan], list[str]]:

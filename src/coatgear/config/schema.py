@@ -11,6 +11,8 @@ resolves to identical values and identical content keys.
 from __future__ import annotations
 
 import copy
+import math
+import re
 from functools import lru_cache
 from pathlib import Path
 
@@ -26,6 +28,82 @@ class ConfigError(ValueError):
     """Every problem found in a configuration, one per line, each with its path and value."""
 
 
+#: Names that become paths (cases, derived cases, sweeps): at most this many characters, every
+#: filesystem accepts that length for a directory name.
+MAX_NAME = 64
+NAME_CHARS = "letters, digits and _ . - @ ,"
+_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.@,-]*\Z")
+_PERIODIC = re.compile(r"(.+?)\1{19,}\Z")  # Snakemake refuses a wildcard value ending in a part repeated 20 times
+NAMED_SECTIONS = ("cases", "sweeps", "sweeps_full")
+
+
+def _yaml_kind(value) -> str:
+    if isinstance(value, YamlKey):
+        return _yaml_kind(value.value)
+    if isinstance(value, bool):
+        return "a YAML boolean (true, false, yes, no, on, off)"
+    if value is None:
+        return "a YAML null (null, ~ or nothing)"
+    if isinstance(value, int):
+        return "a YAML integer"
+    if isinstance(value, float):
+        return "a YAML number"
+    return {list: "a YAML sequence", dict: "a YAML mapping", str: "a YAML string"}.get(type(value), f"a {type(value).__name__}")
+
+
+def _shown_key(key) -> str:
+    if isinstance(key, YamlKey):
+        return f"{key.text or '(empty)'} (line {key.line})"
+    return repr(key)
+
+
+def name_problem(where: str, name) -> str | None:
+    """Why *name* (of a case, derived case or sweep under *where*) cannot name a folder, or None.
+
+    One rule for every name that becomes a path: a string of at most :data:`MAX_NAME`
+    characters, starting with a letter or digit, of :data:`NAME_CHARS` only, with no ``..``
+    (so ``results/sweeps/<name>`` stays inside its folder), and not ending in a part repeated
+    20 times (Snakemake refuses such a wildcard value as periodic).
+    """
+    if not isinstance(name, str):
+        return (f"{where}: the name {_shown_key(name)} is {_yaml_kind(name)}, not a string; write it in quotes "
+                f"(\"{name.text if isinstance(name, YamlKey) else name}\") to use it as a name")
+    shown = repr(name) if len(name) <= 80 else f"{name[:40]!r}… ({len(name)} characters)"
+    rule = f"{where}: {shown} does not match the rule for names (they become folder names)"
+    if len(name) > MAX_NAME:
+        return f"{rule}: it is {len(name)} characters long, and a name is at most {MAX_NAME} characters"
+    if not _NAME.match(name):
+        return f"{rule}: a name starts with a letter or a digit and holds only {NAME_CHARS}"
+    if ".." in name:
+        return f"{rule}: a name must not contain '..'"
+    m = _PERIODIC.search(name)
+    if m:
+        return (f"{rule}: it ends in {m.group(1)!r} repeated {len(m.group(0)) // len(m.group(1))} times, and "
+                f"Snakemake refuses a name that ends in a part repeated 20 times or more")
+    return None
+
+
+def key_problems(value, path: str = "") -> list[str]:
+    """Every mapping key of *value* that is not a string (YAML ``1:``, ``null:``, ``yes:``), by config path,
+    and every name of a case or sweep that cannot name a folder (:func:`name_problem`)."""
+    out = []
+    if isinstance(value, dict):
+        for k, v in value.items():
+            if path in NAMED_SECTIONS:
+                problem = name_problem(path, k)
+                if problem:
+                    out.append(problem)
+                    continue
+            elif not isinstance(k, str):
+                out.append(f"{path or '<top>'}: the key {_shown_key(k)} is {_yaml_kind(k)}, not a string")
+                continue
+            out += key_problems(v, f"{path}.{k}" if path else k)
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            out += key_problems(v, f"{path}.{i}")
+    return out
+
+
 @lru_cache(maxsize=1)
 def load_schema() -> dict:
     """The schema, parsed once per process; treat it as read-only.
@@ -36,39 +114,179 @@ def load_schema() -> dict:
     return yaml.load(SCHEMA_PATH.read_text(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
 
 
-class _StrictLoader(yaml.SafeLoader):
-    """SafeLoader that refuses a key given twice in one mapping (YAML would keep the last)."""
+#: A configuration file larger than this is refused before it is read (config/config.yaml is 4 kB).
+MAX_CONFIG_BYTES = 1_000_000
+#: Nodes that YAML aliases (``*name``) may add to a document beyond its own: enough for any use of
+#: anchors and merge keys, not for an alias bomb ("billion laughs"), refused before it is expanded.
+MAX_ALIAS_NODES = 100_000
+
+
+def file_kind(path: Path) -> str | None:
+    """What a path is if it is not a regular file ("a directory", "a FIFO (named pipe)", …), or None.
+
+    From ``stat`` alone: a FIFO is never opened (opening one waits for a writer).
+    """
+    import stat
+
+    try:
+        mode = path.stat().st_mode
+    except FileNotFoundError:
+        return "a broken symbolic link" if path.is_symlink() else None
+    except OSError as exc:
+        return f"a path the system cannot use ({exc.strerror})"
+    for test, kind in ((stat.S_ISDIR, "a directory"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
+                       (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+                       (stat.S_ISSOCK, "a socket")):
+        if test(mode):
+            return kind
+    return None if stat.S_ISREG(mode) else "not a regular file"
+
+
+class _StrictLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
+    """SafeLoader (libyaml's parser where PyYAML has it) that refuses a key given twice in one mapping
+    (YAML would keep the last)."""
+
+
+class YamlKey:
+    """A mapping key YAML read as something other than a string (``1:``, ``null:``, ``yes:``), kept
+    apart from its look-alikes (``1`` and ``true`` would be one Python key) until it is refused by path."""
+
+    __slots__ = ("value", "line", "text")
+
+    def __init__(self, value, line: int, text: str):
+        self.value, self.line, self.text = value, line, text
+
+    def __hash__(self):
+        return hash((type(self.value), self.value))
+
+    def __eq__(self, other):
+        return isinstance(other, YamlKey) and type(other.value) is type(self.value) and other.value == self.value
+
+    def __repr__(self):
+        return repr(self.value)
 
 
 def _strict_mapping(loader: _StrictLoader, node: yaml.MappingNode, deep: bool = False) -> dict:
     seen = {}
     for key_node, _ in node.value:
+        if key_node.tag == "tag:yaml.org,2002:merge":  # `<<: *anchor`: its keys may be overridden here
+            continue
         key = loader.construct_object(key_node, deep=deep)
-        if key in seen:
-            raise ConfigError(f"{loader.name}:{key_node.start_mark.line + 1}: key {key!r} is given twice "
-                              f"(first on line {seen[key] + 1}); YAML would silently keep the second")
-        seen[key] = key_node.start_mark.line
-    return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
+        line = key_node.start_mark.line + 1
+        if isinstance(key, (list, dict, set)):
+            raise ConfigError(f"{loader.name}:{line}: a key is {_yaml_kind(key)}; a key must be a string")
+        ident = (type(key), key)  # 1 and true are two keys, though 1 == True
+        if ident in seen:
+            raise ConfigError(f"{loader.name}:{line}: key {key!r} is given twice "
+                              f"(first on line {seen[ident]}); YAML would silently keep the second")
+        seen[ident] = line
+    loader.flatten_mapping(node)
+    mapping = {}
+    for key_node, value_node in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        if not isinstance(key, str):
+            key = YamlKey(key, key_node.start_mark.line + 1, str(key_node.value))
+        mapping[key] = loader.construct_object(value_node, deep=deep)
+    return mapping
 
 
 _StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _strict_mapping)
 
 
-def read_yaml(path: str | Path) -> dict:
-    """A YAML configuration file, refusing duplicate keys; ConfigError names the file."""
-    path = Path(path)
+def _decoded(path: Path, data: bytes) -> str:
+    """The text of a configuration file: UTF-8, with or without a byte-order mark; ConfigError otherwise."""
+    for bom, name in ((b"\xff\xfe\x00\x00", "UTF-32"), (b"\x00\x00\xfe\xff", "UTF-32"), (b"\xff\xfe", "UTF-16"),
+                      (b"\xfe\xff", "UTF-16")):
+        if data.startswith(bom):
+            raise ConfigError(f"{path}: the configuration is {name} text; save it as UTF-8")
+    if b"\x00" in data:
+        raise ConfigError(f"{path}: the configuration is not text (it holds NUL bytes: a binary or UTF-16 file?); "
+                          f"save it as UTF-8")
     try:
-        text = path.read_text()
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"{path}: the configuration is not UTF-8 text (byte 0x{data[exc.start]:02x} at offset "
+                          f"{exc.start}); save it as UTF-8") from None
+
+
+def _check_aliases(path: Path, root) -> None:
+    """Refuse a document whose aliases would expand it by more than :data:`MAX_ALIAS_NODES` nodes, or
+    that refers to itself; counted on the composed nodes, each once, before anything is expanded."""
+    sizes = {}
+
+    def size(node) -> int:
+        key = id(node)
+        if key in sizes:
+            if sizes[key] is None:
+                raise ConfigError(f"{path}:{node.start_mark.line + 1}: an alias refers to a node that holds it "
+                                  f"(a recursive structure); a configuration is a tree")
+            return sizes[key]
+        sizes[key] = None
+        if isinstance(node, yaml.SequenceNode):
+            n = 1 + sum(size(c) for c in node.value)
+        elif isinstance(node, yaml.MappingNode):
+            n = 1 + sum(size(k) + size(v) for k, v in node.value)
+        else:
+            n = 1
+        sizes[key] = n
+        return n
+
+    total = size(root)
+    if total - len(sizes) > MAX_ALIAS_NODES:
+        raise ConfigError(f"{path}: YAML aliases (*name) would expand the configuration from {len(sizes):,} to "
+                          f"{total:.3g} nodes; at most {MAX_ALIAS_NODES:,} more are allowed (an alias bomb?)")
+
+
+def read_yaml(path: str | Path) -> dict:
+    """A YAML configuration file, refusing duplicate keys; ConfigError names the file.
+
+    Refused in one line, before anything can hang or blow up: a path that is not a regular file
+    (a FIFO is never opened), a file above :data:`MAX_CONFIG_BYTES`, text that is not UTF-8 (a BOM
+    is fine), aliases expanding beyond :data:`MAX_ALIAS_NODES`, and a top level that is not a mapping.
+    YAML merge keys (``<<: *anchor``) are read as YAML defines them.
+    """
+    path = Path(path)
+    kind = file_kind(path)
+    if kind is not None:
+        raise ConfigError(f"{path}: the configuration is {kind}, not a file")
+    try:
+        if path.stat().st_size > MAX_CONFIG_BYTES:
+            raise ConfigError(f"{path}: the configuration is {path.stat().st_size / 1e6:.3g} MB; at most "
+                              f"{MAX_CONFIG_BYTES / 1e6:g} MB is read")
+        with path.open("rb") as f:
+            data = f.read(MAX_CONFIG_BYTES + 1)
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read the configuration: {exc.strerror}") from None
+    if len(data) > MAX_CONFIG_BYTES:
+        raise ConfigError(f"{path}: the configuration is larger than {MAX_CONFIG_BYTES / 1e6:g} MB, the most read")
+    text = _decoded(path, data)
     loader = _StrictLoader(text)
     loader.name = str(path)
     try:
-        return loader.get_single_data() or {}
+        node = loader.get_single_node()
+        if node is None:
+            return {}
+        _check_aliases(path, node)
+        data = loader.construct_document(node)
     except yaml.YAMLError as exc:
         raise ConfigError(f"{path}: not valid YAML: {exc}") from None
+    except RecursionError:
+        raise ConfigError(f"{path}: the configuration is nested too deeply") from None
     finally:
         loader.dispose()
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: {top_level_problem(data)}")
+    problems = key_problems(data)
+    if problems:
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(f"{path}: {p}" for p in problems))
+    return data
+
+
+def top_level_problem(data) -> str:
+    return (f"the configuration must be a mapping of sections (gear_pair:, cases:, …), not "
+            f"{_yaml_kind(data)}")
 
 
 def _number(value, integer: bool):
@@ -113,6 +331,42 @@ def normalise(value, schema: dict, root: dict):
     return value
 
 
+def _resolve(schema: dict, root: dict) -> dict:
+    return root["$defs"][schema["$ref"].split("/")[-1]] if "$ref" in schema else schema
+
+
+def non_finite(value, schema: dict, root: dict, path: str, out: dict) -> dict:
+    """``{config path: message}`` of every NaN or infinite number in *value*.
+
+    A range check ("minimum 0") is false for NaN, so the schema alone lets NaN through,
+    and reports an infinity only as out of range; this names both as what they are. A
+    float anywhere is checked, and a string where the schema wants a number (``--config
+    solver.rtol=nan``, an integer key given ``1e400``).
+    """
+    schema = _resolve(schema, root)
+    if isinstance(value, dict):
+        props = schema.get("properties", {})
+        extra = schema.get("additionalProperties")
+        for k, v in value.items():
+            non_finite(v, props.get(k, extra if isinstance(extra, dict) else {}), root,
+                       f"{path}.{k}" if path else str(k), out)
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            non_finite(v, schema.get("items", {}), root, f"{path}.{i}", out)
+    else:
+        x = value
+        if isinstance(value, str) and _types(schema) & {"integer", "number"}:
+            text = value.strip().lower()
+            text = {".nan": "nan", ".inf": "inf", "+.inf": "inf", "-.inf": "-inf"}.get(text, text)  # YAML's spellings
+            try:
+                x = float(text)
+            except ValueError:
+                return out
+        if isinstance(x, float) and not math.isfinite(x):
+            out[path] = f"{path}: must be a finite number, got {x!r}"
+    return out
+
+
 def _errors(instance: dict, schema: dict, prefix: str) -> list[str]:
     validator = jsonschema.Draft202012Validator(schema)
     out = []
@@ -153,6 +407,11 @@ def validate_config(config: dict) -> dict:
     """
     schema = load_schema()
     sections = schema["properties"]
+    if config is not None and not isinstance(config, dict):
+        raise ConfigError(f"<top>: {top_level_problem(config)}")
+    problems = key_problems(config or {})
+    if problems:  # before anything compares or sorts the keys
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(dict.fromkeys(problems)))
     cfg = normalise(copy.deepcopy(config or {}), schema, schema)
     cases = cfg.get("cases") if isinstance(cfg.get("cases"), dict) else {}
     for name, override in cases.items():
@@ -160,12 +419,23 @@ def validate_config(config: dict) -> dict:
             cases[name] = {s: normalise(v, sections[s], schema) if s in BASE_SECTIONS else v
                            for s, v in override.items()}
     problems = _errors(cfg, schema, "")
+    infinite = non_finite({k: v for k, v in cfg.items() if k != "cases"}, schema, schema, "", {})
     for name, override in cases.items():
         for section, value in (override.items() if isinstance(override, dict) else ()):
+            where = f"cases.{name}.{section}"
             if section in BASE_SECTIONS:
-                problems += _errors(value, sections[section], f"cases.{name}.{section}")
+                problems += _errors(value, sections[section], where)
+                non_finite(value, sections[section], schema, where, infinite)
+            else:
+                non_finite(value, {}, schema, where, infinite)
+    # a NaN or an infinity is named as such, once, not also as out of range or of the wrong type
+    problems = [p for p in problems if p.split(": ", 1)[0] not in infinite] + list(infinite.values())
     ref = cfg.get("reference_case", sections["reference_case"]["default"])
-    if cases and ref not in cases:
+    if not isinstance(ref, str):
+        problems = [p for p in problems if not p.startswith("reference_case: ")]
+        problems.append(f"reference_case: must be the name of a case (a string), got {_yaml_kind(ref)} {ref!r} "
+                        f"(cases: {sorted(cases)})")
+    elif cases and ref not in cases:
         problems.append(f"reference_case: no case named {ref!r} (cases: {sorted(cases)})")
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(dict.fromkeys(problems)))
