@@ -41,8 +41,9 @@ wildcard_constraints:
     akey="[0-9a-f]{20}",
     bkey="[0-9a-f]{20}",
     ckey="[0-9a-f]{20}",
-    case="|".join(CASES),
-    sweep="|".join(sorted(ALL_SWEEP_SPECS)) or "no-sweeps",
+    # names may hold '.', which a pattern must match literally (re.escape)
+    case="|".join(re.escape(n) for n in CASES),
+    sweep="|".join(re.escape(n) for n in sorted(ALL_SWEEP_SPECS)) or "no-sweeps",
     csweep="|".join(re.escape(n) for n in sorted(CONT_SPECS)) or "no-continuation-sweeps",
 
 
