@@ -565,3 +565,19 @@ def test_a_geometry_error_of_the_base_pair_names_the_base_key_once():
     lines = _plan_problems(cfg)
     assert [ln.split(":")[0] for ln in lines] == ["gear_pair.tip_diameter_pinion_mm=60",
                                                  "cases.stiff.gear_pair.tip_diameter_pinion_mm=61"], lines
+
+
+# --------------------------------------------------------------------------- what a figure job needs, at plan time
+def test_a_coating_map_without_the_uncoated_column_is_refused_at_plan_time():
+    """The map's change figure draws every point against E_c = E_s: without that column the
+    points would all compute and then the figures job would fail."""
+    sweep = {"parameter": "coating_E_GPa", "values": [105.0, 420.0], "parameter_y": "mesh_frequency_Hz",
+             "values_y": [1000.0, 2000.0], "cases": ["soft"]}
+    cfg = {"reference_case": "soft", "cases": {"soft": {}}, "sweeps": {"m": sweep}}
+    assert _plan_problems(cfg) == ["sweeps.m: the coating-modulus axis (105, 420 GPa) must include the substrate "
+                                   "modulus E_s = 210 GPa (the uncoated pair, the reference of the map's change "
+                                   "figure)"]
+    from coatgear.config import plan_workflow
+
+    cfg["sweeps"]["m"]["values"] = [105.0, 209.0, 420.0]  # within 1 % of E_s: the figure's own tolerance
+    assert "m" in plan_workflow(validate_config(cfg)).sweeps["sweeps"].specs

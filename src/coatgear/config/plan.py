@@ -29,7 +29,7 @@ from .convert_operating import resolve_operating, speed_keys_problem
 from .keys import dynamics_params_of, stage_key, stiffness_params_of
 from .schema import BASE_SECTIONS, ConfigError, deep_merge, file_kind, load_schema
 from .sweep_spec import is_continuation
-from .sweeps import brute_force_defaults, check_points, plan_sweep
+from .sweeps import brute_force_defaults, check_points, plan_sweep, sweep_values
 
 
 @dataclass(frozen=True)
@@ -275,6 +275,7 @@ def plan_sweeps(cfg: dict, plans: dict, section: str = "sweeps") -> SweepPlan:
             problems.append(str(exc))
             continue
         errors = check_points(f"{section}.{name}", sweep_batches, plans, full["cases"][0])
+        errors += check_uncoated_column(f"{section}.{name}", full, plans)
         if errors:
             problems += errors
             continue
@@ -284,6 +285,21 @@ def plan_sweeps(cfg: dict, plans: dict, section: str = "sweeps") -> SweepPlan:
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
     return out
+
+
+def check_uncoated_column(where: str, spec: dict, plans: dict) -> list[str]:
+    """A coating-modulus map's grid must hold E_c = E_s (within 1 %): its change figure draws
+    every point against that column (figures.sweeps.change_against_uncoated_pct), so a grid
+    without it would compute every point and then fail in the figures job."""
+    if spec.get("parameter") != "coating_E_GPa" or "parameter_y" not in spec:
+        return []
+    e_s = float(plans[spec["cases"][0]].resolved["substrate"]["E_GPa"])
+    xs = sweep_values(spec)
+    if any(abs(x - e_s) <= 0.01 * e_s for x in xs):
+        return []
+    shown = ", ".join(f"{x:g}" for x in xs[:8]) + (", ..." if len(xs) > 8 else "")
+    return [f"{where}: the coating-modulus axis ({shown} GPa) must include the substrate modulus "
+            f"E_s = {e_s:g} GPa (the uncoated pair, the reference of the map's change figure)"]
 
 
 @dataclass(frozen=True)
