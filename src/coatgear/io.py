@@ -162,6 +162,9 @@ def integrity_problem(path: str | os.PathLike, full: bool = False) -> str | None
 
     A file whose size and modification time match its record is trusted without
     reading it, as git trusts its index; ``full=True`` always compares the sha256.
+    A file whose sha256 matches but whose modification time does not (Snakemake touches
+    a job's outputs after it ends) gets its record refreshed with the new time, as
+    ``git status`` refreshes its index, so the next check trusts it without reading it.
     """
     p = Path(path)
     rec_path = checksum_record_path(p)
@@ -177,4 +180,18 @@ def integrity_problem(path: str | os.PathLike, full: bool = False) -> str | None
     if full or st.st_mtime_ns != record["mtime_ns"]:
         if file_sha256(p) != record["sha256"]:
             return "was changed after it was written (sha256 differs from its record)"
+        if st.st_mtime_ns != record["mtime_ns"]:
+            _refresh_record(rec_path, dict(record, mtime_ns=st.st_mtime_ns))
     return None
+
+
+def _refresh_record(rec_path: Path, record: dict) -> None:
+    """Rewrite a verified record (atomically); a read-only results folder just keeps the old one."""
+    tmp = None
+    try:
+        tmp, final = atomic_path(rec_path)
+        tmp.write_text(json.dumps(record, sort_keys=True) + "\n")
+        os.replace(tmp, final)
+    except OSError:
+        if tmp is not None:
+            tmp.unlink(missing_ok=True)
