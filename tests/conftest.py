@@ -2,13 +2,33 @@
 
 The synthetic table keeps the dynamics tests independent of the stiffness
 model; the end-to-end tests use the built-in model.
+
+One numba cache and one parsed-import cache for the whole test run (see ``numba_cache``).
 """
 
-import numpy as np
-import pytest
+import os
+import shutil
+import tempfile
 
-from coatgear.geometry import GearPairSpec, mesh_geometry
-from coatgear.stiffness.table import pair_positions_m, phase_grid, table_from_pair_curve, table_from_pairs
+# Set before anything imports numba or coatgear.dynamics: njit(cache=True) fixes its cache
+# locator when the kernel module is imported. The kernels this process compiles (the
+# in-process tests) and those of every subprocess (Snakemake jobs, fresh interpreters)
+# go to and load from the same folder, so each compiles once per test run. A fresh folder
+# per run: numba's index checks only the source file of each kernel, not what it inlines
+# from other files, so a cache kept between runs could run yesterday's code.
+_SESSION_CACHE = tempfile.mkdtemp(prefix="coatgear-tests-")
+os.environ["NUMBA_CACHE_DIR"] = os.path.join(_SESSION_CACHE, "numba")
+# The code hash's parsed imports, keyed by the sha256 of each module's source (content-
+# addressed, so sharing is exact): each Snakemake call in a fresh directory would otherwise
+# parse every module again (about 1.5 s a call).
+os.environ["COATGEAR_CACHE_DIR"] = os.path.join(_SESSION_CACHE, "coatgear")
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+from coatgear.geometry import GearPairSpec, mesh_geometry  # noqa: E402
+from coatgear.stiffness.table import (  # noqa: E402
+    pair_positions_m, phase_grid, table_from_pair_curve, table_from_pairs)
 
 
 @pytest.fixture(scope="session")
@@ -45,7 +65,12 @@ def smooth_table(paper_geometry):
     return synthetic_table(paper_geometry)
 
 
+def pytest_unconfigure(config):
+    shutil.rmtree(_SESSION_CACHE, ignore_errors=True)
+
+
 @pytest.fixture(scope="session")
-def numba_cache(tmp_path_factory):
-    """One numba cache for every Snakemake run of the session: the kernels compile once."""
-    return str(tmp_path_factory.mktemp("numba_cache"))
+def numba_cache():
+    """The session's numba cache (this process's ``NUMBA_CACHE_DIR``), for the subprocess runs:
+    the kernels compile once per test run, in whichever process needs them first."""
+    return os.environ["NUMBA_CACHE_DIR"]

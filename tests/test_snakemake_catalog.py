@@ -188,7 +188,7 @@ def test_workflow_as_a_module_from_another_directory(tmp_path):
     """`module coatgear: snakefile: <checkout>/Snakefile` + `use rule * from coatgear` plans every job."""
     (tmp_path / "Snakefile").write_text(MODULE_SNAKEFILE.format(config=str(ROOT / "config" / "config.yaml"),
                                                                 snakefile=str(ROOT / "Snakefile")))
-    env = {**os.environ, "COATGEAR_CACHE_DIR": str(tmp_path / ".cache"), "NUMBA_CACHE_DIR": str(tmp_path / ".numba")}
+    env = dict(os.environ)  # the session's numba and parsed-import caches (conftest.py)
     env.pop("COATGEAR_SOURCE", None)
     out = subprocess.run([sys.executable, "-m", "snakemake", "-n", "-j1", "all"], cwd=tmp_path, env=env,
                          capture_output=True, text=True)
