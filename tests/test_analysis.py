@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 import pytest
-from scipy.integrate import solve_ivp
+from scipy.integrate import ode, solve_ivp
 
 from coatgear import io
 from coatgear.analysis import (RESPONSE_UNITS, amplitude_spectrum, analyse_response,
@@ -150,14 +150,25 @@ def test_harmonic_amplitudes_of_a_sum_of_tones():
 
 # ---------------------------------------------------------------- periodicity
 def duffing(gamma, n_periods, spp=16, x0=(1.0, 0.0)):
-    """x'' + 0.3x' - x + x³ = γ cos(1.2 t), sampled spp times per forcing period."""
+    """x'' + 0.3x' - x + x³ = γ cos(1.2 t), sampled spp times per forcing period.
+
+    DOP853 at rtol 1e-10, atol 1e-12 as Hairer's Fortran code (scipy's ``ode``): the same
+    method and tolerances as ``solve_ivp(method="DOP853")``, whose Python stepping took
+    4-5 times as long for the 1200 forcing periods of the three runs.
+    """
     w = 1.2
 
     def rhs(t, s):
         return [s[1], -0.3 * s[1] + s[0] - s[0] ** 3 + gamma * np.cos(w * t)]
     t = np.arange(n_periods * spp) * (2 * np.pi / w) / spp
-    sol = solve_ivp(rhs, (0, t[-1]), x0, t_eval=t, method="DOP853", rtol=1e-10, atol=1e-12)
-    return sol.y.T  # (n, 2): x, x'
+    solver = ode(rhs).set_integrator("dop853", rtol=1e-10, atol=1e-12, nsteps=10**7)
+    solver.set_initial_value(x0, 0.0)
+    out = np.empty((t.size, 2))
+    out[0] = x0
+    for i in range(1, t.size):
+        out[i] = solver.integrate(t[i])
+        assert solver.successful(), (gamma, t[i])
+    return out  # (n, 2): x, x'
 
 
 @pytest.fixture(scope="module")
