@@ -136,7 +136,11 @@ def test_a_case_can_select_the_fe_stiffness_model(tmp_path):
     from coatgear.stages.stiffness import run_stiffness
     from coatgear.stiffness.table import validate_table
 
-    fe = {"n_positions": 8, "teeth_per_gear": 3, "contact_size_um": 20.0, "elements_through_layer": 2}
+    # linear elements: the point is that the stage runs the model the case selects, with the
+    # case's settings (1 s instead of 8 s); the FE model itself, with the default quadratic
+    # elements, is tested in tests/test_fe_model.py
+    fe = {"n_positions": 8, "teeth_per_gear": 3, "contact_size_um": 20.0, "elements_through_layer": 2,
+          "element_order": 1}
     config = {**CONFIG, "stiffness": {"model": "fe", "fe": fe},
               "reference_case": "stiff", "cases": {"stiff": {"coating": {"E_GPa": 420.0}}}}
     case = plan_workflow(validate_config(config)).cases["stiff"]
@@ -144,4 +148,8 @@ def test_a_case_can_select_the_fe_stiffness_model(tmp_path):
     table, meta = read_table(tmp_path / "k.parquet")
     validate_table(table)
     assert meta["source"] == "fe" and len(table) == 8
+    used = meta["model"]["settings"]  # the case's settings reached the model
+    assert {k: used[k] for k in ("n_positions", "teeth_per_gear", "elements_through_layer", "element_order")} == \
+        {"n_positions": 8, "teeth_per_gear": 3, "elements_through_layer": 2, "element_order": 1}
+    assert used["contact_size_m"] == pytest.approx(20e-6, rel=1e-12)
     assert 2.0e8 < table["k_mesh_N_per_m"].mean() < 5.0e8  # FE mean of the paper pair is 3.3e8 N/m at 420 GPa
