@@ -27,15 +27,19 @@ def reference_delta(table, geom, params, solver, response):
     return out[:, 1] - out[:, 3] + out[:, 4] - response["e_m"].to_numpy()
 
 
-@pytest.mark.parametrize("params, rtol", [
+@pytest.mark.parametrize("params, rtol, span", [
     # the paper's operating point at the default tolerance: contact switching, friction reversals
-    (DynamicsParams(), SolverSettings().rtol),
+    # (every mesh period has both). 8 mesh periods: its largest deviation from the reference,
+    # 4.0e-7 of max |δ|, is reached in the first two and is the same over 24 (damped: nothing
+    # accumulates); the reference's Python right-hand side takes a third of a second a period
+    (DynamicsParams(), SolverSettings().rtol, 8),
     # near the mesh resonance: double-sided impacts, each a located event; impacts
-    # amplify differences, so a tighter tolerance for the same bound
-    (DynamicsParams(speed_pinion_rad_per_s=2400.0, ste_amplitude_m=20e-6), 1e-8),
+    # amplify differences (the deviation grows over the 24 periods), so a tighter tolerance
+    # for the same bound
+    (DynamicsParams(speed_pinion_rad_per_s=2400.0, ste_amplitude_m=20e-6), 1e-8, 24),
 ], ids=["paper", "impacting"])
-def test_agrees_with_scipy_dop853(paper_geometry, smooth_table, params, rtol):
-    solver = SolverSettings(span_mesh_periods=24, rtol=rtol)
+def test_agrees_with_scipy_dop853(paper_geometry, smooth_table, params, rtol, span):
+    solver = SolverSettings(span_mesh_periods=span, rtol=rtol)
     response, meta = simulate(smooth_table, paper_geometry, params, solver)
     d_ref = reference_delta(smooth_table, paper_geometry, params, solver, response)
     rel = np.max(np.abs(d_ref - response["delta_m"])) / np.max(np.abs(d_ref))
