@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 import pytest
-from scipy.integrate import ode, solve_ivp
+from scipy.integrate import ode
 
 from coatgear import io
 from coatgear.analysis import (RESPONSE_UNITS, amplitude_spectrum, analyse_response,
@@ -258,16 +258,24 @@ def henon(n, a=1.4, b=0.3):
 
 
 def lorenz(n, tau=0.5):
+    """x of the Lorenz system every tau; DOP853 at rtol = atol = 1e-9 (Fortran, as in duffing())."""
     def rhs(t, s):
         return [10 * (s[1] - s[0]), s[0] * (28 - s[2]) - s[1], s[0] * s[1] - 8 / 3 * s[2]]
     t = np.arange(n + 40) * tau
-    sol = solve_ivp(rhs, (0, t[-1]), [1, 1, 1], t_eval=t, method="DOP853", rtol=1e-9, atol=1e-9)
-    return sol.y[0][40:]
+    solver = ode(rhs).set_integrator("dop853", rtol=1e-9, atol=1e-9, nsteps=10**7)
+    solver.set_initial_value([1, 1, 1], 0.0)
+    x = np.empty(t.size)
+    x[0] = 1.0
+    for i in range(1, t.size):
+        x[i] = solver.integrate(t[i])[0]
+        assert solver.successful(), t[i]
+    return x[40:]
 
 
-@pytest.mark.parametrize("name, seq", [("logistic", logistic(1000)), ("henon", henon(1000)),
-                                       ("lorenz", lorenz(1000))])
-def test_chaotic_sequences(name, seq):
+# the sequences are made by the test, not at collection (every pytest-xdist worker collects)
+@pytest.mark.parametrize("name, make", [("logistic", logistic), ("henon", henon), ("lorenz", lorenz)])
+def test_chaotic_sequences(name, make):
+    seq = make(1000)
     rep = periodicity_report(seq, np.ptp(seq))
     assert rep["label"] == "chaotic", (name, rep)
     assert rep["divergence_per_period"] > 0.2  # λ: ln2 = 0.69 logistic, 0.42 Hénon
