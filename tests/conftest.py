@@ -3,7 +3,9 @@
 The synthetic table keeps the dynamics tests independent of the stiffness
 model; the end-to-end tests use the built-in model.
 
-One numba cache and one parsed-import cache for the whole test run (see ``numba_cache``).
+One numba cache and one parsed-import cache for the whole test run (see ``numba_cache``), and
+the pipeline runs that several tests share (tests/shared_runs.py), in one process or over
+pytest-xdist's workers.
 """
 
 import os
@@ -15,8 +17,14 @@ import tempfile
 # in-process tests) and those of every subprocess (Snakemake jobs, fresh interpreters)
 # go to and load from the same folder, so each compiles once per test run. A fresh folder
 # per run: numba's index checks only the source file of each kernel, not what it inlines
-# from other files, so a cache kept between runs could run yesterday's code.
-_SESSION_CACHE = tempfile.mkdtemp(prefix="coatgear-tests-")
+# from other files, so a cache kept between runs could run yesterday's code. A run given
+# COATGEAR_TEST_SESSION_DIR uses (and keeps) that folder instead: test processes started
+# by this one (pytest-xdist's workers) inherit it, and CI's two test steps share one, on
+# the same checkout.
+_OWN_SESSION_DIR = not os.environ.get("COATGEAR_TEST_SESSION_DIR")
+if _OWN_SESSION_DIR:
+    os.environ["COATGEAR_TEST_SESSION_DIR"] = tempfile.mkdtemp(prefix="coatgear-tests-")
+_SESSION_CACHE = os.environ["COATGEAR_TEST_SESSION_DIR"]
 os.environ["NUMBA_CACHE_DIR"] = os.path.join(_SESSION_CACHE, "numba")
 # The code hash's parsed imports, keyed by the sha256 of each module's source (content-
 # addressed, so sharing is exact): each Snakemake call in a fresh directory would otherwise
@@ -65,8 +73,41 @@ def smooth_table(paper_geometry):
     return synthetic_table(paper_geometry)
 
 
+@pytest.hookimpl(tryfirst=True)  # before pytest-xdist's own hook reads the groups
+def pytest_collection_modifyitems(config, items):
+    """pytest-xdist (``--dist loadgroup``): each module's tests run in one worker, so its module
+    fixtures are computed once, except the workflow tests: each runs a pipeline of its own or
+    works on a copy of the shared base run, so they spread over the workers."""
+    for item in items:
+        if item.module.__name__ != "test_workflow" and item.get_closest_marker("xdist_group") is None:
+            item.add_marker(pytest.mark.xdist_group(item.module.__name__))
+
+
 def pytest_unconfigure(config):
-    shutil.rmtree(_SESSION_CACHE, ignore_errors=True)
+    if _OWN_SESSION_DIR:
+        shutil.rmtree(_SESSION_CACHE, ignore_errors=True)
+
+
+@pytest.fixture(scope="session", autouse=True)
+def shared_runs(request, tmp_path_factory):
+    """The shared pipeline runs (tests/shared_runs.py), in a folder all processes of this run see.
+
+    If the run selects a test of a shared run, the run starts now, in the background, and this
+    process waits for its numba warm-up job before its first test: the kernels are then loaded
+    from the session's cache, not compiled again here.
+    """
+    from shared_runs import shared_runs as runs_in
+
+    root = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        root = root.parent  # the controller's basetemp: one per pytest run, above the workers'
+    runs = runs_in(root)
+    wanted = [run for name, run in runs.items() if any(name in item.fixturenames for item in request.session.items)]
+    for run in wanted:
+        run.start_once()
+    for run in wanted:
+        run.wait_for_kernels()
+    return runs
 
 
 @pytest.fixture(scope="session")

@@ -1,8 +1,11 @@
 """End-to-end tests of the Snakemake workflow on a reduced configuration.
 
 Each test works in its own temporary directory with a small config (two cases,
-40 mesh periods, 32 samples per period) and the repository's Snakefile. The
-numba cache is shared between them so the kernels compile once per session.
+40 mesh periods, 32 samples per period: ``SMALL_CONFIG`` in tests/shared_runs.py) and the
+repository's Snakefile. Most inspect, or copy and edit, one run of it, ``base_run``: a run
+shared by the whole pytest run (it starts in the background with the first test, see
+tests/shared_runs.py). The numba cache is shared between them so the kernels compile once
+per session.
 """
 
 from __future__ import annotations
@@ -19,23 +22,10 @@ from pathlib import Path
 import pytest
 import yaml
 
+from shared_runs import SMALL_CONFIG, SNAKEFILE, write_config
+
 REPO = Path(__file__).resolve().parents[1]
-SNAKEFILE = REPO / "Snakefile"
-
-SMALL_CONFIG = {
-    "solver": {"span_mesh_periods": 40, "samples_per_mesh_period": 32},
-    "stiffness": {"n_phase": 200},
-    "cases": {
-        "soft": {"label": "E_c = 105 GPa", "coating": {"E_GPa": 105.0}},
-        "uncoated": {"label": "uncoated", "coating": {"E_GPa": 210.0}},
-    },
-}
 STAGES = ("stiffness", "simulate", "analyse")
-
-
-def write_config(workdir: Path, config: dict) -> None:
-    (workdir / "config").mkdir(parents=True, exist_ok=True)
-    (workdir / "config" / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=True))
 
 
 def snakemake(workdir: Path, numba_cache: str, *args: str, check: bool = True, popen: bool = False):
@@ -72,12 +62,10 @@ def output_bytes(workdir: Path) -> dict[str, bytes]:
             for k, v in out.items()}
 
 
-@pytest.fixture(scope="module")
-def base_run(tmp_path_factory, numba_cache):
-    workdir = tmp_path_factory.mktemp("base")
-    write_config(workdir, SMALL_CONFIG)
-    snakemake(workdir, numba_cache, "-j2", "all")
-    return workdir
+@pytest.fixture(scope="session")
+def base_run(shared_runs):
+    """``snakemake -j2 all`` of SMALL_CONFIG, once per pytest run (shared with every worker)."""
+    return shared_runs["base_run"].result()
 
 
 def variant(base: Path, tmp_path: Path, change) -> Path:
