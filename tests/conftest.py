@@ -33,6 +33,7 @@ os.environ["COATGEAR_CACHE_DIR"] = os.path.join(_SESSION_CACHE, "coatgear")
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
+from shared_runs import SHARED_RUNS  # noqa: E402
 
 from coatgear.geometry import GearPairSpec, mesh_geometry  # noqa: E402
 from coatgear.stiffness.table import (  # noqa: E402
@@ -75,12 +76,30 @@ def smooth_table(paper_geometry):
 
 @pytest.hookimpl(tryfirst=True)  # before pytest-xdist's own hook reads the groups
 def pytest_collection_modifyitems(config, items):
-    """pytest-xdist (``--dist loadgroup``): each module's tests run in one worker, so its module
-    fixtures are computed once, except the workflow tests: each runs a pipeline of its own or
-    works on a copy of the shared base run, so they spread over the workers."""
+    """Groups and order for pytest-xdist (``--dist loadgroup --no-loadscope-reorder``).
+
+    Each module's tests form one group, run by one worker (its module fixtures are computed
+    once), except the workflow tests: each runs a pipeline of its own or works on a copy of
+    the shared base run, so each is a group of its own and they spread over the workers.
+    The workers take the groups in this order: first those that do not need a shared run
+    (which is running meanwhile), then those that do; in each, groups with a ``slow`` test
+    first, so that no long test is left for the end. Without xdist the same order applies.
+    """
+    groups: dict[str, list] = {}
     for item in items:
-        if item.module.__name__ != "test_workflow" and item.get_closest_marker("xdist_group") is None:
-            item.add_marker(pytest.mark.xdist_group(item.module.__name__))
+        mark = item.get_closest_marker("xdist_group")
+        if mark is None:
+            name = item.nodeid if item.module.__name__ == "test_workflow" else item.module.__name__
+            item.add_marker(pytest.mark.xdist_group(name))
+        else:
+            name = mark.args[0] if mark.args else mark.kwargs.get("name", "default")
+        groups.setdefault(name, []).append(item)
+
+    def rank(group):
+        needs_shared_run = any(name in item.fixturenames for item in group for name in SHARED_RUNS)
+        return needs_shared_run, not any(item.get_closest_marker("slow") for item in group)
+
+    items[:] = [item for group in sorted(groups.values(), key=rank) for item in group]  # a stable sort
 
 
 def pytest_unconfigure(config):
@@ -96,12 +115,10 @@ def shared_runs(request, tmp_path_factory):
     process waits for its numba warm-up job before its first test: the kernels are then loaded
     from the session's cache, not compiled again here.
     """
-    from shared_runs import shared_runs as runs_in
-
     root = tmp_path_factory.getbasetemp()
     if os.environ.get("PYTEST_XDIST_WORKER"):
         root = root.parent  # the controller's basetemp: one per pytest run, above the workers'
-    runs = runs_in(root)
+    runs = {name: make(root) for name, make in SHARED_RUNS.items()}
     wanted = [run for name, run in runs.items() if any(name in item.fixturenames for item in request.session.items)]
     for run in wanted:
         run.start_once()

@@ -125,6 +125,6 @@ class SharedRun:
         return self.workdir
 
 
-def shared_runs(root: Path) -> dict[str, SharedRun]:
-    """The shared runs of a pytest run whose shared folder is *root*."""
-    return {"base_run": SharedRun(root, "base_run", SMALL_CONFIG, "-j2", "all")}
+# The shared runs by the name of the fixture that gives each (its tests start it), from the folder
+# that every process of one pytest run sees.
+SHARED_RUNS = {"base_run": lambda root: SharedRun(root, "base_run", SMALL_CONFIG, "-j2", "all")}

@@ -221,6 +221,7 @@ def cli_run(tmp_path_factory, numba_cache):
 
 
 @pytest.mark.extended
+@pytest.mark.slow  # cli_run
 def test_a_case_run_by_the_cli_is_not_computed_again_by_snakemake(cli_run, numba_cache, tmp_path):
     import shutil
 
@@ -237,6 +238,7 @@ def test_a_case_run_by_the_cli_is_not_computed_again_by_snakemake(cli_run, numba
 
 
 @pytest.mark.extended
+@pytest.mark.slow  # cli_run
 def test_api_run_case_and_show_give_the_pipeline_numbers(cli_run, monkeypatch, capsys):
     import coatgear
     import pandas as pd

@@ -172,6 +172,7 @@ def run_tables(tmp_path_factory):
     return out, metas, files, sp
 
 
+@pytest.mark.slow  # run_tables
 def test_the_stage_writes_a_branch_table_with_the_located_folds(run_tables):
     out, metas, files, sp = run_tables
     key = sp.continuation_runs["c"][0]["key"]

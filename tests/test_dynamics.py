@@ -87,7 +87,8 @@ def off_equilibrium(table, geom, params):
     return y0
 
 
-@pytest.mark.extended  # CI's second test step (the default run stays within about 5 minutes)
+@pytest.mark.extended  # CI's second test step
+@pytest.mark.slow
 def test_energy_conserved_in_conservative_limit(paper_geometry):
     # a fine table: between nodes the spline of the ramps is not exactly constant
     table = synthetic_table(paper_geometry, constant=True, n_phase=8000)

@@ -16,6 +16,8 @@ from coatgear.stiffness.fe import FEModelError, FEStiffnessSettings, fe_stiffnes
 from coatgear.stiffness.iso6336 import iso6336_for_geometry
 from coatgear.stiffness.table import validate_table
 
+pytestmark = pytest.mark.slow  # the four FE tables of the module fixtures
+
 STEEL = Material(210e9, 0.3)
 T_P = 60.0
 COARSE = FEStiffnessSettings(n_positions=8, teeth_per_gear=3, contact_size_m=20e-6, elements_through_layer=2,

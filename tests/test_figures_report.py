@@ -121,6 +121,7 @@ def png_dpi(path) -> int:
     return round(ppm_x * 0.0254)
 
 
+@pytest.mark.slow
 def test_figures_written_and_byte_identical(products, tables, tmp_path):
     first = _all_figures(products, tables, tmp_path / "a")
     second = _all_figures(products, tables, tmp_path / "b")

@@ -164,7 +164,8 @@ def test_changing_one_parameter_recomputes_that_case_only(base_run, numba_cache,
     assert {s: jobs.get(s, 0) for s in STAGES} == {"stiffness": 1, "simulate": 1, "analyse": 1}
 
 
-@pytest.mark.extended  # CI's second test step (the default run stays within about 5 minutes)
+@pytest.mark.extended  # CI's second test step
+@pytest.mark.slow
 def test_byte_identical_between_clean_runs_and_job_counts(base_run, numba_cache, tmp_path):
     write_config(tmp_path, SMALL_CONFIG)
     snakemake(tmp_path, numba_cache, "-j1", "all")
@@ -173,7 +174,8 @@ def test_byte_identical_between_clean_runs_and_job_counts(base_run, numba_cache,
     assert [k for k in a if a[k] != b[k]] == []
 
 
-@pytest.mark.extended  # about 70 s: CI's second test step
+@pytest.mark.extended  # CI's second test step
+@pytest.mark.slow
 def test_killed_run_completes_identically(base_run, numba_cache, tmp_path):
     write_config(tmp_path, SMALL_CONFIG)
     proc = snakemake(tmp_path, numba_cache, "-j2", "all", popen=True)
@@ -190,7 +192,7 @@ def test_killed_run_completes_identically(base_run, numba_cache, tmp_path):
     assert sorted(a) == sorted(b) and [k for k in a if a[k] != b[k]] == []
 
 
-@pytest.mark.extended  # CI's second test step (the default run stays within about 5 minutes)
+@pytest.mark.extended  # CI's second test step
 def test_a_second_run_in_the_same_directory_is_refused(numba_cache, tmp_path):
     write_config(tmp_path, SMALL_CONFIG)
     first = snakemake(tmp_path, numba_cache, "-j1", "all", popen=True)
@@ -223,7 +225,8 @@ def test_bad_config_lists_every_field_before_any_job(numba_cache, tmp_path):
     assert not (tmp_path / "results").exists()
 
 
-@pytest.mark.extended  # CI's second test step (the default run stays within about 5 minutes)
+@pytest.mark.extended  # CI's second test step
+@pytest.mark.slow
 def test_diverging_case_fails_alone_with_keep_going(numba_cache, tmp_path):
     config = yaml.safe_load(yaml.safe_dump(SMALL_CONFIG))
     config["cases"]["wild"] = {"coating": {"E_GPa": 300.0}, "solver": {"max_abs_delta_m": 1e-7}}
@@ -272,6 +275,7 @@ def _damage(path: Path, how: str) -> None:
 
 
 # each kind of damage on each kind of output; the second rotation is CI's second test step
+@pytest.mark.slow
 @pytest.mark.parametrize("rotation", [0, pytest.param(1, marks=pytest.mark.extended)])
 def test_damaged_outputs_are_detected_and_restored_byte_identically(base_run, numba_cache, tmp_path, rotation):
     from coatgear.check_outputs import problems
@@ -296,7 +300,7 @@ def test_damaged_outputs_are_detected_and_restored_byte_identically(base_run, nu
     assert problems(res) == []
 
 
-@pytest.mark.extended  # CI's second test step (the default run stays within about 5 minutes)
+@pytest.mark.extended  # CI's second test step
 def test_slurm_profile_dry_run(numba_cache, tmp_path):
     write_config(tmp_path, SMALL_CONFIG)
     proc = snakemake(tmp_path, numba_cache, "--profile", str(REPO / "workflow" / "profiles" / "slurm"), "-n", "all")
@@ -305,7 +309,8 @@ def test_slurm_profile_dry_run(numba_cache, tmp_path):
     assert not (tmp_path / "results" / "store").exists()
 
 
-@pytest.mark.extended  # CI's second test step (the default run stays within about 5 minutes)
+@pytest.mark.extended  # CI's second test step
+@pytest.mark.slow
 def test_sweep_runs_batched_and_extension_computes_only_new_points(base_run, numba_cache, tmp_path):
     # batches of 2 on the absolute grid index round(f/1500): (3000, 4500), (6000, 7500)
     sweep = {"parameter": "mesh_frequency_Hz", "start": 3000.0, "step": 1500.0, "stop": 7500.0, "cases": ["uncoated"],

@@ -53,7 +53,8 @@ def job_counts(text: str) -> dict[str, int]:
     return {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", table, re.M) if m.group(1) != "total"}
 
 
-@pytest.mark.extended  # about 110 s: CI's second test step
+@pytest.mark.extended  # CI's second test step
+@pytest.mark.slow
 def test_continuation_sweep_runs_through_the_workflow(tmp_path, numba_cache):
     from coatgear import io
     from coatgear.figures.catalog import FIGURE_FORMATS
