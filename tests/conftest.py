@@ -11,6 +11,7 @@ pytest-xdist's workers.
 import os
 import shutil
 import tempfile
+import warnings
 
 # Set before anything imports numba or coatgear.dynamics: njit(cache=True) fixes its cache
 # locator when the kernel module is imported. The kernels this process compiles (the
@@ -33,7 +34,7 @@ os.environ["COATGEAR_CACHE_DIR"] = os.path.join(_SESSION_CACHE, "coatgear")
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
-from shared_runs import SHARED_RUNS  # noqa: E402
+from shared_runs import SHARED_RUNS, kernel_warm_up  # noqa: E402
 
 from coatgear.geometry import GearPairSpec, mesh_geometry  # noqa: E402
 from coatgear.stiffness.table import (  # noqa: E402
@@ -74,6 +75,11 @@ def smooth_table(paper_geometry):
     return synthetic_table(paper_geometry)
 
 
+# A run of this many test modules compiles the kernels before its first test (shared_runs below);
+# a smaller one compiles them where a test first needs them.
+BROAD_RUN_MODULES = 5
+
+
 @pytest.hookimpl(tryfirst=True)  # before pytest-xdist's own hook reads the groups
 def pytest_collection_modifyitems(config, items):
     """Groups and order for pytest-xdist (``--dist loadgroup --no-loadscope-reorder``).
@@ -81,9 +87,9 @@ def pytest_collection_modifyitems(config, items):
     Each module's tests form one group, run by one worker (its module fixtures are computed
     once), except the workflow tests: each runs a pipeline of its own or works on a copy of
     the shared base run, so each is a group of its own and they spread over the workers.
-    The workers take the groups in this order: first those that do not need a shared run
-    (which is running meanwhile), then those that do; in each, groups with a ``slow`` test
-    first, so that no long test is left for the end. Without xdist the same order applies.
+    The workers take the groups in this order: those with a ``slow`` test first, so that no
+    long test is left for the end, then the others; in each, first those that need no shared
+    run (which is running meanwhile), then those that do. Without xdist the same order applies.
     """
     groups: dict[str, list] = {}
     for item in items:
@@ -97,7 +103,7 @@ def pytest_collection_modifyitems(config, items):
 
     def rank(group):
         needs_shared_run = any(name in item.fixturenames for item in group for name in SHARED_RUNS)
-        return needs_shared_run, not any(item.get_closest_marker("slow") for item in group)
+        return not any(item.get_closest_marker("slow") for item in group), needs_shared_run
 
     items[:] = [item for group in sorted(groups.values(), key=rank) for item in group]  # a stable sort
 
@@ -109,21 +115,25 @@ def pytest_unconfigure(config):
 
 @pytest.fixture(scope="session", autouse=True)
 def shared_runs(request, tmp_path_factory):
-    """The shared pipeline runs (tests/shared_runs.py), in a folder all processes of this run see.
+    """The shared runs (tests/shared_runs.py), in a folder all processes of this pytest run see.
 
-    If the run selects a test of a shared run, the run starts now, in the background, and this
-    process waits for its numba warm-up job before its first test: the kernels are then loaded
-    from the session's cache, not compiled again here.
+    A run of several test modules (or of a test of a shared run) compiles the numba kernels
+    first, in the background, and this process waits for that before its first test: the
+    kernels are then loaded from the session's cache, not compiled again here. Then the
+    shared runs its tests need start, in the background (their tests wait for them).
     """
     root = tmp_path_factory.getbasetemp()
     if os.environ.get("PYTEST_XDIST_WORKER"):
         root = root.parent  # the controller's basetemp: one per pytest run, above the workers'
+    items = request.session.items
     runs = {name: make(root) for name, make in SHARED_RUNS.items()}
-    wanted = [run for name, run in runs.items() if any(name in item.fixturenames for item in request.session.items)]
+    wanted = [run for name, run in runs.items() if any(name in item.fixturenames for item in items)]
+    if wanted or len({item.module.__name__ for item in items}) >= BROAD_RUN_MODULES:
+        warm_up = kernel_warm_up(root)
+        if warm_up.wait() != 0:  # the kernel tests fail with their own errors
+            warnings.warn(f"the numba warm-up failed:\n{warm_up.log_tail(3000)}")
     for run in wanted:
         run.start_once()
-    for run in wanted:
-        run.wait_for_kernels()
     return runs
 
 

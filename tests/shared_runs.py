@@ -1,16 +1,19 @@
-"""Pipeline runs shared by the tests of one pytest run, in one process or over pytest-xdist's workers.
+"""Runs shared by the tests of one pytest run, in one process or over pytest-xdist's workers.
 
-The base run — :data:`SMALL_CONFIG` through ``snakemake -j2 all`` — is what most workflow
-tests inspect or copy (``base_run`` in tests/test_workflow.py). It starts in the background
-when the first test of a run that selects one of those tests is set up (the first process to
-get there starts it; the others find it started), so the other tests run meanwhile, and each
-test that needs it waits for it to finish. Its first job, ``warm_numba``, compiles the numba
-kernels into the session's cache (NUMBA_CACHE_DIR, tests/conftest.py), the main kernel and
-the orbit kernel in two processes at once: every test process waits for that job before its
-first test, so the kernels compile once per run and no two processes compile them at once.
+- The numba warm-up (:func:`kernel_warm_up`): the pipeline's ``warm_numba`` compiles the main
+  kernel and the orbit kernel into the session's cache (NUMBA_CACHE_DIR, tests/conftest.py),
+  in two processes at once. A run of several test modules starts it with its first test,
+  and every test process waits for it before its first test: the kernels compile once per
+  run, two at a time, and every other process (the in-process tests, Snakemake's jobs, fresh
+  interpreters) loads them.
+- The base run (:data:`SHARED_RUNS`): :data:`SMALL_CONFIG` through ``snakemake -j2 all``,
+  what most workflow tests inspect or copy (``base_run`` in tests/test_workflow.py). It
+  starts in the background once the kernels are compiled, if the run selects one of those
+  tests, and each of them waits for it to finish; the other tests run meanwhile.
 
-The run is owned by the pytest run that started it: it is stopped (its process group killed)
-if that run ends first, e.g. on Ctrl-C.
+The first process to get there starts each (the others find it started). A run is owned by
+the pytest run that started it: it is stopped (its process group killed) if that pytest run
+ends first, e.g. on Ctrl-C.
 """
 
 from __future__ import annotations
@@ -78,50 +81,67 @@ def owner_pid() -> int:
     return os.getppid() if os.environ.get("PYTEST_XDIST_WORKER") else os.getpid()
 
 
-class SharedRun:
-    """One ``snakemake`` run in ``root/name`` that any test process of the run can start and wait for."""
+class Background:
+    """A command in ``root/name`` that any test process of the run can start (once) and wait for."""
 
-    def __init__(self, root: Path, name: str, config: dict, *args: str):
+    def __init__(self, root: Path, name: str, cmd: list[str]):
         self.workdir = root / name
-        self.config, self.args = config, args
+        self.cmd = cmd
         self._started = root / f"{name}.started"
         self._status = root / f"{name}.status"
         self._log = root / f"{name}.log"
 
+    def prepare(self) -> None:
+        self.workdir.mkdir(parents=True, exist_ok=True)
+
     def start_once(self) -> None:
-        """Start the run unless a process of this pytest run already has."""
+        """Start the command unless a process of this pytest run already has."""
         try:
             fd = os.open(self._started, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
         except FileExistsError:
             return
         os.close(fd)
-        write_config(self.workdir, self.config)
-        cmd = [sys.executable, "-m", "snakemake", "-s", str(SNAKEFILE), *self.args]
-        subprocess.Popen([sys.executable, "-c", _RUNNER, str(self._status), str(self._log), str(owner_pid()), *cmd],
-                         cwd=self.workdir, env=snakemake_env(), stdin=subprocess.DEVNULL,
+        self.prepare()
+        subprocess.Popen([sys.executable, "-c", _RUNNER, str(self._status), str(self._log), str(owner_pid()),
+                          *self.cmd], cwd=self.workdir, env=snakemake_env(), stdin=subprocess.DEVNULL,
                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
 
-    def _wait(self, done) -> None:
-        if not self._started.exists():
-            self.start_once()
+    def wait(self) -> int:
+        """Its exit status, once it has ended (it is started if no process has yet)."""
+        self.start_once()
         deadline = time.monotonic() + TIMEOUT_S
-        while not (done() or self._status.exists()):
+        while not self._status.exists():
             if time.monotonic() > deadline:
-                raise AssertionError(f"{self.workdir}: not finished after {TIMEOUT_S} s")
+                raise AssertionError(f"{self.workdir}: {' '.join(self.cmd)} not finished after {TIMEOUT_S} s")
             time.sleep(0.1)
+        return int(self._status.read_text())
 
-    def wait_for_kernels(self) -> None:
-        """Until the run's warm_numba job has compiled the kernels (or the run has ended)."""
-        self._wait(lambda: any((self.workdir / "results" / "store" / "numba").glob("*.done")))
+    def log_tail(self, n: int = 6000) -> str:
+        return self._log.read_text()[-n:]
+
+
+def kernel_warm_up(root: Path) -> Background:
+    """The pipeline's own warm-up (``warm_numba``): the main and the orbit kernel, in two processes at once."""
+    code = "from coatgear.stages.dynamics import warm_numba; warm_numba()"
+    return Background(root, "numba_warm_up", [sys.executable, "-c", code])
+
+
+class SharedRun(Background):
+    """``snakemake`` of *config* in ``root/name``, started once per pytest run."""
+
+    def __init__(self, root: Path, name: str, config: dict, *args: str):
+        super().__init__(root, name, [sys.executable, "-m", "snakemake", "-s", str(SNAKEFILE), *args])
+        self.config, self.args = config, args
+
+    def prepare(self) -> None:
+        write_config(self.workdir, self.config)
 
     def result(self) -> Path:
         """The finished run's directory; an AssertionError with the end of its log if it failed."""
-        self._wait(lambda: False)
-        rc = int(self._status.read_text())
+        rc = self.wait()
         if rc != 0:
-            log = self._log.read_text()
             raise AssertionError(f"snakemake {' '.join(self.args)} in {self.workdir} failed (exit {rc}):\n"
-                                 f"{log[-6000:]}")
+                                 f"{self.log_tail()}")
         return self.workdir
 
 
