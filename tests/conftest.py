@@ -140,5 +140,6 @@ def shared_runs(request, tmp_path_factory):
 @pytest.fixture(scope="session")
 def numba_cache():
     """The session's numba cache (this process's ``NUMBA_CACHE_DIR``), for the subprocess runs:
-    the kernels compile once per test run, in whichever process needs them first."""
+    the kernels compile once per test run (the warm-up of ``shared_runs``, or in a small run
+    in whichever process needs them first) and load everywhere else."""
     return os.environ["NUMBA_CACHE_DIR"]
