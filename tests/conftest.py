@@ -2,13 +2,43 @@
 
 The synthetic table keeps the dynamics tests independent of the stiffness
 model; the end-to-end tests use the built-in model.
+
+One numba cache and one parsed-import cache for the whole test run (see ``numba_cache``), and
+the pipeline runs that several tests share (tests/shared_runs.py), in one process or over
+pytest-xdist's workers.
 """
 
-import numpy as np
-import pytest
+import os
+import shutil
+import tempfile
+import warnings
 
-from coatgear.geometry import GearPairSpec, mesh_geometry
-from coatgear.stiffness.table import pair_positions_m, phase_grid, table_from_pair_curve, table_from_pairs
+# Set before anything imports numba or coatgear.dynamics: njit(cache=True) fixes its cache
+# locator when the kernel module is imported. The kernels this process compiles (the
+# in-process tests) and those of every subprocess (Snakemake jobs, fresh interpreters)
+# go to and load from the same folder, so each compiles once per test run. A fresh folder
+# per run: numba's index checks only the source file of each kernel, not what it inlines
+# from other files, so a cache kept between runs could run yesterday's code. A run given
+# COATGEAR_TEST_SESSION_DIR uses (and keeps) that folder instead: test processes started
+# by this one (pytest-xdist's workers) inherit it, and CI's two test steps share one, on
+# the same checkout.
+_OWN_SESSION_DIR = not os.environ.get("COATGEAR_TEST_SESSION_DIR")
+if _OWN_SESSION_DIR:
+    os.environ["COATGEAR_TEST_SESSION_DIR"] = tempfile.mkdtemp(prefix="coatgear-tests-")
+_SESSION_CACHE = os.environ["COATGEAR_TEST_SESSION_DIR"]
+os.environ["NUMBA_CACHE_DIR"] = os.path.join(_SESSION_CACHE, "numba")
+# The code hash's parsed imports, keyed by the sha256 of each module's source (content-
+# addressed, so sharing is exact): each Snakemake call in a fresh directory would otherwise
+# parse every module again (about 1.5 s a call).
+os.environ["COATGEAR_CACHE_DIR"] = os.path.join(_SESSION_CACHE, "coatgear")
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from shared_runs import SHARED_RUNS, kernel_warm_up  # noqa: E402
+
+from coatgear.geometry import GearPairSpec, mesh_geometry  # noqa: E402
+from coatgear.stiffness.table import (  # noqa: E402
+    pair_positions_m, phase_grid, table_from_pair_curve, table_from_pairs)
 
 
 @pytest.fixture(scope="session")
@@ -45,7 +75,71 @@ def smooth_table(paper_geometry):
     return synthetic_table(paper_geometry)
 
 
+# A run of this many test modules compiles the kernels before its first test (shared_runs below);
+# a smaller one compiles them where a test first needs them.
+BROAD_RUN_MODULES = 5
+
+
+@pytest.hookimpl(tryfirst=True)  # before pytest-xdist's own hook reads the groups
+def pytest_collection_modifyitems(config, items):
+    """Groups and order for pytest-xdist (``--dist loadgroup --no-loadscope-reorder``).
+
+    Each module's tests form one group, run by one worker (its module fixtures are computed
+    once), except the workflow tests: each runs a pipeline of its own or works on a copy of
+    the shared base run, so each is a group of its own and they spread over the workers.
+    The workers take the groups in this order: those with a ``slow`` test first, so that no
+    long test is left for the end, then the others; in each, first those that need no shared
+    run (which is running meanwhile), then those that do. Without xdist the same order applies.
+    """
+    groups: dict[str, list] = {}
+    for item in items:
+        mark = item.get_closest_marker("xdist_group")
+        if mark is None:
+            name = item.nodeid if item.module.__name__ == "test_workflow" else item.module.__name__
+            item.add_marker(pytest.mark.xdist_group(name))
+        else:
+            name = mark.args[0] if mark.args else mark.kwargs.get("name", "default")
+        groups.setdefault(name, []).append(item)
+
+    def rank(group):
+        needs_shared_run = any(name in item.fixturenames for item in group for name in SHARED_RUNS)
+        return not any(item.get_closest_marker("slow") for item in group), needs_shared_run
+
+    items[:] = [item for group in sorted(groups.values(), key=rank) for item in group]  # a stable sort
+
+
+def pytest_unconfigure(config):
+    if _OWN_SESSION_DIR:
+        shutil.rmtree(_SESSION_CACHE, ignore_errors=True)
+
+
+@pytest.fixture(scope="session", autouse=True)
+def shared_runs(request, tmp_path_factory):
+    """The shared runs (tests/shared_runs.py), in a folder all processes of this pytest run see.
+
+    A run of several test modules (or of a test of a shared run) compiles the numba kernels
+    first, in the background, and this process waits for that before its first test: the
+    kernels are then loaded from the session's cache, not compiled again here. Then the
+    shared runs its tests need start, in the background (their tests wait for them).
+    """
+    root = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        root = root.parent  # the controller's basetemp: one per pytest run, above the workers'
+    items = request.session.items
+    runs = {name: make(root) for name, make in SHARED_RUNS.items()}
+    wanted = [run for name, run in runs.items() if any(name in item.fixturenames for item in items)]
+    if wanted or len({item.module.__name__ for item in items}) >= BROAD_RUN_MODULES:
+        warm_up = kernel_warm_up(root)
+        if warm_up.wait() != 0:  # the kernel tests fail with their own errors
+            warnings.warn(f"the numba warm-up failed:\n{warm_up.log_tail(3000)}")
+    for run in wanted:
+        run.start_once()
+    return runs
+
+
 @pytest.fixture(scope="session")
-def numba_cache(tmp_path_factory):
-    """One numba cache for every Snakemake run of the session: the kernels compile once."""
-    return str(tmp_path_factory.mktemp("numba_cache"))
+def numba_cache():
+    """The session's numba cache (this process's ``NUMBA_CACHE_DIR``), for the subprocess runs:
+    the kernels compile once per test run (the warm-up of ``shared_runs``, or in a small run
+    in whichever process needs them first) and load everywhere else."""
+    return os.environ["NUMBA_CACHE_DIR"]
