@@ -49,6 +49,20 @@ include: "workflow/rules/report.smk"
 include: "workflow/rules/integrity.smk"
 
 
+# A local run forks its script jobs from one warm interpreter (coatgear.stages.jobserver;
+# COATGEAR_NO_JOB_SERVER=1 starts each cold); the hooks run only when there are jobs to run.
+onstart:
+    start_job_server()
+
+
+onsuccess:
+    stop_job_server()
+
+
+onerror:
+    stop_job_server()
+
+
 rule all:
     default_target: True
     input:

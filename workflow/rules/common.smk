@@ -89,3 +89,26 @@ def sweep_figure_outputs(name):
         for figure, stem, title in sweep_figures(name, spec)
         for ext in FIGURE_FORMATS
     ]
+
+
+# The job server (coatgear.stages.jobserver): script jobs of a local run without per-rule
+# software environments fork from one warm interpreter instead of each starting cold.
+_JOB_SERVERS = []
+
+
+def start_job_server():
+    """Start the job server for this run's script jobs (a local run with no --sdm only)."""
+    from coatgear.stages import jobserver
+
+    if workflow.remote_exec or workflow.subprocess_exec or not workflow.local_exec:
+        return  # jobs on a cluster (or a job's own Snakemake there): each starts cold
+    if getattr(getattr(workflow, "deployment_settings", None), "deployment_method", None):
+        return  # conda, apptainer or env-modules: a job runs in its own software, not ours
+    server = jobserver.start()
+    if server is not None:
+        _JOB_SERVERS.append(server)
+
+
+def stop_job_server():
+    while _JOB_SERVERS:
+        _JOB_SERVERS.pop().stop()

@@ -1,10 +1,10 @@
 """Snakemake adapter: every figure of one continuation sweep."""
 from pathlib import Path
 
-from coatgear.stages.continuation_figures import run_figures
-from coatgear.stages.job import run_script_job
+from coatgear.stages.jobserver import script_job
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
-run_script_job(sm.log[0], run_figures, sm.params.name, sm.params.spec, sm.input.branches, sm.input.bifurcations,
-               sm.input.compare[0] if sm.input.compare else None, sm.params.context, Path(sm.output[0]).parent,
-               title=f"figures of continuation sweep {sm.params.name}")
+script_job(sm.log[0], "coatgear.stages.continuation_figures:run_figures",
+           sm.params.name, sm.params.spec, sm.input.branches, sm.input.bifurcations,
+           sm.input.compare[0] if sm.input.compare else None, sm.params.context, Path(sm.output[0]).parent,
+           title=f"figures of continuation sweep {sm.params.name}")

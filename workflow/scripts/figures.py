@@ -1,9 +1,8 @@
 """Snakemake adapter: every case figure of the catalogue."""
 from pathlib import Path
 
-from coatgear.stages.figures import run_case_figures
-from coatgear.stages.job import run_script_job
+from coatgear.stages.jobserver import script_job
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
-run_script_job(sm.log[0], run_case_figures, sm.params.cases, sm.params.reference, sm.input.summary,
-               Path(sm.output[0]).parent, title="case figures")
+script_job(sm.log[0], "coatgear.stages.figures:run_case_figures",
+           sm.params.cases, sm.params.reference, sm.input.summary, Path(sm.output[0]).parent, title="case figures")

@@ -2,14 +2,13 @@
 from pathlib import Path
 
 from coatgear.figures.catalog import FE_VALIDATION_FIGURES
-from coatgear.stages.job import run_script_job
-from coatgear.stages.report import run_report
+from coatgear.stages.jobserver import script_job
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 fe_titles = {f"{f.stem}.png": f.title for f in FE_VALIDATION_FIGURES}
 fe_figures = [(png, fe_titles[Path(png).name]) for png in getattr(sm.input, "fe_figures", [])]
-run_script_job(sm.log[0], run_report, sm.input.summary, [tuple(f) for f in sm.params.figures],
-               dict(sm.params.sweep_points), sm.params.reference, sm.params.provenance, sm.output.html,
-               sm.output.claims, title="report",
-               fe_comparison=getattr(sm.input, "fe_comparison", None), fe_figures=fe_figures,
-               sweep_references=dict(sm.params.sweep_references))
+script_job(sm.log[0], "coatgear.stages.report:run_report", sm.input.summary, [tuple(f) for f in sm.params.figures],
+           dict(sm.params.sweep_points), sm.params.reference, sm.params.provenance, sm.output.html,
+           sm.output.claims, title="report",
+           fe_comparison=getattr(sm.input, "fe_comparison", None), fe_figures=fe_figures,
+           sweep_references=dict(sm.params.sweep_references))

@@ -1,9 +1,8 @@
 """Snakemake adapter: integrate the 6-DOF model for one dynamics key."""
-from coatgear.stages.dynamics import run_dynamics
-from coatgear.stages.job import run_script_job
+from coatgear.stages.jobserver import script_job
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 outputs = {name: sm.output[name] for name in ("response", "periods", "section")}
-run_script_job(sm.log[0], run_dynamics, sm.params.spec, sm.wildcards.dkey, sm.input.stiffness, outputs,
-               cases=str(sm.params.cases), title=f"simulate {sm.params.cases}",
-               facts={"key": sm.wildcards.dkey, "stiffness": sm.input.stiffness})
+script_job(sm.log[0], "coatgear.stages.dynamics:run_dynamics",
+           sm.params.spec, sm.wildcards.dkey, sm.input.stiffness, outputs, cases=str(sm.params.cases),
+           title=f"simulate {sm.params.cases}", facts={"key": sm.wildcards.dkey, "stiffness": sm.input.stiffness})

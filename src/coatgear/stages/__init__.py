@@ -3,7 +3,9 @@
 Each stage reads its inputs, calls the library, and writes Parquet (or figures,
 or the report) atomically, with its key and resolved parameters in the metadata.
 The Snakemake adapters in ``workflow/scripts/`` call them through
-:func:`coatgear.stages.job.run_script_job`; they are just as usable without Snakemake.
+:func:`coatgear.stages.jobserver.script_job` (forked from the job server of a local run, else
+:func:`coatgear.stages.job.run_script_job` in the script's own process); they are just as
+usable without Snakemake.
 
 - :mod:`.stiffness` — one normalised mesh-stiffness table per stiffness key;
 - :mod:`.dynamics` — one response per dynamics key (and the numba warm-up);

@@ -1,0 +1,449 @@
+"""Script jobs forked from one warm interpreter instead of each starting cold.
+
+A ``snakemake -j2 all`` runs about twenty script jobs. Started cold, each pays the
+interpreter, numpy, pandas and pyarrow, and then numba (with its compiler's registries)
+or matplotlib: 1–2.5 CPU-s before its own work, most of the cold run's CPU outside the
+kernels' compile. With the fork server the Snakefile starts for a local run (its
+``onstart``), a job is instead forked from a server process that has already imported
+what jobs of its stage imported before; the job still runs in a process of its own, in
+the job's working directory, environment and standard streams, and calls the same stage
+function as before: outputs, logs and exit codes are the same, byte for byte.
+
+- **Client** (:func:`script_job`, what every ``workflow/scripts/*.py`` adapter calls): if
+  ``$COATGEAR_JOB_SERVER`` names a server of this same Python environment and host, send it
+  the stage (``"module:function"``), its arguments and this process's stdin, stdout and
+  stderr, wait for the job's exit status and end with it. Otherwise (no server: a cluster
+  node, ``--sdm conda``, a job started by hand) run the stage here, as
+  :func:`coatgear.stages.job.run_script_job`.
+- **Server** (:func:`serve`, a child of the Snakemake process): for each request, import
+  the modules earlier jobs of the same stage module imported (so only the first job of a
+  stage pays them), fork, and let the child run the job: :func:`coatgear.stages.job.run_job`
+  with the client's streams, directory and environment. The child reports its exit status
+  to the client and its newly imported modules to the server. A child whose client ends
+  (the job cancelled or killed) ends with everything it started. The server ends when the
+  Snakemake process that started it stops it (``onsuccess``/``onerror``) or ends.
+
+Every child is reaped by the server and the server by Snakemake, so their CPU time is in
+Snakemake's (and ``benchmarks/bench_workflow.py``'s) count. No module here shapes an
+output, and no stage module imports this one, so it is in no stage's code hash.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import socket
+import struct
+import sys
+
+ENV = "COATGEAR_JOB_SERVER"
+DISABLE_ENV = "COATGEAR_NO_JOB_SERVER"  # set (non-empty) to run every script job in its own cold process
+# what Snakemake sets for a job of `threads: 1` (every coatgear rule), for the server and so every job
+THREAD_ENV = ("OMP_NUM_THREADS", "GOTO_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
+              "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS")
+_HEADER = struct.Struct("!I")
+_STATUS = struct.Struct("!i")
+
+
+# --------------------------------------------------------------------------- client
+def resolve(ref: str):
+    """The function a ``"package.module:function"`` reference names."""
+    import importlib
+
+    module, _, name = ref.partition(":")
+    return getattr(importlib.import_module(module), name)
+
+
+def plain(value):
+    """*value* with Snakemake's str and list subclasses (file names, named lists) as str, list, dict.
+
+    So a job's arguments unpickle without Snakemake, and a stage sees the same values in or
+    out of the server.
+    """
+    if isinstance(value, str):
+        return str(value)
+    if isinstance(value, dict):
+        return {plain(k): plain(v) for k, v in value.items()}
+    if isinstance(value, tuple):
+        return tuple(plain(v) for v in value)
+    if isinstance(value, list):
+        return [plain(v) for v in value]
+    return value
+
+
+def script_job(log_path, fn_ref: str, *args, title: str, facts: dict | None = None, **kwargs):
+    """Run the stage *fn_ref* (``"module:function"``) as this script job, then end the process.
+
+    Through the job server when one serves this environment, else here (as
+    :func:`coatgear.stages.job.run_script_job`); the exit status is the job's either way.
+    """
+    log_path, args, kwargs, facts = str(log_path), plain(args), plain(kwargs), plain(facts)
+    status = _submit({"fn": fn_ref, "log": log_path, "args": args, "kwargs": kwargs, "title": title,
+                      "facts": facts})
+    if status is None:
+        from .job import run_script_job
+
+        run_script_job(log_path, resolve(fn_ref), *args, title=title, facts=facts, **kwargs)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)
+
+
+def _server_address() -> dict | None:
+    text = os.environ.get(ENV)
+    if not text or os.environ.get(DISABLE_ENV):
+        return None
+    try:
+        info = json.loads(text)
+    except ValueError:
+        return None
+    same = (info.get("host") == socket.gethostname() and info.get("prefix") == sys.prefix
+            and info.get("executable") == sys.executable)
+    return info if same else None
+
+
+def _submit(request: dict) -> int | None:
+    """The job's exit status from the server, or None if no server took it (then run it here)."""
+    import pickle
+
+    info = _server_address()
+    if info is None or not hasattr(socket, "send_fds"):
+        return None
+    fds = [fd for fd in (0, 1, 2) if _is_open(fd)]
+    request = {**request, "cwd": os.getcwd(), "env": dict(os.environ), "path": list(sys.path),
+               "fds": [fd for fd in (0, 1, 2) if fd in fds]}
+    try:
+        payload = pickle.dumps(request, protocol=pickle.HIGHEST_PROTOCOL)
+    except Exception:  # an argument that does not pickle: run here
+        return None
+    header = json.dumps({"module": request["fn"].partition(":")[0], "size": len(payload)}).encode()
+    sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    try:
+        sock.settimeout(30)
+        sock.connect(info["socket"])
+        socket.send_fds(sock, [_HEADER.pack(len(header)) + header], fds)
+        sock.sendall(payload)
+        sock.settimeout(None)
+    except OSError:
+        sock.close()
+        return None
+    # from here on the job is the server's: wait for its status
+    data = b""
+    try:
+        while len(data) < _STATUS.size:
+            chunk = sock.recv(_STATUS.size - len(data))
+            if not chunk:
+                break
+            data += chunk
+    except OSError:
+        pass
+    if len(data) < _STATUS.size:
+        sys.stderr.write(f"coatgear: {request['title']}: the job server's process for this job ended "
+                         "without an exit status\n")
+        return 1
+    return _STATUS.unpack(data)[0]
+
+
+def _is_open(fd: int) -> bool:
+    try:
+        os.fstat(fd)
+        return True
+    except OSError:
+        return False
+
+
+# --------------------------------------------------------------------------- server side
+class JobServer:
+    """The server process as the Snakemake process holds it (:func:`start`, :meth:`stop`)."""
+
+    def __init__(self, proc, folder: str):
+        self.proc, self.folder = proc, folder
+
+    def stop(self, timeout: float = 30.0) -> None:
+        """End the server (it reaps its jobs first) and wait for it, so its CPU time is counted."""
+        import shutil
+        import subprocess
+
+        if self.proc.poll() is None:
+            self.proc.terminate()
+            try:
+                self.proc.wait(timeout)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        os.environ.pop(ENV, None)
+        shutil.rmtree(self.folder, ignore_errors=True)
+
+
+def start() -> JobServer | None:
+    """Start a server for this process's script jobs and announce it in ``$COATGEAR_JOB_SERVER``.
+
+    None (and nothing started) where forking is not the platform's way or it is switched off
+    with ``$COATGEAR_NO_JOB_SERVER``. The listening socket is bound here, in a private
+    folder, so a job that starts before the server has finished starting just waits.
+    """
+    import atexit
+    import subprocess
+    import tempfile
+
+    if os.environ.get(DISABLE_ENV) or not sys.platform.startswith("linux") or not hasattr(socket, "send_fds"):
+        return None
+    folder = tempfile.mkdtemp(prefix="coatgear-jobs-")
+    path = os.path.join(folder, "socket")
+    listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    listener.bind(path)
+    listener.listen(64)
+    env = {**os.environ, **{k: "1" for k in THREAD_ENV}}
+    env.pop(ENV, None)
+    proc = subprocess.Popen([sys.executable, "-m", "coatgear.stages.jobserver", str(listener.fileno()),
+                             str(os.getpid())], env=env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                            pass_fds=[listener.fileno()])
+    listener.close()
+    os.environ[ENV] = json.dumps({"socket": path, "host": socket.gethostname(), "prefix": sys.prefix,
+                                  "executable": sys.executable, "pid": proc.pid})
+    server = JobServer(proc, folder)
+    atexit.register(server.stop)
+    return server
+
+
+class _Child:
+    def __init__(self, module: str, report: int):
+        self.module, self.report, self.data = module, report, bytearray()
+
+
+def serve(listen_fd: int, parent_pid: int) -> None:
+    """The server's loop: fork a child per request until stopped or the parent has gone."""
+    import select
+    import signal
+
+    stopping = []
+    signal.signal(signal.SIGTERM, lambda *_: stopping.append(True))
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is Snakemake's to handle; it then stops us
+    listener = socket.socket(fileno=listen_fd)
+    learned: dict[str, list[str]] = {}  # stage module -> modules its last job imported
+    children: dict[int, _Child] = {}
+    while not stopping and os.getppid() == parent_pid:
+        watched = [listener] + [c.report for c in children.values() if c.report >= 0]
+        try:
+            ready, _, _ = select.select(watched, [], [], 1.0)
+        except InterruptedError:
+            ready = []
+        for fd in ready:
+            if fd is not listener:
+                _drain(next(c for c in children.values() if c.report == fd))
+        _reap(children, learned, block=False)
+        if listener in ready and not stopping:
+            try:
+                conn, _ = listener.accept()
+            except OSError:
+                continue
+            try:
+                _accept(conn, listener, children, learned)
+            except Exception as exc:  # a request that could not be read: its client falls back or fails
+                sys.stderr.write(f"coatgear: job server: request refused: {exc!r}\n")
+            finally:
+                conn.close()
+    listener.close()
+    _stop_children(children, learned)
+
+
+def _accept(conn: socket.socket, listener: socket.socket, children: dict, learned: dict) -> None:
+    conn.settimeout(10)
+    data, fds, _, _ = socket.recv_fds(conn, 65536, 3)
+    try:
+        while len(data) < _HEADER.size or len(data) < _HEADER.size + _HEADER.unpack_from(data)[0]:
+            chunk = conn.recv(65536)
+            if not chunk:
+                raise ConnectionError("the client left before its request was read")
+            data += chunk
+        size = _HEADER.unpack_from(data)[0]
+        header = json.loads(data[_HEADER.size:_HEADER.size + size])
+        rest = data[_HEADER.size + size:]
+        module = header["module"]
+        _preload(learned.get(module, ()))
+        report_r, report_w = os.pipe()
+        pid = os.fork()
+        if pid == 0:  # the job
+            code = 70
+            try:
+                others = [listener.fileno(), report_r] + [c.report for c in children.values() if c.report >= 0]
+                code = _child(conn, fds, report_w, others, header, rest)
+            finally:
+                os._exit(code)
+        os.close(report_w)
+        children[pid] = _Child(module, report_r)
+    finally:
+        for fd in fds:
+            os.close(fd)
+
+
+def _drain(child: _Child) -> None:
+    chunk = os.read(child.report, 65536)
+    if chunk:
+        child.data += chunk
+    else:
+        os.close(child.report)
+        child.report = -1
+
+
+def _reap(children: dict, learned: dict, block: bool) -> None:
+    while children:
+        try:
+            pid, _ = os.waitpid(-1, 0 if block else os.WNOHANG)
+        except ChildProcessError:
+            children.clear()
+            return
+        if pid == 0:
+            return
+        child = children.pop(pid, None)
+        if child is None:
+            continue
+        while child.report >= 0:
+            _drain(child)
+        try:
+            learned[child.module] = json.loads(bytes(child.data)) if child.data else learned.get(child.module, [])
+        except ValueError:
+            pass
+        if block:
+            return
+
+
+def _stop_children(children: dict, learned: dict) -> None:
+    """Reap the jobs still running (none after a successful run); kill them if they do not end soon."""
+    import signal
+    import time
+
+    deadline = time.monotonic() + 5.0
+    while children and time.monotonic() < deadline:
+        _reap(children, learned, block=False)
+        time.sleep(0.05)
+    for pid in list(children):
+        try:
+            os.killpg(pid, signal.SIGKILL)
+        except OSError:
+            pass
+    while children:
+        _reap(children, learned, block=True)
+
+
+_NUMBA_READY = []
+
+
+def _preload(modules) -> None:
+    """Import, in the server, what the last job of the same stage module imported."""
+    import contextlib
+    import importlib
+    import warnings
+
+    missing = [m for m in modules if m not in sys.modules]
+    if not missing:
+        return
+    with open(os.devnull, "w") as quiet, contextlib.redirect_stdout(quiet), contextlib.redirect_stderr(quiet), \
+            warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for name in missing:
+            if name in sys.modules:
+                continue
+            try:
+                importlib.import_module(name)
+            except BaseException:  # a module that imports only in its job's context: the job imports it
+                pass
+        if "numba.core.registry" in sys.modules and not _NUMBA_READY:
+            # what numba's first compile or cache load of a process does: its target's registries
+            try:
+                from numba.core.registry import cpu_target
+
+                cpu_target.typing_context.refresh()
+                cpu_target.target_context.refresh()
+                _NUMBA_READY.append(True)
+            except Exception:
+                pass
+
+
+def _child(conn: socket.socket, fds: list[int], report_w: int, others: list[int], header: dict,
+           rest: bytes) -> int:
+    """Run one job in the forked process; its exit status."""
+    import pickle
+    import signal
+    import tempfile
+    import threading
+
+    os.setpgid(0, 0)  # its own group: the watchdog ends the job and everything it started
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    for fd in others:
+        os.close(fd)
+    before = set(sys.modules)
+    conn.settimeout(None)
+    data = bytearray(rest)
+    while len(data) < header["size"]:
+        chunk = conn.recv(max(65536, header["size"] - len(data)))
+        if not chunk:
+            return 1  # the client left before sending its job
+        data += chunk
+    req = pickle.loads(bytes(data))
+    for target, fd in zip(req["fds"], fds):
+        os.dup2(fd, target)
+        os.close(fd)
+    os.chdir(req["cwd"])
+    os.environ.clear()
+    os.environ.update(req["env"])
+    sys.path[:] = req["path"]
+    tempfile.tempdir = None
+    done = threading.Event()
+
+    def watchdog():  # the client never sends more: end of file means it has gone (cancelled, killed)
+        try:
+            while conn.recv(1):
+                pass
+        except OSError:
+            pass
+        if not done.is_set():
+            os.killpg(0, signal.SIGKILL)
+
+    threading.Thread(target=watchdog, daemon=True).start()
+    code = _run(req)
+    done.set()
+    try:
+        report = json.dumps([m for m in list(sys.modules) if m not in before and not m.startswith("__")])
+        view = memoryview(report.encode())
+        while view:
+            view = view[os.write(report_w, view):]
+        os.close(report_w)
+    except OSError:
+        pass
+    try:
+        conn.sendall(_STATUS.pack(code))
+    except OSError:
+        pass
+    return code
+
+
+def _run(req: dict) -> int:
+    """:func:`coatgear.stages.job.run_job` as a script job runs it; the exit status a script's would be."""
+    import logging
+    import traceback
+
+    try:
+        from .job import run_job
+
+        run_job(req["log"], resolve(req["fn"]), *req["args"], title=req["title"], facts=req["facts"],
+                **req["kwargs"])
+        code = 0
+    except SystemExit as exc:
+        if exc.code is None or isinstance(exc.code, int):
+            code = exc.code or 0
+        else:
+            sys.stderr.write(f"{exc.code}\n")
+            code = 1
+    except BaseException:
+        traceback.print_exc()
+        code = 1
+    logging.shutdown()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    return code
+
+
+if __name__ == "__main__":
+    serve(int(sys.argv[1]), int(sys.argv[2]))
