@@ -5,6 +5,7 @@ rule analyse:
         **{p: f"results/store/analysis/{{akey}}/{p}.parquet" for p in PRODUCTS},
     log:
         "results/logs/analyse/{akey}.log",
+    priority: 2
     conda:
         "../envs/compute.yaml"
     threads: 1
@@ -52,6 +53,7 @@ rule summary:
         report_table("results/summary.parquet", "summary", "Tables", "Cases", "summary of the cases"),
     log:
         "results/logs/summary.log",
+    priority: 2
     conda:
         "../envs/compute.yaml"
     threads: 1

@@ -11,6 +11,9 @@ from coatgear.config.codehash import source_hash
 from coatgear.figures.catalog import FIGURE_FORMATS, sweep_figures
 from coatgear.io import canonical_json
 from coatgear.stages.job import Annotation
+from coatgear.stages.snakemake_params import compare_params_without_pandas
+
+compare_params_without_pandas()  # a no-op rerun need not import pandas to compare job params
 
 
 def _plan():

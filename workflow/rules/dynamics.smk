@@ -4,6 +4,7 @@ rule warm_numba:
         touch(NUMBA_STAMP),
     log:
         "results/logs/warm_numba.log",
+    priority: 3  # the longest job, and every simulation waits for it
     conda:
         "../envs/compute.yaml"
     threads: 1
@@ -25,6 +26,7 @@ rule simulate:
         **{w: f"results/store/dynamics/{{dkey}}/{w}.parquet" for w in DYNAMICS_PRODUCTS},
     log:
         "results/logs/simulate/{dkey}.log",
+    priority: 2  # the cases' chain to the case figures (the longest job after the warm-up) first
     conda:
         "../envs/compute.yaml"
     threads: 1

@@ -6,6 +6,7 @@ rule figures:
         case_figure_outputs(),
     log:
         "results/logs/figures.log",
+    priority: 2
     conda:
         "../envs/figures.yaml"
     threads: 1

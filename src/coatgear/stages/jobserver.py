@@ -260,7 +260,7 @@ def _accept(conn: socket.socket, listener: socket.socket, children: dict, learne
         header = json.loads(data[_HEADER.size:_HEADER.size + size])
         rest = data[_HEADER.size + size:]
         module = header["module"]
-        _preload(learned.get(module, ()))
+        _preload(_static_imports(module) + learned.get(module, []))
         report_r, report_w = os.pipe()
         pid = os.fork()
         if pid == 0:  # the job
@@ -327,12 +327,47 @@ def _stop_children(children: dict, learned: dict) -> None:
 
 
 _NUMBA_READY = []
+_STATIC: dict[str, list[str]] = {}
+
+
+def _static_imports(module: str) -> list[str]:
+    """*module* and every module its source imports, in any function too (from its syntax tree).
+
+    A stage imports its libraries inside its functions, so a job loads only what it runs; the
+    server imports them before forking the stage's first job, so that job does not import
+    them itself and the server does not import them a second time for the next one.
+    """
+    if module not in _STATIC:
+        import ast
+        import importlib.util
+
+        found = [module]
+        try:
+            spec = importlib.util.find_spec(module)
+            tree = ast.parse(open(spec.origin, "rb").read())
+        except Exception:
+            tree = None
+        package = module.rpartition(".")[0]
+        for node in ast.walk(tree) if tree is not None else ():
+            if isinstance(node, ast.Import):
+                found += [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.module != "__future__":
+                if node.level:
+                    base = package.rsplit(".", node.level - 1)[0] if node.level > 1 else package
+                    target = f"{base}.{node.module}" if node.module else base
+                else:
+                    target = node.module
+                found.append(target)
+                found += [f"{target}.{a.name}" for a in node.names if a.name != "*"]  # submodules among them
+        _STATIC[module] = list(dict.fromkeys(found))
+    return _STATIC[module]
 
 
 def _preload(modules) -> None:
-    """Import, in the server, what the last job of the same stage module imported."""
+    """Import, in the server, what a stage's jobs import: its own imports and its last job's."""
     import contextlib
     import importlib
+    import importlib.util
     import warnings
 
     missing = [m for m in modules if m not in sys.modules]
@@ -345,7 +380,8 @@ def _preload(modules) -> None:
             if name in sys.modules:
                 continue
             try:
-                importlib.import_module(name)
+                if importlib.util.find_spec(name) is not None:  # a name imported from a module: no module
+                    importlib.import_module(name)
             except BaseException:  # a module that imports only in its job's context: the job imports it
                 pass
         if "numba.core.registry" in sys.modules and not _NUMBA_READY:
