@@ -136,7 +136,7 @@ def test_the_server_stops_with_its_run_and_when_its_parent_ends(tmp_path):
     finally:
         if saved is not None:
             os.environ[jobserver.ENV] = saved
-    code = ("import json, os; from coatgear.stages import jobserver; s = jobserver.start(); "
+    code = ("import os; from coatgear.stages import jobserver; s = jobserver.start(); "
             "print(s.proc.pid, flush=True); os._exit(0)")  # its parent ends without stopping it
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert _gone(int(out.stdout), 10), "the server outlived the process that started it"
@@ -162,3 +162,16 @@ def test_arguments_lose_snakemakes_str_and_list_subclasses():
     value = jobserver.plain({"a": Namedlist([IOFile("x.parquet")]), "b": (IOFile("y"), 1.5), "c": None})
     assert value == {"a": ["x.parquet"], "b": ("y", 1.5), "c": None}
     assert type(value["a"]) is list and type(value["a"][0]) is str and type(value["b"][0]) is str
+
+
+def test_a_run_rule_hands_its_job_to_the_server_and_sees_its_failure(server, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    assert jobserver.run_in_server("c.log", "demo_stages:write", "out2.txt", "gathered", title="gather x")
+    assert (tmp_path / "out2.txt").read_text() == "gathered"
+    assert json.loads((tmp_path / "pids.json").read_text())["ppid"] == server.proc.pid
+    with pytest.raises(RuntimeError, match="gather y: the job failed"):
+        jobserver.run_in_server("d.log", "demo_stages:user_error", title="gather y")
+    monkeypatch.setenv(jobserver.DISABLE_ENV, "1")
+    assert not jobserver.run_in_server("e.log", "demo_stages:write", "out3.txt", "x", title="gather z")
+    assert not (tmp_path / "out3.txt").exists()  # not run: the caller runs it itself

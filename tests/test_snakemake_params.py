@@ -42,3 +42,33 @@ def test_with_pandas_imported_snakemakes_serialiser_applies():
     ours = _run("import pandas\nfrom coatgear.stages.snakemake_params import compare_params_without_pandas\n"
                 "compare_params_without_pandas()")
     assert ours["pandas"] and ours["out"] == _run("")["out"]
+
+
+STORE = """
+import json, sys
+import numpy as np
+from snakemake.iocontainers import Params, Snakemake
+from coatgear.stages.job import Annotation
+{patch}
+params = Params(fromdict={{"spec": '{{"a":1}}', "cases": Annotation("soft"), "grid": np.arange(3.0), "n": 2,
+                          "nested": {{"x": [1, 2]}}}})
+sm = object.__new__(Snakemake)
+sm._safely_store_params(params)
+print(json.dumps({{"values": [str(v) for v in sm._params_store], "names": repr(list(sm._params_store._get_names())),
+                  "types": {{str(k): v for k, v in sm._params_types.items()}}, "pandas": "pandas" in sys.modules}}))
+"""
+
+
+def test_a_script_jobs_params_are_stored_as_by_snakemake_without_pandas():
+    def run(patch):
+        proc = subprocess.run([sys.executable, "-c", STORE.format(patch=patch)], capture_output=True, text=True,
+                              timeout=120)
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        return json.loads(proc.stdout)
+
+    ours = run("from coatgear.stages.snakemake_params import compare_params_without_pandas\n"
+               "assert 'Snakemake._safely_store_params' in compare_params_without_pandas()")
+    theirs = run("")
+    assert theirs["pandas"] and not ours["pandas"]
+    assert ours["types"] == {"2": "np.ndarray"}
+    assert {k: v for k, v in ours.items() if k != "pandas"} == {k: v for k, v in theirs.items() if k != "pandas"}

@@ -16,8 +16,10 @@ function as before: outputs, logs and exit codes are the same, byte for byte.
   node, ``--sdm conda``, a job started by hand) run the stage here, as
   :func:`coatgear.stages.job.run_script_job`.
 - **Server** (:func:`serve`, a child of the Snakemake process): for each request, import
-  the modules earlier jobs of the same stage module imported (so only the first job of a
-  stage pays them), fork, and let the child run the job: :func:`coatgear.stages.job.run_job`
+  what the stage's module imports (read from its source), what the stage is known to import
+  deeper down (:data:`HINTS`) and what the stage's previous job imported, so a job rarely
+  imports anything itself and the server imports each module once; fork, and let the child
+  run the job: :func:`coatgear.stages.job.run_job`
   with the client's streams, directory and environment. The child reports its exit status
   to the client and its newly imported modules to the server. A child whose client ends
   (the job cancelled or killed) ends with everything it started. The server ends when the
@@ -89,6 +91,22 @@ def script_job(log_path, fn_ref: str, *args, title: str, facts: dict | None = No
     os._exit(status)
 
 
+def run_in_server(log_path, fn_ref: str, *args, title: str, facts: dict | None = None, **kwargs) -> bool:
+    """Run the stage *fn_ref* as a job forked from the server, for a caller that must not end (a ``run:`` rule).
+
+    True once the job has succeeded there; False if no server serves this process (run it
+    yourself); a failed job raises :class:`RuntimeError` (its message went to stderr, its
+    detail to its log).
+    """
+    status = _submit({"fn": fn_ref, "log": str(log_path), "args": plain(args), "kwargs": plain(kwargs),
+                      "title": title, "facts": plain(facts)})
+    if status is None:
+        return False
+    if status != 0:
+        raise RuntimeError(f"{title}: the job failed (exit status {status}); its log: {log_path}")
+    return True
+
+
 def _server_address() -> dict | None:
     text = os.environ.get(ENV)
     if not text or os.environ.get(DISABLE_ENV):
@@ -116,7 +134,7 @@ def _submit(request: dict) -> int | None:
         payload = pickle.dumps(request, protocol=pickle.HIGHEST_PROTOCOL)
     except Exception:  # an argument that does not pickle: run here
         return None
-    header = json.dumps({"module": request["fn"].partition(":")[0], "size": len(payload)}).encode()
+    header = json.dumps({"fn": request["fn"], "size": len(payload)}).encode()
     sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     try:
         sock.settimeout(30)
@@ -156,21 +174,22 @@ def _is_open(fd: int) -> bool:
 class JobServer:
     """The server process as the Snakemake process holds it (:func:`start`, :meth:`stop`)."""
 
-    def __init__(self, proc, folder: str):
-        self.proc, self.folder = proc, folder
+    def __init__(self, proc, folder: str, stop_fd: int):
+        self.proc, self.folder, self.stop_fd = proc, folder, stop_fd
 
     def stop(self, timeout: float = 30.0) -> None:
         """End the server (it reaps its jobs first) and wait for it, so its CPU time is counted."""
         import shutil
         import subprocess
 
-        if self.proc.poll() is None:
-            self.proc.terminate()
-            try:
-                self.proc.wait(timeout)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
+        if self.stop_fd >= 0:  # end of file on the server's pipe: it stops at once
+            os.close(self.stop_fd)
+            self.stop_fd = -1
+        try:
+            self.proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.proc.wait()
         os.environ.pop(ENV, None)
         shutil.rmtree(self.folder, ignore_errors=True)
 
@@ -180,7 +199,8 @@ def start() -> JobServer | None:
 
     None (and nothing started) where forking is not the platform's way or it is switched off
     with ``$COATGEAR_NO_JOB_SERVER``. The listening socket is bound here, in a private
-    folder, so a job that starts before the server has finished starting just waits.
+    folder, so a job that starts before the server has finished starting just waits. The
+    server stops when the pipe to it closes: :meth:`JobServer.stop`, or this process's end.
     """
     import atexit
     import subprocess
@@ -193,52 +213,52 @@ def start() -> JobServer | None:
     listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     listener.bind(path)
     listener.listen(64)
+    stop_r, stop_w = os.pipe()
+    os.set_inheritable(stop_w, False)
     env = {**os.environ, **{k: "1" for k in THREAD_ENV}}
     env.pop(ENV, None)
     proc = subprocess.Popen([sys.executable, "-m", "coatgear.stages.jobserver", str(listener.fileno()),
-                             str(os.getpid())], env=env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                            pass_fds=[listener.fileno()])
+                             str(stop_r)], env=env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                            pass_fds=[listener.fileno(), stop_r])
     listener.close()
+    os.close(stop_r)
     os.environ[ENV] = json.dumps({"socket": path, "host": socket.gethostname(), "prefix": sys.prefix,
                                   "executable": sys.executable, "pid": proc.pid})
-    server = JobServer(proc, folder)
+    server = JobServer(proc, folder, stop_w)
     atexit.register(server.stop)
     return server
 
 
 class _Child:
-    def __init__(self, module: str, report: int):
-        self.module, self.report, self.data = module, report, bytearray()
+    def __init__(self, fn: str, report: int):
+        self.fn, self.report, self.data = fn, report, bytearray()
 
 
-def serve(listen_fd: int, parent_pid: int) -> None:
-    """The server's loop: fork a child per request until stopped or the parent has gone."""
+def serve(listen_fd: int, stop_fd: int) -> None:
+    """The server's loop: fork a child per request until the pipe from its starter closes."""
     import select
     import signal
 
-    stopping = []
-    signal.signal(signal.SIGTERM, lambda *_: stopping.append(True))
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is Snakemake's to handle; it then stops us
     listener = socket.socket(fileno=listen_fd)
-    learned: dict[str, list[str]] = {}  # stage module -> modules its last job imported
+    learned: dict[str, list[str]] = {}  # stage ("module:function") -> modules its last job imported
     children: dict[int, _Child] = {}
-    while not stopping and os.getppid() == parent_pid:
-        watched = [listener] + [c.report for c in children.values() if c.report >= 0]
-        try:
-            ready, _, _ = select.select(watched, [], [], 1.0)
-        except InterruptedError:
-            ready = []
+    while True:
+        reports = {c.report: c for c in children.values() if c.report >= 0}
+        ready, _, _ = select.select([stop_fd, listener, *reports], [], [], 1.0)
+        if stop_fd in ready:  # stopped, or the starter has ended
+            break
         for fd in ready:
-            if fd is not listener:
-                _drain(next(c for c in children.values() if c.report == fd))
+            if fd in reports:
+                _drain(reports[fd], learned)
         _reap(children, learned, block=False)
-        if listener in ready and not stopping:
+        if listener in ready:
             try:
                 conn, _ = listener.accept()
             except OSError:
                 continue
             try:
-                _accept(conn, listener, children, learned)
+                _accept(conn, listener, stop_fd, children, learned)
             except Exception as exc:  # a request that could not be read: its client falls back or fails
                 sys.stderr.write(f"coatgear: job server: request refused: {exc!r}\n")
             finally:
@@ -247,7 +267,7 @@ def serve(listen_fd: int, parent_pid: int) -> None:
     _stop_children(children, learned)
 
 
-def _accept(conn: socket.socket, listener: socket.socket, children: dict, learned: dict) -> None:
+def _accept(conn: socket.socket, listener: socket.socket, stop_fd: int, children: dict, learned: dict) -> None:
     conn.settimeout(10)
     data, fds, _, _ = socket.recv_fds(conn, 65536, 3)
     try:
@@ -259,31 +279,39 @@ def _accept(conn: socket.socket, listener: socket.socket, children: dict, learne
         size = _HEADER.unpack_from(data)[0]
         header = json.loads(data[_HEADER.size:_HEADER.size + size])
         rest = data[_HEADER.size + size:]
-        module = header["module"]
-        _preload(_static_imports(module) + learned.get(module, []))
+        fn = header["fn"]  # "module:function": the stage
+        module = fn.partition(":")[0]
+        _preload(_static_imports(module) + list(HINTS.get(fn, ())) + learned.get(fn, []))
         report_r, report_w = os.pipe()
         pid = os.fork()
         if pid == 0:  # the job
             code = 70
             try:
-                others = [listener.fileno(), report_r] + [c.report for c in children.values() if c.report >= 0]
+                others = [listener.fileno(), stop_fd, report_r] + [c.report for c in children.values()
+                                                                     if c.report >= 0]
                 code = _child(conn, fds, report_w, others, header, rest)
             finally:
                 os._exit(code)
         os.close(report_w)
-        children[pid] = _Child(module, report_r)
+        children[pid] = _Child(fn, report_r)
     finally:
         for fd in fds:
             os.close(fd)
 
 
-def _drain(child: _Child) -> None:
+def _drain(child: _Child, learned: dict) -> None:
+    """Read a job's report of the modules it imported; at its end, keep them for the stage's next job."""
     chunk = os.read(child.report, 65536)
     if chunk:
         child.data += chunk
-    else:
-        os.close(child.report)
-        child.report = -1
+        return
+    os.close(child.report)
+    child.report = -1
+    try:
+        if child.data:
+            learned[child.fn] = json.loads(bytes(child.data))
+    except ValueError:
+        pass
 
 
 def _reap(children: dict, learned: dict, block: bool) -> None:
@@ -296,14 +324,8 @@ def _reap(children: dict, learned: dict, block: bool) -> None:
         if pid == 0:
             return
         child = children.pop(pid, None)
-        if child is None:
-            continue
-        while child.report >= 0:
-            _drain(child)
-        try:
-            learned[child.module] = json.loads(bytes(child.data)) if child.data else learned.get(child.module, [])
-        except ValueError:
-            pass
+        while child is not None and child.report >= 0:  # what it wrote before it ended
+            _drain(child, learned)
         if block:
             return
 
@@ -316,7 +338,8 @@ def _stop_children(children: dict, learned: dict) -> None:
     deadline = time.monotonic() + 5.0
     while children and time.monotonic() < deadline:
         _reap(children, learned, block=False)
-        time.sleep(0.05)
+        if children:
+            time.sleep(0.02)
     for pid in list(children):
         try:
             os.killpg(pid, signal.SIGKILL)
@@ -328,6 +351,18 @@ def _stop_children(children: dict, learned: dict) -> None:
 
 _NUMBA_READY = []
 _STATIC: dict[str, list[str]] = {}
+#: What a stage's jobs import deeper down, on first use (a library's function-level import, a
+#: matplotlib backend at the first save), beyond its module's own imports: imported before the
+#: stage's first job, so neither that job nor the server imports them twice. A hint only: a
+#: name no longer used costs the server one import, a missing one the stage's first job its own.
+_FIGURE_SAVES = ("matplotlib.backends.backend_svg", "PIL.PngImagePlugin", "matplotlib._mathtext")
+HINTS = {
+    "coatgear.stages.stiffness:run_stiffness": ("scipy.special",),
+    "coatgear.stages.analysis:run_analysis": ("scipy.optimize",),
+    "coatgear.stages.figures:run_case_figures": ("scipy.interpolate", *_FIGURE_SAVES),
+    "coatgear.stages.figures:run_sweep_figures": _FIGURE_SAVES,
+    "coatgear.stages.continuation_figures:run_figures": _FIGURE_SAVES,
+}
 
 
 def _static_imports(module: str) -> list[str]:
@@ -406,7 +441,6 @@ def _child(conn: socket.socket, fds: list[int], report_w: int, others: list[int]
 
     os.setpgid(0, 0)  # its own group: the watchdog ends the job and everything it started
     signal.signal(signal.SIGINT, signal.default_int_handler)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
     for fd in others:
         os.close(fd)
     before = set(sys.modules)
