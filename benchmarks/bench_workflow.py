@@ -10,8 +10,9 @@ HEAD afresh to the same path (so the numba cache and results/ start empty), runs
 README's first command: Snakemake imports every installed executor plugin at start-up,
 and the SLURM plugin alone brings pandas into every Snakemake call (about 0.6 s).
 CPU seconds are those of Snakemake and every job it ran (user + system of all
-waited-for child processes). Prints every run and the best; the goals are at most 45 s
-wall and 60 CPU-s cold, at most 2 s no-op.
+waited-for child processes). Prints every run with the load average before and after it (the
+machine's other work stretches wall time far more than CPU time) and the best; the goals
+(issue 23) are at most 30 s wall and 45 CPU-s cold, at most 2 s no-op.
 """
 
 from __future__ import annotations
@@ -63,11 +64,13 @@ def one_run(clone: Path, python: Path, jobs: int) -> dict:
     env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "COATGEAR_CACHE_DIR", "PYTHONPATH")}
     env.update(MPLBACKEND="Agg", VIRTUAL_ENV=str(python.parents[1]), PATH=f"{python.parent}:{env.get('PATH', '')}")
     cmd = [str(python), "-m", "snakemake", "-j", str(jobs), "all"]
+    load_before = os.getloadavg()[0]
     cold = timed(cmd, clone, env)
+    load_after = os.getloadavg()[0]
     noop = min(timed(cmd, clone, env) for _ in range(3))
     n_jobs = len(list((clone / "results" / "logs").rglob("*.log")))
     return {"cold_wall_s": cold[0], "cold_cpu_s": cold[1], "noop_wall_s": noop[0], "noop_cpu_s": noop[1],
-            "jobs": n_jobs}
+            "jobs": n_jobs, "load": (load_before, load_after)}
 
 
 def main() -> None:
@@ -84,10 +87,11 @@ def main() -> None:
             r = one_run(clone, python, args.jobs)
             runs.append(r)
             print(f"run {i + 1}: cold {r['cold_wall_s']:.1f} s wall, {r['cold_cpu_s']:.1f} CPU-s; "
-                  f"no-op {r['noop_wall_s']:.2f} s wall, {r['noop_cpu_s']:.2f} CPU-s; {r['jobs']} job logs")
-    best = {k: min(r[k] for r in runs) for k in runs[0]}
-    print(f"best of {len(runs)}: cold {best['cold_wall_s']:.1f} s wall (goal 45), {best['cold_cpu_s']:.1f} CPU-s "
-          f"(goal 60); no-op {best['noop_wall_s']:.2f} s wall (goal 2), {best['noop_cpu_s']:.2f} CPU-s")
+                  f"no-op {r['noop_wall_s']:.2f} s wall, {r['noop_cpu_s']:.2f} CPU-s; {r['jobs']} job logs; "
+                  f"load {r['load'][0]:.2f} -> {r['load'][1]:.2f}", flush=True)
+    best = {k: min(r[k] for r in runs) for k in runs[0] if k != "load"}
+    print(f"best of {len(runs)}: cold {best['cold_wall_s']:.1f} s wall (goal 30), {best['cold_cpu_s']:.1f} CPU-s "
+          f"(goal 45); no-op {best['noop_wall_s']:.2f} s wall (goal 2), {best['noop_cpu_s']:.2f} CPU-s")
 
 
 if __name__ == "__main__":
