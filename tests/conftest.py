@@ -94,11 +94,13 @@ def pytest_collection_modifyitems(config, items):
     groups: dict[str, list] = {}
     for item in items:
         mark = item.get_closest_marker("xdist_group")
-        if mark is None:
-            name = item.nodeid if item.module.__name__ == "test_workflow" else item.module.__name__
-            item.add_marker(pytest.mark.xdist_group(name))
-        else:
+        if mark is not None:
             name = mark.args[0] if mark.args else mark.kwargs.get("name", "default")
+        elif item.module.__name__ == "test_workflow":
+            name = item.nodeid  # no group: xdist schedules it alone
+        else:
+            name = item.module.__name__
+            item.add_marker(pytest.mark.xdist_group(name))
         groups.setdefault(name, []).append(item)
 
     def rank(group):
