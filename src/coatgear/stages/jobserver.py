@@ -18,12 +18,14 @@ function as before: outputs, logs and exit codes are the same, byte for byte.
 - **Server** (:func:`serve`, a child of the Snakemake process): for each request, import
   what the stage's module imports (read from its source), what the stage is known to import
   deeper down (:data:`HINTS`) and what the stage's previous job imported, so a job rarely
-  imports anything itself and the server imports each module once; fork, and let the child
-  run the job: :func:`coatgear.stages.job.run_job`
-  with the client's streams, directory and environment. The child reports its exit status
-  to the client and its newly imported modules to the server. A child whose client ends
-  (the job cancelled or killed) ends with everything it started. The server ends when the
-  Snakemake process that started it stops it (``onsuccess``/``onerror``) or ends.
+  imports anything itself and the server imports each module once; then fork. The child runs
+  the stage with :func:`coatgear.stages.job.run_job` in the client's streams, directory and
+  environment, sends the client its exit status and the server what it imported. A child
+  whose client ends (the job cancelled or killed) ends with everything it started. The server
+  ends when the Snakemake process that started it stops it (``onsuccess``/``onerror``) or ends.
+- ``run:`` rules (the gathers) hand their stage to the server the same way from a thread of
+  the Snakemake process (:func:`run_in_server`), so that process never imports the tables'
+  libraries.
 
 Every child is reaped by the server and the server by Snakemake, so their CPU time is in
 Snakemake's (and ``benchmarks/bench_workflow.py``'s) count. No module here shapes an
@@ -335,6 +337,10 @@ def _stop_children(children: dict, learned: dict) -> None:
     import signal
     import time
 
+    for child in children.values():  # no more reports: a job still writing one gets a broken pipe
+        if child.report >= 0:
+            os.close(child.report)
+            child.report = -1
     deadline = time.monotonic() + 5.0
     while children and time.monotonic() < deadline:
         _reap(children, learned, block=False)
@@ -379,7 +385,8 @@ def _static_imports(module: str) -> list[str]:
         found = [module]
         try:
             spec = importlib.util.find_spec(module)
-            tree = ast.parse(open(spec.origin, "rb").read())
+            with open(spec.origin, "rb") as source:
+                tree = ast.parse(source.read())
         except Exception:
             tree = None
         package = module.rpartition(".")[0]
@@ -474,17 +481,17 @@ def _child(conn: socket.socket, fds: list[int], report_w: int, others: list[int]
     threading.Thread(target=watchdog, daemon=True).start()
     code = _run(req)
     done.set()
+    try:  # the job has ended: its client first, then what it imported, for the server
+        conn.sendall(_STATUS.pack(code))
+    except OSError:
+        pass
     try:
         report = json.dumps([m for m in list(sys.modules) if m not in before and not m.startswith("__")])
         view = memoryview(report.encode())
         while view:
             view = view[os.write(report_w, view):]
         os.close(report_w)
-    except OSError:
-        pass
-    try:
-        conn.sendall(_STATUS.pack(code))
-    except OSError:
+    except OSError:  # the server stopped reading: it is stopping
         pass
     return code
 
