@@ -31,6 +31,19 @@ os.environ["NUMBA_CACHE_DIR"] = os.path.join(_SESSION_CACHE, "numba")
 # addressed, so sharing is exact): each Snakemake call in a fresh directory would otherwise
 # parse every module again (about 1.5 s a call).
 os.environ["COATGEAR_CACHE_DIR"] = os.path.join(_SESSION_CACHE, "coatgear")
+# Every Snakemake call loads the SLURM executor plugin (the [cluster] extra), and where SLURM's
+# commands are installed it runs `scontrol show config` at import (docs/cluster.md); with no
+# controller running, as on a machine where CI's .ci/slurm has run, that waits 9-10 s per call.
+# The tests' Snakemake runs are local: for them SLURM's commands read a configuration whose
+# controller refuses the connection at once, so the probe fails in milliseconds instead (it
+# fails either way; the plugin then does what it does without the probe).
+_SLURM_CONF = os.path.join(_SESSION_CACHE, "slurm.conf")
+if not os.path.exists(_SLURM_CONF):  # written once (atomically): the workers find it
+    with open(f"{_SLURM_CONF}.{os.getpid()}", "w") as _conf:
+        _conf.write("# The coatgear tests' (tests/conftest.py): no controller here.\n"
+                    "ClusterName=coatgear-tests\nSlurmctldHost=localhost(127.0.0.1)\nMessageTimeout=1\n")
+    os.replace(_conf.name, _SLURM_CONF)
+os.environ["SLURM_CONF"] = _SLURM_CONF
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
