@@ -8,6 +8,7 @@ the pipeline runs that several tests share (tests/shared_runs.py), in one proces
 pytest-xdist's workers.
 """
 
+import atexit
 import os
 import shutil
 import tempfile
@@ -25,6 +26,8 @@ import warnings
 _OWN_SESSION_DIR = not os.environ.get("COATGEAR_TEST_SESSION_DIR")
 if _OWN_SESSION_DIR:
     os.environ["COATGEAR_TEST_SESSION_DIR"] = tempfile.mkdtemp(prefix="coatgear-tests-")
+    # removed when this process ends (pytest-xdist's controller ends after its workers)
+    atexit.register(shutil.rmtree, os.environ["COATGEAR_TEST_SESSION_DIR"], True)
 _SESSION_CACHE = os.environ["COATGEAR_TEST_SESSION_DIR"]
 os.environ["NUMBA_CACHE_DIR"] = os.path.join(_SESSION_CACHE, "numba")
 # The code hash's parsed imports, keyed by the sha256 of each module's source (content-
@@ -121,11 +124,6 @@ def pytest_collection_modifyitems(config, items):
         return not any(item.get_closest_marker("slow") for item in group), needs_shared_run
 
     items[:] = [item for group in sorted(groups.values(), key=rank) for item in group]  # a stable sort
-
-
-def pytest_unconfigure(config):
-    if _OWN_SESSION_DIR:
-        shutil.rmtree(_SESSION_CACHE, ignore_errors=True)
 
 
 @pytest.fixture(scope="session", autouse=True)
