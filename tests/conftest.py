@@ -8,6 +8,7 @@ the pipeline runs that several tests share (tests/shared_runs.py), in one proces
 pytest-xdist's workers.
 """
 
+import atexit
 import os
 import shutil
 import tempfile
@@ -25,12 +26,27 @@ import warnings
 _OWN_SESSION_DIR = not os.environ.get("COATGEAR_TEST_SESSION_DIR")
 if _OWN_SESSION_DIR:
     os.environ["COATGEAR_TEST_SESSION_DIR"] = tempfile.mkdtemp(prefix="coatgear-tests-")
+    # removed when this process ends (pytest-xdist's controller ends after its workers)
+    atexit.register(shutil.rmtree, os.environ["COATGEAR_TEST_SESSION_DIR"], True)
 _SESSION_CACHE = os.environ["COATGEAR_TEST_SESSION_DIR"]
 os.environ["NUMBA_CACHE_DIR"] = os.path.join(_SESSION_CACHE, "numba")
 # The code hash's parsed imports, keyed by the sha256 of each module's source (content-
 # addressed, so sharing is exact): each Snakemake call in a fresh directory would otherwise
 # parse every module again (about 1.5 s a call).
 os.environ["COATGEAR_CACHE_DIR"] = os.path.join(_SESSION_CACHE, "coatgear")
+# Every Snakemake call loads the SLURM executor plugin (the [cluster] extra), and where SLURM's
+# commands are installed it runs `scontrol show config` at import (docs/cluster.md); with no
+# controller running, as on a machine where CI's .ci/slurm has run, that waits 9-10 s per call.
+# The tests' Snakemake runs are local: for them SLURM's commands read a configuration whose
+# controller refuses the connection at once, so the probe fails in milliseconds instead (it
+# fails either way; the plugin then does what it does without the probe).
+_SLURM_CONF = os.path.join(_SESSION_CACHE, "slurm.conf")
+if not os.path.exists(_SLURM_CONF):  # written once (atomically): the workers find it
+    with open(f"{_SLURM_CONF}.{os.getpid()}", "w") as _conf:
+        _conf.write("# The coatgear tests' (tests/conftest.py): no controller here.\n"
+                    "ClusterName=coatgear-tests\nSlurmctldHost=localhost(127.0.0.1)\nMessageTimeout=1\n")
+    os.replace(_conf.name, _SLURM_CONF)
+os.environ["SLURM_CONF"] = _SLURM_CONF
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
@@ -108,11 +124,6 @@ def pytest_collection_modifyitems(config, items):
         return not any(item.get_closest_marker("slow") for item in group), needs_shared_run
 
     items[:] = [item for group in sorted(groups.values(), key=rank) for item in group]  # a stable sort
-
-
-def pytest_unconfigure(config):
-    if _OWN_SESSION_DIR:
-        shutil.rmtree(_SESSION_CACHE, ignore_errors=True)
 
 
 @pytest.fixture(scope="session", autouse=True)
