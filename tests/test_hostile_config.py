@@ -59,6 +59,7 @@ def numeric_paths() -> list[tuple]:
     schema = load_schema()
     base = sorted(set(_numeric_paths(schema, schema, ())))
     cases = [("cases", "soft") + p for p in base if p[0] in BASE_SECTIONS]
+    MIN_ITEMS.update({("cases", "soft") + k: v for k, v in list(MIN_ITEMS.items()) if k[0] in BASE_SECTIONS})  # arrays in a case
     return base + cases
 
 

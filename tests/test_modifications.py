@@ -83,7 +83,7 @@ def test_deviation_table_interpolates_and_must_cover_the_active_flank(paper_geom
     assert f.deviation_at(20e-3) == pytest.approx(3e-6)
     assert f.deviation_at(0.5 * (xi[0] * rb + 20e-3)) == pytest.approx(2e-6)
     short = DeviationTable("roll_angle", tuple(xi[:2]), (1e-6, 3e-6))
-    with pytest.raises(ModificationError, match=r"pinion\.deviation covers .* deg, the active flank is"):
+    with pytest.raises(ModificationError, match=r"pinion\.deviation = .* deg: does not cover the active flank"):
         resolve_flank(g, "pinion", FlankModifications(deviation=short))
 
 
@@ -176,7 +176,7 @@ def test_unmodified_pair_touches_on_the_path_only(paper_geometry):
 @pytest.mark.parametrize(
     "mods, pattern",
     [
-        (FlankModifications(tip_edge=TipRounding(3e-3)), r"pinion\.tip_edge\.radius = 3 mm: beyond the top land"),
+        (FlankModifications(tip_edge=TipRounding(3e-3)), r"pinion\.tip_rounding = 3 mm: beyond the top land"),
         (FlankModifications(tip_relief=ProfileRelief(2e-3, ProfileStart("length", 2e-3))),
          r"pinion\.tip_relief\.amount = 2000 um: larger than the tooth allows"),
         (FlankModifications(tip_relief=ProfileRelief(10e-6, ProfileStart("length", 30e-3))),
@@ -188,3 +188,93 @@ def test_unmodified_pair_touches_on_the_path_only(paper_geometry):
 def test_modifications_the_tooth_cannot_carry_are_refused_by_name_and_value(paper_geometry, mods, pattern):
     with pytest.raises(ModificationError, match=pattern):
         resolve_flank(paper_geometry, "pinion", mods)
+
+
+# --- config: gear_pair.modifications (µm / mm / deg), refused at plan time by config path and value -----------
+
+def _paper_cfg():
+    from coatgear.config import load_config
+    from coatgear.config.codehash import PACKAGE_DIR
+
+    return load_config(PACKAGE_DIR.parents[1] / "config" / "config.yaml")
+
+
+def _plan(change):
+    import copy
+
+    from coatgear.config import plan_workflow, validate_config
+
+    c = copy.deepcopy(_paper_cfg())
+    change(c)
+    return plan_workflow(validate_config(c))
+
+
+GOOD = {"pinion": {"tip_rounding_radius_mm": 0.2, "tip_relief": {"amount_um": 10, "shape": "linear", "start": {"length_mm": 3.0}}},
+        "gear": {"tip_chamfer": {"start": {"diameter_mm": 111.8}, "angle_deg": 30},
+                 "root_relief": {"amount_um": 5, "shape": "parabolic", "start": {"diameter_mm": 106.0}}}}
+
+
+def test_paper_cases_carry_no_modifications_and_a_modified_case_converts_to_SI():
+    from coatgear.config.convert_modifications import pair_modifications
+
+    base = _plan(lambda c: None)
+    assert all("modifications" not in p.resolved["gear_pair"] for p in base.cases.values())  # keys as before
+    plans = _plan(lambda c: c["cases"]["soft"].update(gear_pair={"modifications": GOOD}))
+    soft = plans.cases["soft"]
+    assert soft.stiffness_key != base.cases["soft"].stiffness_key
+    m = pair_modifications(soft.resolved["gear_pair"])
+    assert m.pinion.tip_edge == TipRounding(0.2e-3)
+    r = m.pinion.tip_relief
+    assert (r.amount_m, r.start.kind, r.start.value, r.shape) == pytest.approx((10e-6, "length", 3e-3, "linear"), rel=1e-15)
+    assert m.gear.tip_edge.start.kind == "diameter" and m.gear.tip_edge.start.value == pytest.approx(111.8e-3, rel=1e-15)
+    assert m.gear.tip_edge.angle_rad == pytest.approx(np.deg2rad(30), rel=1e-15)
+    assert m.gear.root_relief.start.value == pytest.approx(106e-3, rel=1e-15) and m.gear.root_relief.shape == "parabolic"
+    assert pair_modifications(base.cases["soft"].resolved["gear_pair"]).is_unmodified
+
+
+@pytest.mark.parametrize("mods, expected", [
+    ({"pinion": {"tip_rounding_radius_mm": 2.5}},
+     r"cases\.soft\.gear_pair\.modifications\.pinion\.tip_rounding_radius_mm=2\.5: beyond the top land"),
+    ({"gear": {"tip_relief": {"amount_um": 3000, "shape": "linear", "start": {"length_mm": 2}}}},
+     r"cases\.soft\.gear_pair\.modifications\.gear\.tip_relief\.amount_um=3000: larger than the tooth allows"),
+    ({"pinion": {"root_relief": {"amount_um": 5, "shape": "linear", "start": {"length_mm": 40}}}},
+     r"cases\.soft\.gear_pair\.modifications\.pinion\.root_relief\.start=\{length_mm: 40\}: outside the active flank"),
+    ({"pinion": {"deviation": {"diameter_mm": [75.0, 80.0], "deviation_um": [1.0, 2.0]}}},
+     r"cases\.soft\.gear_pair\.modifications\.pinion\.deviation=\{diameter_mm: \[75, 80\], deviation_um: \[1, 2\]\}: "
+     r"does not cover the active flank"),
+])
+def test_modifications_the_tooth_cannot_carry_are_refused_at_plan_time(mods, expected):
+    import re
+
+    from coatgear.config import ConfigError
+
+    with pytest.raises(ConfigError) as err:
+        _plan(lambda c: c["cases"]["soft"].update(gear_pair={"modifications": mods}))
+    assert re.search(expected, str(err.value)), str(err.value)
+
+
+def test_schema_refuses_a_rounding_with_a_chamfer_and_two_starts():
+    from coatgear.config import ConfigError
+
+    with pytest.raises(ConfigError, match=r"modifications"):
+        _plan(lambda c: c["gear_pair"].update(modifications={"pinion": {
+            "tip_rounding_radius_mm": 0.2, "tip_chamfer": {"start": {"length_mm": 1}, "angle_deg": 20}}}))
+    with pytest.raises(ConfigError, match=r"start"):
+        _plan(lambda c: c["gear_pair"].update(modifications={"pinion": {
+            "tip_relief": {"amount_um": 5, "shape": "linear", "start": {"length_mm": 1, "diameter_mm": 80}}}}))
+
+
+@pytest.mark.parametrize("mods, expected", [
+    ({"pinion": {"tip_relief": {"amount_um": 5, "start": {"length_mm": 1}}}},
+     r"pinion\.tip_relief=\{amount_um: 5, start: \{length_mm: 1\}\}: needs amount_um, start and shape \(missing: shape\)"),
+    ({"gear": {"tip_chamfer": {"angle_deg": 20}}}, r"gear\.tip_chamfer=\{angle_deg: 20\}: needs start and angle_deg"),
+    ({"gear": {"root_relief": {"amount_um": 5, "shape": "linear", "start": {}}}},
+     r"gear\.root_relief\.start=\{\}: give exactly one of"),
+    ({"pinion": {"deviation": {"roll_angle_deg": [20.0, 30.0, 40.0], "deviation_um": [1, 2]}}},
+     r"pinion\.deviation=.*: 3 positions and 2 deviations"),
+])
+def test_incomplete_modifications_are_refused_at_plan_time(mods, expected):
+    from coatgear.config import ConfigError
+
+    with pytest.raises(ConfigError, match=expected):
+        _plan(lambda c: c["gear_pair"].update(modifications=mods))

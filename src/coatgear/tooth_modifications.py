@@ -47,7 +47,20 @@ RELIEF_SHAPES = ("linear", "parabolic")
 
 
 class ModificationError(ValueError):
-    """A modification the tooth cannot carry (the message names the item and its value)."""
+    """A modification the tooth cannot carry (the message names the item and its value).
+
+    ``item`` names what is refused relative to the gear ("tip_rounding", "tip_chamfer",
+    "tip_relief.amount", "tip_relief.start", "root_relief.start", "root_relief", "deviation"),
+    ``reason`` says why without the value, so the config layer can name its own key and value.
+    """
+
+    def __init__(self, message: str, item: str | None = None, reason: str | None = None):
+        super().__init__(message)
+        self.item, self.reason = item, reason
+
+
+def _refuse(name: str, item: str, shown: str, reason: str) -> ModificationError:
+    return ModificationError(f"{name}.{item}{' = ' + shown if shown else ''}: {reason}", item, reason)
 
 
 @dataclass(frozen=True)
@@ -246,51 +259,48 @@ def resolve_flank(geom: MeshGeometry, name: str, mods: FlankModifications) -> Re
     if isinstance(edge, TipRounding):
         rr = edge.radius_m
         if rr >= r_a - r_b:
-            raise ModificationError(f"{name}.tip_edge.radius = {rr * 1e3:.6g} mm: larger than the tooth height above the base circle")
+            raise _refuse(name, "tip_rounding", f"{rr * 1e3:.6g} mm", "larger than the tooth height above the base circle")
         rho_form = rr + float(np.sqrt((r_a - rr) ** 2 - r_b * r_b))
         # the rounding meets the tip circle radially outward of its centre; that point must stay on this side of the centreline
         land = psi_origin - (rho_form / r_b - np.arctan((rho_form - rr) / r_b))
         if land <= 0 or rho_form <= rho_sap:
-            raise ModificationError(
-                f"{name}.tip_edge.radius = {rr * 1e3:.6g} mm: beyond the top land (the rounding would reach past the tooth "
-                f"centreline{'' if land <= 0 else ' or below the start of the active profile'})"
-            )
+            raise _refuse(name, "tip_rounding", f"{rr * 1e3:.6g} mm", "beyond the top land (the rounding would reach past "
+                          f"the tooth centreline{'' if land <= 0 else ' or below the start of the active profile'})")
     elif isinstance(edge, TipChamfer):
         rho_k = _rho_of(edge.start, r_b, rho_a, rho_sap, True)
         if not (rho_sap < rho_k < rho_a):
-            raise ModificationError(f"{name}.tip_edge start = {_describe(edge.start)}: outside the active flank "
-                                    f"(diameters {2e3 * np.hypot(r_b, rho_sap):.6g}–{2e3 * r_a:.6g} mm)")
+            raise _refuse(name, "tip_chamfer.start", _describe(edge.start), "outside the active flank (diameters "
+                          f"{2e3 * np.hypot(r_b, rho_sap):.6g}–{2e3 * r_a:.6g} mm)")
         rho_form = rho_k
         end = _chamfer_points(r_b, r_a, rho_k, edge.angle_rad, 2)[-1]
         land = psi_origin - float(np.arctan2(end[1], end[0]))  # polar angle from the involute's base point
         if land <= 0:
-            raise ModificationError(f"{name}.tip_edge (chamfer from {_describe(edge.start)} at "
-                                    f"{np.rad2deg(edge.angle_rad):.6g} deg): beyond the top land")
+            raise _refuse(name, "tip_chamfer", f"from {_describe(edge.start)} at {np.rad2deg(edge.angle_rad):.6g} deg",
+                          "beyond the top land (the chamfer would reach past the tooth centreline)")
     elif edge is not None:
         raise ModificationError(f"{name}.tip_edge: unknown edge {edge!r}")
 
     def relief(item: ProfileRelief | None, tip_side: bool):
         if item is None or item.amount_m == 0:
             return None
-        label = f"{name}.{'tip' if tip_side else 'root'}_relief"
+        label = f"{'tip' if tip_side else 'root'}_relief"
         rho_s = _rho_of(item.start, r_b, rho_form, rho_sap, tip_side)
         if not (rho_sap < rho_s < rho_form) or not np.isfinite(rho_s):
-            raise ModificationError(
-                f"{label}.start = {_describe(item.start)}: outside the active flank (diameters "
-                f"{2e3 * np.hypot(r_b, rho_sap):.6g}–{2e3 * np.hypot(r_b, rho_form):.6g} mm)")
+            raise _refuse(name, f"{label}.start", _describe(item.start), "outside the active flank (diameters "
+                          f"{2e3 * np.hypot(r_b, rho_sap):.6g}–{2e3 * np.hypot(r_b, rho_form):.6g} mm)")
         # the relief must not cut through the tooth: at most the normal half-thickness where it is largest
         rho_end = rho_form if tip_side else rho_sap
         r_end = float(np.hypot(r_b, rho_end))
         half_normal = r_end * float(involute_half_angle_rad(r_end, z, x, alpha0, r_b)) * (r_b / r_end)
         if item.amount_m >= half_normal:
-            raise ModificationError(f"{label}.amount = {item.amount_m * 1e6:.6g} um: larger than the tooth allows "
-                                    f"(normal half-thickness {half_normal * 1e6:.6g} um at the relief's end)")
+            raise _refuse(name, f"{label}.amount", f"{item.amount_m * 1e6:.6g} um", "larger than the tooth allows "
+                          f"(normal half-thickness {half_normal * 1e6:.6g} um at the relief's end)")
         return (rho_s, rho_end, item.amount_m, item.exponent)
 
     tip, root = relief(mods.tip_relief, True), relief(mods.root_relief, False)
     if tip is not None and root is not None and root[0] > tip[0]:
-        raise ModificationError(f"{name}: root relief (up to {2e3 * np.hypot(r_b, root[0]):.6g} mm) overlaps the tip relief "
-                                f"(from {2e3 * np.hypot(r_b, tip[0]):.6g} mm)")
+        raise _refuse(name, "root_relief", f"up to {2e3 * np.hypot(r_b, root[0]):.6g} mm",
+                      f"overlaps the tip relief (from {2e3 * np.hypot(r_b, tip[0]):.6g} mm)")
     dev_rho = dev = None
     if mods.deviation is not None:
         t = mods.deviation
@@ -300,8 +310,8 @@ def resolve_flank(geom: MeshGeometry, name: str, mods: FlankModifications) -> Re
         tol = 1e-9 * geom.base_pitch_m
         if dev_rho[0] > lo + tol or dev_rho[-1] < hi - tol:
             unit = (lambda v: f"{np.rad2deg(v / r_b):.6g} deg") if t.kind == "roll_angle" else (lambda v: f"{2e3 * np.hypot(r_b, v):.6g} mm")
-            raise ModificationError(f"{name}.deviation covers {unit(dev_rho[0])}–{unit(dev_rho[-1])}, "
-                                    f"the active flank is {unit(lo)}–{unit(hi)}")
+            raise _refuse(name, "deviation", f"{unit(dev_rho[0])}–{unit(dev_rho[-1])}",
+                          f"does not cover the active flank {unit(lo)}–{unit(hi)}")
         dev = np.asarray(t.deviation_m, float)
     return ResolvedFlank(name, float(r_b), float(r_a), rho_a, float(rho_form), float(rho_sap), tip, root, dev_rho, dev,
                          edge, float(land))

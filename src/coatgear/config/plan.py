@@ -183,6 +183,12 @@ def _check_buildable(plans: dict[str, CasePlan], cfg: dict, base_dir: Path) -> t
         geom = geometries[key][0]
         if geom is None:
             continue
+        if gp.get("modifications"):
+            from .convert_modifications import check_modifications
+
+            problem = check_modifications(f"cases.{name}.gear_pair" if "modifications" in own else "gear_pair", gp, geom)
+            if problem:
+                problems.append(problem)
         errors, warns = check_operating_point(f"cases.{name}", plan.resolved, geom.base_radius_pinion_m)
         problems += errors + check_response_size(f"cases.{name}", plan.resolved, cfg["limits"])
         warnings += warns

@@ -28,6 +28,52 @@ properties:
       rack_addendum_coeff: {type: number, exclusiveMinimum: 0, default: 1.0, description: "basic rack h_aP/m (ISO 53 A)"}
       rack_dedendum_coeff: {type: number, exclusiveMinimum: 0, default: 1.25, description: "basic rack h_fP/m"}
       rack_tip_radius_coeff: {type: number, minimum: 0, default: 0.38, description: "basic rack tip radius rho_fP/m"}
+      modifications:
+        type: object
+        description: "Tooth tip edges and profile modifications of each gear's loaded flank (docs/modifications.md). Absent (the default) = the paper's sharp, unmodified teeth. In this version they enter the loaded tooth contact analysis (coatgear.stiffness.ltca) and are checked at plan time; the stiffness table and the dynamics are still those of the sharp pair."
+        additionalProperties: false
+        properties:
+          pinion: &flank_modifications
+            type: object
+            description: "One gear's modifications; every item optional. A tip rounding and a tip chamfer exclude each other."
+            additionalProperties: false
+            not: {required: [tip_rounding_radius_mm, tip_chamfer]}
+            properties:
+              tip_rounding_radius_mm: {type: number, exclusiveMinimum: 0, description: "tip edge rounding radius, mm, tangent to the involute and the tip circle; its start diameter becomes the end of the involute"}
+              tip_chamfer:
+                type: object
+                description: "tip edge chamfer: a straight cut from `start` to the tip circle at `angle_deg` (both required)"
+                additionalProperties: false
+                properties:
+                  start: &profile_start
+                    type: object
+                    description: "where a relief or chamfer starts: exactly one of roll_angle_deg, diameter_mm, length_mm (along the path of contact, from the end of the involute for a tip relief or chamfer, from the start of the active profile for a root relief)"
+                    additionalProperties: false
+                    maxProperties: 1
+                    properties:
+                      roll_angle_deg: {type: number, exclusiveMinimum: 0}
+                      diameter_mm: {type: number, exclusiveMinimum: 0}
+                      length_mm: {type: number, exclusiveMinimum: 0}
+                  angle_deg: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90, description: "angle between the chamfer and the involute's tangent at its start, deg"}
+              tip_relief: &profile_relief
+                type: object
+                description: "tip or root relief (ISO 21771): amount at the end of the involute (tip) or at the start of the active profile (root), zero at `start`; linear or parabolic in roll length; amount_um, start and shape are required"
+                additionalProperties: false
+                properties:
+                  amount_um: {type: number, minimum: 0, description: "relief amount, um, normal to the involute"}
+                  start: *profile_start
+                  shape: {enum: [linear, parabolic], description: "linear or parabolic (slope-continuous at the start) in roll length"}
+              root_relief: *profile_relief
+              deviation:
+                type: object
+                description: "measured profile deviation, um (+ = material removed), at roll angles (deg) or diameters (mm): give deviation_um and one of roll_angle_deg, diameter_mm; it must cover the active flank"
+                additionalProperties: false
+                maxProperties: 2
+                properties:
+                  roll_angle_deg: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2}
+                  diameter_mm: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2}
+                  deviation_um: {type: array, items: {type: number}, minItems: 2}
+          gear: *flank_modifications
   substrate:
     type: object
     description: Gear steel (paper Table 2, 20CrMnTi).
