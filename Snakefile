@@ -12,6 +12,7 @@
 #   sweeps/{sweep}/{points,poincare}.parquet      parameter sweeps, labelled
 #   sweeps/{sweep}/{branches,bifurcations}.parquet  continuation sweeps (method: continuation), labelled
 #   report.html, claims.parquet                   claims vs computed values, figures, provenance
+#   ltca/{case}.parquet, ltca/harris_map.parquet  loaded tooth contact (named target `ltca`, not in `all`)
 #   logs/{rule}/...                               one log per job
 import os
 
@@ -48,6 +49,8 @@ include: "workflow/rules/sweeps_common.smk"
 include: "workflow/rules/sweeps.smk"
 include: "workflow/rules/fe_common.smk"
 include: "workflow/rules/fe.smk"
+include: "workflow/rules/ltca_common.smk"
+include: "workflow/rules/ltca.smk"
 include: "workflow/rules/report_common.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/integrity.smk"

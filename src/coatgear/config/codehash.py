@@ -34,6 +34,8 @@ STAGE_MODULES = {
     "report": "coatgear.stages.report",
     "fe_validation": "coatgear.stages.fe_validation",
     "fe_validation_figures": "coatgear.stages.fe_validation_figures",
+    "ltca": "coatgear.stages.ltca",
+    "ltca_figures": "coatgear.stages.ltca_figures",
 }
 
 

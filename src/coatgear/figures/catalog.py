@@ -350,3 +350,25 @@ FE_VALIDATION_FIGURES = (
                        "Fig. 5, FE variant: built-in mesh stiffness against the 2-D FE model (TVMS, coating effect "
                        "against E_c and thickness)", _fe_validation),
 )
+
+
+@dataclass(frozen=True)
+class LTCAFigure:
+    """A figure of the named target ``snakemake -j2 ltca``: ``draw(harris_table, stem)``."""
+
+    stem: str
+    title: str
+    draw: Callable[[pd.DataFrame, str], list]
+
+
+def _harris_map(table, stem):
+    from .ltca import harris_map_figure
+
+    return harris_map_figure(table, stem)
+
+
+LTCA_FIGURES = (
+    LTCAFigure("ltca_harris_map",
+               "Harris map: peak-to-peak loaded static TE and mean secant stiffness against torque for several amounts "
+               "of long tip relief, per case (built-in LTCA, docs/modifications.md)", _harris_map),
+)
