@@ -186,9 +186,13 @@ def _check_buildable(plans: dict[str, CasePlan], cfg: dict, base_dir: Path) -> t
         if gp.get("modifications"):
             from .convert_modifications import check_modifications
 
-            problem = check_modifications(f"cases.{name}.gear_pair" if "modifications" in own else "gear_pair", gp, geom)
+            where = f"cases.{name}.gear_pair" if "modifications" in own else "gear_pair"
+            problem = check_modifications(where, gp, geom)
             if problem:
                 problems.append(problem)
+            else:
+                warnings.append(f"{where}.modifications: in this version they enter only the loaded tooth contact "
+                                "analysis (snakemake -j2 ltca); the stiffness table and the dynamics are the sharp pair's")
         errors, warns = check_operating_point(f"cases.{name}", plan.resolved, geom.base_radius_pinion_m)
         problems += errors + check_response_size(f"cases.{name}", plan.resolved, cfg["limits"])
         warnings += warns

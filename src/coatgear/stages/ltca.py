@@ -84,8 +84,11 @@ def run_harris_map(specs: str | list, out_path: str | Path) -> Path:
     from ..stiffness.ltca import builtin_ltca
     from ..tooth_modifications import PairModifications
 
+    import json
+
+    specs = json.loads(specs) if isinstance(specs, str) else list(specs)
     rows = []
-    for spec in as_params(specs):
+    for spec in specs:
         geom, substrate, coating, mods, settings = _inputs(spec)
         for relief_um in HARRIS_RELIEF_UM:
             rp, rg = harris_relief(geom, relief_um * 1e-6)
@@ -101,6 +104,6 @@ def run_harris_map(specs: str | list, out_path: str | Path) -> Path:
                              "k_tangent_mean_N_per_m": s["k_tangent_mean_N_per_m"]})
         logger.info(f"  {spec['case']}: {len(HARRIS_RELIEF_UM)} relief amounts × {len(HARRIS_TORQUE_FACTORS)} torques")
     table = pd.DataFrame(rows)
-    meta = {"stage": "ltca_harris_map", "params": as_params(specs), "tip_relief_um": list(HARRIS_RELIEF_UM),
+    meta = {"stage": "ltca_harris_map", "params": specs, "tip_relief_um": list(HARRIS_RELIEF_UM),
             "torque_factors": list(HARRIS_TORQUE_FACTORS), "relief": "long linear tip relief on both gears"}
     return io.write_table(table, out_path, meta)

@@ -37,12 +37,7 @@ import numpy as np
 import pandas as pd
 
 from ..geometry import MeshGeometry
-from ..tooth_modifications import (
-    REGION_INVOLUTE,
-    PairModifications,
-    pair_separation,
-    resolve_pair,
-)
+from ..tooth_modifications import PairModifications, pair_separation, resolve_pair
 from .builtin import GEARS, BuiltinStiffnessSettings, _build_model, _load_free_compliances, _sum_load_free
 from .coating import (
     coated_half_width_m,
@@ -255,4 +250,4 @@ def builtin_ltca(
                       a, stack("curvature_pinion_m"), stack("curvature_gear_m"), iters)
 
 
-__all__ = ["LTCAResult", "PAIR_OFFSETS", "REGION_INVOLUTE", "builtin_ltca", "solve_ltca", "water_fill"]
+__all__ = ["LTCAResult", "PAIR_OFFSETS", "builtin_ltca", "solve_ltca", "water_fill"]
