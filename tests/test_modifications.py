@@ -278,3 +278,16 @@ def test_incomplete_modifications_are_refused_at_plan_time(mods, expected):
 
     with pytest.raises(ConfigError, match=expected):
         _plan(lambda c: c["gear_pair"].update(modifications=mods))
+
+
+def test_relief_carries_the_rounding_with_it_so_the_gap_is_continuous_at_the_end_of_the_involute(paper_geometry):
+    g = paper_geometry
+    tip = FlankModifications(tip_edge=TipRounding(0.25e-3), tip_relief=ProfileRelief(7e-6, ProfileStart("length", 2e-3), "parabolic"))
+    flanks = resolve_pair(g, PairModifications(tip, tip))
+    for s_end_inv, region in ((flanks[0].rho_tip_form_m, REGION_PINION_TIP), (g.loa_length_m - flanks[1].rho_tip_form_m, REGION_GEAR_TIP)):
+        h = 1e-8
+        sep = pair_separation(g, flanks, np.array([s_end_inv - h, s_end_inv + h]) if region == REGION_PINION_TIP
+                              else np.array([s_end_inv + h, s_end_inv - h]))
+        assert sep.region[0] == 0 and sep.region[1] == region
+        # both sides equal the relief amount (7 µm at the tip form point) to within the relief's slope × h
+        assert sep.gap_m == pytest.approx([7e-6, 7e-6], abs=2 * 7e-6 / 2e-3 * h + 1e-12)

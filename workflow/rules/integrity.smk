@@ -11,6 +11,7 @@ def check_integrity():
     planned += sweep_outputs(SWEEPS) + sweep_outputs(SWEEPS_FULL) + sweep_store_files(SWEEPS_FULL)
     planned += ["results/summary.parquet", "results/report.html", "results/claims.parquet"]
     planned += continuation_outputs(SWEEPS) + continuation_outputs(SWEEPS_FULL)
+    planned += ltca_outputs()
     for line in set_aside_untrusted(planned, "results", "results/quarantine"):
         sys.stderr.write(f"coatgear: {line}\n")
 
