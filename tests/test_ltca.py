@@ -165,3 +165,15 @@ def test_contact_on_the_rounding_is_hertz_with_the_rounding_radius(paper_geometr
     # far smaller than on the involutes: the rounding concentrates the contact
     on_inv = (res.load_N > 0) & ~on_round
     assert np.allclose(res.half_width_m[on_inv], hertz[on_inv], rtol=1e-10)
+
+
+@pytest.mark.parametrize("settings", [dict(contact_model="yang_lin"), dict(contact_model="hertz_field"),
+                                      dict(plane="stress", include_foundation=False, n_phase=97)],
+                         ids=["yang_lin", "hertz_field", "stress_no_foundation"])
+def test_every_contact_model_and_setting_reproduces_its_table(paper_geometry, settings):
+    from coatgear.stiffness.builtin import BuiltinStiffnessSettings
+
+    st = BuiltinStiffnessSettings(**settings)
+    table, _ = builtin_stiffness_table(paper_geometry, STEEL, DLC_420, 60.0, st)
+    res = builtin_ltca(paper_geometry, STEEL, DLC_420, 60.0, settings=st)
+    assert np.max(np.abs(res.k_secant_N_per_m / table["k_mesh_N_per_m"].to_numpy() - 1)) < 1e-9
