@@ -291,3 +291,33 @@ def test_relief_carries_the_rounding_with_it_so_the_gap_is_continuous_at_the_end
         assert sep.region[0] == 0 and sep.region[1] == region
         # both sides equal the relief amount (7 µm at the tip form point) to within the relief's slope × h
         assert sep.gap_m == pytest.approx([7e-6, 7e-6], abs=2 * 7e-6 / 2e-3 * h + 1e-12)
+
+
+def test_gear_rounding_gap_is_the_euclidean_distance_in_the_pinion_frame(paper_geometry):
+    """Independent of the mirrored own-gear frame: build the pinion's involute and the gear's rounded tip in the
+    pinion-centred frame and take the least Euclidean distance between them (the common normal's length)."""
+    g = paper_geometry
+    rr = 0.3e-3
+    flanks = resolve_pair(g, PairModifications(gear=FlankModifications(tip_edge=TipRounding(rr))))
+    a, al, L = g.spec.centre_distance_m, g.working_pressure_angle_rad, g.loa_length_m
+    rbp, rbg = g.base_radius_pinion_m, g.base_radius_gear_m
+    rho_t = flanks[1].rho_tip_form_m
+    e = lambda t: np.stack([np.cos(t), np.sin(t)], -1)
+    u = lambda t: np.stack([np.sin(t), -np.cos(t)], -1)
+    for ds in (0.05e-3, 0.2e-3, 0.4e-3):
+        s = (L - rho_t) - ds  # past the end of the gear's involute, towards and before s_start
+        gam_t = np.pi + al + (rho_t - (L - s)) / rbg
+        C = np.array([a, 0.0]) + rbg * e(gam_t) + (rho_t - rr) * u(gam_t)
+        lo, hi = np.arctan2(*u(gam_t)[::-1]), np.arctan2(*(C - [a, 0.0])[::-1])
+        th = lo + np.linspace(0, 1, 801) * ((hi - lo + np.pi) % (2 * np.pi) - np.pi)
+        arc = C + rr * e(th)
+        rho = s + np.linspace(-1.5e-3, 1.5e-3, 3001)
+        b = al + (rho - s) / rbp
+        inv = rbp * e(b) + rho[:, None] * u(b)
+        # least distance from each arc point to the involute polyline's segments (chord error ~1e-11 m)
+        p0, seg = inv[:-1], np.diff(inv, axis=0)
+        w = arc[:, None, :] - p0[None]
+        t = np.clip(np.sum(w * seg, -1) / np.sum(seg * seg, -1), 0.0, 1.0)
+        d_fine = np.min(np.linalg.norm(w - t[..., None] * seg[None], axis=-1))
+        gap = pair_separation(g, flanks, np.array([s])).gap_m[0]
+        assert gap == pytest.approx(d_fine, abs=1e-10)
