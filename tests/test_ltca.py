@@ -58,6 +58,11 @@ def test_two_springs_with_a_gap_split_the_load_in_closed_form():
     # and through the nonlinear driver with a constant compliance: one step
     d2, F2, it = solve_ltca(np.tile([0.0, gap], (4, 1)), lambda F: np.tile([1 / k1, 1 / k2], (len(F), 1)), 5000.0)
     assert d2 == pytest.approx((5000.0 + k2 * gap) / (k1 + k2), rel=1e-14) and it <= 2
+    # a compliance that keeps changing is refused, not returned half-solved
+    flip = iter(range(10**6))
+    with pytest.raises(ValueError, match="did not converge in 5 iterations"):
+        solve_ltca(np.tile([0.0, gap], (4, 1)), lambda F: np.tile([1 / k1, (1 + next(flip) % 2) / k2], (len(F), 1)),
+                   5000.0, max_iter=5)
 
 
 def test_water_filling_is_the_complementarity_solution():
