@@ -44,3 +44,16 @@ def test_harris_map_has_its_v_and_draws(spec, tmp_path, monkeypatch):
 
     paths = run_ltca_figures(out, tmp_path)
     assert sorted(p.name for p in paths) == ["ltca_harris_map.png", "ltca_harris_map.svg"]
+
+
+def test_api_ltca_of_a_modified_case():
+    from coatgear import api
+
+    cfg = {"cases": {"m": {"gear_pair": {"modifications": {"pinion": {
+        "tip_rounding_radius_mm": 0.2, "tip_relief": {"amount_um": 10, "shape": "linear", "start": {"length_mm": 3.0}}}}}}},
+        "reference_case": "m"}
+    res = api.ltca(cfg, "m")
+    plain = api.ltca()  # the paper defaults: the sharp pair
+    assert res.summary()["lte_mean_m"] > plain.summary()["lte_mean_m"]  # the relieved pinion tip opens a gap
+    finite = np.isfinite(res.gap_m)
+    assert np.max(res.gap_m[finite]) >= 10e-6 and np.all(plain.gap_m[np.isfinite(plain.gap_m)] == 0)

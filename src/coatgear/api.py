@@ -350,6 +350,19 @@ def stiffness_table(config_or_path=None, case: str | None = None, **overrides):
     return model_table(plan.stiffness_params, Path.cwd())[0]
 
 
+def ltca(config_or_path=None, case: str | None = None, **overrides):
+    """The loaded tooth contact analysis of one case at its torque, with its ``gear_pair.modifications``
+    (:class:`coatgear.stiffness.ltca.LTCAResult`: ``frame()``, ``summary()``; docs/modifications.md), as the
+    ``ltca`` target computes it. Always on the built-in compliances."""
+    from .stages.ltca import _inputs, ltca_case_spec
+    from .stiffness.ltca import builtin_ltca
+
+    plan = _case_plan(config_or_path, case, overrides)
+    spec = ltca_case_spec(plan.name, plan.stiffness_params)
+    geom, substrate, coating, mods, settings = _inputs(spec)
+    return builtin_ltca(geom, substrate, coating, spec["torque_pinion_Nm"], mods, settings)
+
+
 def simulate(config_or_path=None, case: str | None = None, table=None, **overrides):
     """The 6-DOF response of one case (:class:`coatgear.dynamics.simulate.RunResult`: ``response``,
     ``periods``, ``section``, ``meta``), integrated as the dynamics stage does (paper Eqs. 1–9),
