@@ -140,8 +140,9 @@ def test_check_prints_every_error_one_line_each(tmp_path, capsys):
     assert "key 'cases' is given twice" in capsys.readouterr().err
     fast = write_config(tmp_path, dict(TINY, cases={"uncoated": {}, "fast": {"operating": {"speed_pinion_rpm": 1e6}}}))
     assert cli.main(["check", str(fast)]) == 2
-    assert "cases.fast.operating.speed_pinion_rad_per_s=104720: mesh frequency 2.667e+05 Hz is above" in \
-        capsys.readouterr().err
+    err = capsys.readouterr().err  # the key the user wrote, in its unit
+    assert "cases.fast.operating.speed_pinion_rpm=1e+06: mesh frequency 2.667e+05 Hz is above" in err
+    assert "(allowed: up to 187500 rpm)" in err
 
 
 # --------------------------------------------------------------------------- run (dry), show

@@ -560,7 +560,8 @@ def test_a_geometry_error_of_the_base_pair_names_the_base_key_once():
     cfg = {"gear_pair": {"tip_diameter_pinion_mm": 60.0}, "reference_case": "soft",
            "cases": {"soft": {}, "stiff": {"coating": {"E_GPa": 420.0}}}}
     [line] = _plan_problems(cfg)
-    assert line.startswith("gear_pair.tip_diameter_pinion_mm=60: tip circle inside the base circle"), line
+    assert line == ("gear_pair.tip_diameter_pinion_mm=60: the pinion's tip circle lies inside its base circle (d_b = "
+                    "67.6579 mm), so its teeth have no involute flank"), line
     cfg["cases"]["stiff"]["gear_pair"] = {"tip_diameter_pinion_mm": 61.0}
     lines = _plan_problems(cfg)
     assert [ln.split(":")[0] for ln in lines] == ["gear_pair.tip_diameter_pinion_mm=60",
@@ -581,3 +582,117 @@ def test_a_coating_map_without_the_uncoated_column_is_refused_at_plan_time():
 
     cfg["sweeps"]["m"]["values"] = [105.0, 209.0, 420.0]  # within 1 % of E_s: the figure's own tolerance
     assert "m" in plan_workflow(validate_config(cfg)).sweeps["sweeps"].specs
+
+
+# --------------------------------------------------------------------------- the coating against the tooth
+K = 1 / 4.5
+MODULE_1 = {"module_mm": 1.0, "centre_distance_mm": 91.5 * K, "tip_diameter_pinion_mm": 88.77 * K,
+            "tip_diameter_gear_mm": 112.5 * K, "face_width_mm": 20 * K, "bore_diameter_pinion_mm": 45 * K,
+            "bore_diameter_gear_mm": 65 * K}  # the paper's pair scaled to module 1 mm: root thickness 2.574 mm
+THICK = ("the coating is 5.83 % of the gear's tooth thickness at the root (2.574 mm); at most 5 %, 128.7 um (the "
+         "model carries the layer as a thin skin on a substrate core; config/README.md, coating)")
+
+
+def test_a_coating_thicker_than_a_twentieth_of_the_tooth_root_is_refused_by_the_key_the_user_wrote():
+    from coatgear.config import plan_workflow
+
+    cases = {"soft": {"coating": {"E_GPa": 105.0}}, "stiff": {"coating": {"E_GPa": 420.0}}}
+    base = {"reference_case": "soft", "gear_pair": MODULE_1, "cases": cases}
+    assert _plan_problems(dict(base, coating={"thickness_um": 150.0})) == [f"coating.thickness_um=150: {THICK}"]
+    own = copy.deepcopy(base)
+    own["cases"]["soft"]["coating"]["thickness_um"] = 150.0
+    assert _plan_problems(own) == [f"cases.soft.coating.thickness_um=150: {THICK}"]
+    # the base's 150 um on the paper's pair, and on a case of module 1 mm: named by that case's gear_pair
+    moved = {"reference_case": "soft", "coating": {"thickness_um": 150.0},
+             "cases": dict(cases, small={"gear_pair": MODULE_1, "coating": {"E_GPa": 105.0}})}
+    assert _plan_problems(moved) == [f"cases.small.gear_pair: with coating.thickness_um=150, {THICK}"]
+    plan_workflow(validate_config(dict(base, coating={"thickness_um": 128.0})))  # below the bound
+    # an uncoated pair (E_c = E_s) carries no layer: its thickness is not checked
+    plan_workflow(validate_config({"reference_case": "u", "gear_pair": MODULE_1, "coating": {"thickness_um": 400.0},
+                                   "cases": {"u": {}}}))
+    # the paper's pair allows the schema's 500 um
+    plan_workflow(validate_config({"reference_case": "soft", "coating": {"thickness_um": 500.0}, "cases": cases}))
+
+
+@pytest.mark.parametrize("sweep, line", [
+    ({"parameter": "coating_thickness_um", "values": [50.0, 100.0, 150.0]},
+     f"sweeps.s: point 3 coating_thickness_um = 150: {THICK}"),
+    ({"parameter": "coating_E_GPa", "values": [105.0, 210.0], "parameter_y": "coating_thickness_um",
+      "values_y": [10.0, 150.0]}, f"sweeps.s: point 2 coating_thickness_um = 150: {THICK}"),
+    ({"parameter": "torque_pinion_Nm", "start": 100.0, "step": 50.0, "stop": 400.0},
+     "sweeps.s: point 3 torque_pinion_Nm = 200: nominal line load 5986 N/mm is above 5000 N/mm, beyond any steel "
+     "flank (allowed: up to 167.056 N m)"),
+    ({"parameter": "mesh_frequency_Hz", "values": [1000.0], "parameter_y": "torque_pinion_Nm",
+      "values_y": [10.0, 5000.0]}, "sweeps.s: point 2 torque_pinion_Nm = 5000: nominal line load 1.496e+05 N/mm is "
+                                   "above 5000 N/mm, beyond any steel flank (allowed: up to 167.056 N m)"),
+    ({"method": "continuation", "parameter": "torque_pinion_Nm", "start": 50.0, "stop": 5000.0},
+     "sweeps.s: stop torque_pinion_Nm = 5000: nominal line load 1.496e+05 N/mm is above 5000 N/mm, beyond any "
+     "steel flank (allowed: up to 167.056 N m)"),
+], ids=["thickness", "map", "torque", "torque-map", "continuation"])
+def test_every_sweep_point_is_checked_as_a_case_would_be(sweep, line):
+    """Each point resolved as a case: its operating limits and its coating against the teeth, by point number."""
+    cfg = {"reference_case": "soft", "gear_pair": MODULE_1, "cases": {"soft": {"coating": {"E_GPa": 105.0}}},
+           "sweeps": {"s": dict(sweep, cases=["soft"])}}
+    assert _plan_problems(cfg) == [line]
+
+
+def test_a_sweep_that_coats_an_uncoated_case_checks_the_case_thickness_at_each_point():
+    """An uncoated case's thickness is not checked, but a modulus sweep of it coats it: each point is."""
+    prefix = "with coating.thickness_um = 150 of case 'u', "
+    for sweep, at in (({"parameter": "coating_E_GPa", "values": [210.0, 420.0]}, "point 2 coating_E_GPa = 420"),
+                      ({"method": "continuation", "parameter": "mesh_frequency_Hz", "start": 500.0, "stop": 900.0,
+                        "coating_E_GPa_values": [210.0, 105.0]}, "coating_E_GPa_values point 2 coating_E_GPa = 105")):
+        cfg = {"reference_case": "u", "gear_pair": MODULE_1, "coating": {"thickness_um": 150.0}, "cases": {"u": {}},
+               "sweeps": {"s": dict(sweep, cases=["u"])}}
+        assert _plan_problems(cfg) == [f"sweeps.s: {at}: {prefix}{THICK}"]
+
+
+# --------------------------------------------------------------------------- messages name the key the user wrote
+@pytest.mark.parametrize("section, value, line", [
+    ("gear_pair", {"shift_gear": -2.0},
+     "gear_pair.shift_gear=-2: the gear's teeth come to a point at a diameter of 109.359 mm, inside "
+     "tip_diameter_gear_mm=112.5; raise shift_gear or lower tip_diameter_gear_mm"),
+    ("gear_pair", {"tip_diameter_gear_mm": 200.0},
+     "gear_pair.tip_diameter_gear_mm=200: the gear's tip reaches past the interference point of the pinion (the "
+     "tangency of its base circle); at most 123.202 mm at centre_distance_mm=91.5"),
+    ("gear_pair", {"bore_diameter_pinion_mm": 80.0},
+     "gear_pair.bore_diameter_pinion_mm=80: not below the pinion's root diameter 68.427 mm (from module_mm=4.5, "
+     "shift_pinion=0.853 and rack_dedendum_coeff=1.25)"),
+    ("gear_pair", {"centre_distance_mm": 50.0},
+     "gear_pair.centre_distance_mm=50: the teeth mesh only at a centre distance above (r_b,pinion + r_b,gear) = "
+     "84.5723 mm (module_mm=4.5, z_pinion=16, z_gear=24, pressure_angle_deg=20)"),
+    ("gear_pair", {"tip_diameter_pinion_mm": 86.0, "tip_diameter_gear_mm": 108.0},
+     "gear_pair: the contact ratio of tip_diameter_pinion_mm=86, tip_diameter_gear_mm=108 at centre_distance_mm=91.5 "
+     "is 0.7594; only spur pairs with 1 <= contact ratio < 2 are supported"),
+    ("operating", {"speed_pinion_rpm": 1e6},
+     "operating.speed_pinion_rpm=1e+06: mesh frequency 2.667e+05 Hz is above 50000 Hz, outside the lumped model's "
+     "validity (allowed: up to 187500 rpm)"),
+    ("operating", {"mesh_frequency_Hz": 60000.0},
+     "operating.mesh_frequency_Hz=60000: mesh frequency 6e+04 Hz is above 50000 Hz, outside the lumped model's "
+     "validity (allowed: up to 50000 Hz)"),
+    ("operating", {"torque_pinion_Nm": 6000.0},
+     "operating.torque_pinion_Nm=6000: nominal line load 8868 N/mm is above 5000 N/mm, beyond any steel flank "
+     "(allowed: up to 3382.89 N m)"),
+    ("operating", {"torque_gear_Nm": 100.0},
+     "operating.torque_gear_Nm=100.0: steady running at constant speed needs T_g = T_p z_g/z_p = 90 N m "
+     "(docs/model.md)"),
+    ("solver", {"span_mesh_periods": 10 ** 7},
+     "solver.span_mesh_periods=10000000: with samples_per_mesh_period=64 the response would hold 6.4e+08 rows "
+     "(1.382e+05 MB), above limits.max_response_MB=4000; lower span_mesh_periods or samples_per_mesh_period, or "
+     "raise the limit"),
+], ids=lambda v: "-".join(v) if isinstance(v, dict) else None)
+def test_a_base_section_error_names_the_base_key_once_in_the_configs_units(section, value, line):
+    cfg = {"reference_case": "soft", section: value,
+           "cases": {"soft": {"coating": {"E_GPa": 105.0}}, "stiff": {"coating": {"E_GPa": 420.0}}}}
+    assert _plan_problems(cfg) == [line]  # once, for the base key, though both cases inherit it
+    assert not re.search(r"\d m\b", line)  # lengths in mm, as the config gives them
+    # the same value given by a case is named by the case's key
+    cfg = {"reference_case": "soft", "cases": {"soft": {"coating": {"E_GPa": 105.0}, section: value}}}
+    assert _plan_problems(cfg) == [f"cases.soft.{line}"]
+
+
+def test_a_tooth_that_comes_to_a_point_is_named_by_the_tip_the_case_wrote():
+    cfg = {"reference_case": "soft", "cases": {"soft": {"gear_pair": {"tip_diameter_pinion_mm": 95.0}}}}
+    assert _plan_problems(cfg) == ["cases.soft.gear_pair.tip_diameter_pinion_mm=95: the pinion's teeth come to a "
+                                   "point at a diameter of 89.4602 mm (shift_pinion=0.853); the tip diameter must be "
+                                   "below it"]

@@ -165,19 +165,3 @@ def plan_continuation(name: str, spec: dict, plans: dict, section: str = "sweeps
                          "settings": settings}
             runs.append({"key": key, "case": case, "coating_E_GPa": None if e is None else float(e)})
     return jobs, runs
-
-
-def check_continuation_points(at: str, spec: dict, plans: dict) -> list[str]:
-    """Operating-point errors at start and stop of a continuation sweep's first case (one line)."""
-    from ..geometry import mesh_geometry
-    from .convert import gear_pair_spec
-    from .limits import check_operating_point
-
-    case = plans[spec["cases"][0]]
-    geom = mesh_geometry(gear_pair_spec(case.resolved["gear_pair"]))
-    for key in ("start", "stop"):
-        resolved = apply_parameter(case.resolved, spec["parameter"], spec[key])
-        errors, _ = check_operating_point(at, resolved, geom.base_radius_pinion_m)
-        if errors:
-            return [f"{errors[0]} (at {key} of this sweep)"]
-    return []

@@ -23,13 +23,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..io import canonical_json, file_sha256
-from .continuation import check_compare_with, check_continuation_points, continuation_defaults, plan_continuation
+from .continuation import check_compare_with, continuation_defaults, plan_continuation
 from .convert import balanced_torque_gear_Nm, gear_pair_spec
 from .convert_operating import resolve_operating, speed_keys_problem
 from .keys import dynamics_params_of, stage_key, stiffness_params_of
 from .schema import BASE_SECTIONS, ConfigError, deep_merge, file_kind, load_schema
-from .sweep_spec import is_continuation
-from .sweeps import brute_force_defaults, check_points, plan_sweep, sweep_values
+from .sweep_spec import apply_parameter, is_continuation
+from .sweeps import brute_force_defaults, plan_sweep, sweep_values
 
 
 @dataclass(frozen=True)
@@ -54,11 +54,12 @@ class CasePlan:
         return {"stiffness": self.stiffness_key, "dynamics": self.dynamics_key, "analysis": self.analysis_key}[stage]
 
 
-def _table_ref(name: str, table: dict | None, base_dir: Path) -> dict | None:
-    """The table file's identity for the stiffness key: its spec and the sha256 of its bytes."""
+def _table_ref(section: str, table: dict | None, base_dir: Path) -> dict | None:
+    """The table file's identity for the stiffness key: its spec and the sha256 of its bytes; *section* is
+    the config path of the ``stiffness_table`` the user wrote (a case's or the base's)."""
     if table is None:
         return None
-    where = f"cases.{name}.stiffness_table.path"
+    where = f"{section}.path"
     given = table["path"]
     if not isinstance(given, str) or not given:
         raise ConfigError(f"{where}: must be a file name (a non-empty string), got {given!r}")
@@ -108,11 +109,14 @@ def _table_rows(path: Path, table: dict) -> int | None:
     return max(rows, 0)
 
 
-def _check_torque(name: str, resolved: dict) -> None:
+def _check_torque(name: str, resolved: dict, override: dict) -> None:
     op = resolved["operating"]
     t_g = balanced_torque_gear_Nm(op["torque_pinion_Nm"], resolved["gear_pair"])
     if abs(op["torque_gear_Nm"] - t_g) > 1e-6 * t_g:
-        raise ConfigError(f"cases.{name}.operating.torque_gear_Nm={op['torque_gear_Nm']}: steady running at constant "
+        own_op, own_gp = override.get("operating") or {}, override.get("gear_pair") or {}
+        case = {"torque_gear_Nm", "torque_pinion_Nm"} & set(own_op) or {"z_pinion", "z_gear"} & set(own_gp)
+        where = f"cases.{name}.operating" if case else "operating"  # the base's: once, not per case
+        raise ConfigError(f"{where}.torque_gear_Nm={op['torque_gear_Nm']}: steady running at constant "
                           f"speed needs T_g = T_p z_g/z_p = {t_g:.6g} N m (docs/model.md)")
 
 
@@ -126,8 +130,9 @@ def plan_case(name: str, cfg: dict, base_dir: Path = Path(".")) -> CasePlan:
         raise ConfigError("\n  ".join(problems))
     # speed in rad/s only, whatever unit it was given in: the key depends on the physics alone
     resolved["operating"] = resolve_operating(cfg["operating"], case_operating, resolved["gear_pair"])
-    _check_torque(name, resolved)
-    stiffness_params = stiffness_params_of(resolved, _table_ref(name, resolved["stiffness_table"], base_dir))
+    _check_torque(name, resolved, override)
+    table_at = f"cases.{name}.stiffness_table" if override.get("stiffness_table") is not None else "stiffness_table"
+    stiffness_params = stiffness_params_of(resolved, _table_ref(table_at, resolved["stiffness_table"], base_dir))
     s_key = stage_key("stiffness", stiffness_params)
     dynamics_params = dynamics_params_of(resolved, s_key)
     d_key = stage_key("dynamics", dynamics_params)
@@ -139,36 +144,140 @@ def plan_case(name: str, cfg: dict, base_dir: Path = Path(".")) -> CasePlan:
 
 _SI_FIELD = re.compile(r"\b(\w+)_m=([-+0-9.eE]+)")
 _DIAMETER = re.compile(r"\b(pinion|gear): (tip|bore) diameter ([-+0-9.eE]+) m")
+_METRES = re.compile(r"([-+]?[0-9.]+(?:[eE][-+]?[0-9]+)?) m\b")
 
 
 def _geometry_message(where: str, exc: Exception) -> str:
-    """A geometry error in config terms: ``gear_pair.tip_diameter_pinion_mm=60`` rather than SI field names."""
+    """A geometry error in config terms: ``gear_pair.tip_diameter_pinion_mm=60`` rather than SI field names,
+    every length in mm (the config's unit)."""
     text = _SI_FIELD.sub(lambda m: f"{where}.{m.group(1)}_mm={float(m.group(2)) * 1e3:g}", str(exc))
     text = _DIAMETER.sub(lambda m: f"{where}.{m.group(2)}_diameter_{m.group(1)}_mm={float(m.group(3)) * 1e3:g}:", text)
+    text = _METRES.sub(lambda m: f"{float(m.group(1)) * 1e3:.6g} mm", text)
     return text if text.startswith(where) else f"{where}: {text}"
 
 
-def _check_geometry(where: str, gear_pair: dict):
-    """The pair's mesh geometry, or an error message: it must mesh and both teeth must generate."""
+def _geometry_problem(where: str, gp: dict, own: set) -> str | None:
+    """Why the pair (``gear_pair`` section *gp*, at config path *where*) cannot be built, in the config's keys
+    and units (mm), following the checks of :func:`coatgear.geometry.mesh_geometry` and
+    :func:`coatgear.tooth_profile.tooth_outline` in their order; None if none of them explains it.
+    A tooth that comes to a point is named by its profile shift, unless the case wrote only its tip
+    diameter (*own*: the keys the case itself sets; empty for the base section)."""
+    import math
+
+    from ..geometry import inverse_involute
+
+    m, alpha = gp["module_mm"], math.radians(gp["pressure_angle_deg"])
+    teeth = {"pinion": gp["z_pinion"], "gear": gp["z_gear"]}
+    r = {g: m * z / 2.0 for g, z in teeth.items()}
+    rb = {g: r[g] * math.cos(alpha) for g in teeth}
+    tip = {g: gp[f"tip_diameter_{g}_mm"] / 2.0 for g in teeth}
+    a = gp["centre_distance_mm"]
+    cos_aw = (r["pinion"] + r["gear"]) * math.cos(alpha) / a
+    if not 0.0 < cos_aw < 1.0:
+        return (f"{where}.centre_distance_mm={a:g}: the teeth mesh only at a centre distance above "
+                f"(r_b,pinion + r_b,gear) = {rb['pinion'] + rb['gear']:.6g} mm (module_mm={m:g}, z_pinion="
+                f"{teeth['pinion']}, z_gear={teeth['gear']}, pressure_angle_deg={gp['pressure_angle_deg']:g})")
+    for g in teeth:
+        if tip[g] <= rb[g]:
+            return (f"{where}.tip_diameter_{g}_mm={2 * tip[g]:g}: the {g}'s tip circle lies inside its base circle "
+                    f"(d_b = {2 * rb[g]:.6g} mm), so its teeth have no involute flank")
+    loa = a * math.sin(math.acos(cos_aw))
+    for g, other in (("gear", "pinion"), ("pinion", "gear")):
+        if math.sqrt(tip[g] ** 2 - rb[g] ** 2) > loa:
+            top = 2.0 * math.sqrt(loa ** 2 + rb[g] ** 2)
+            return (f"{where}.tip_diameter_{g}_mm={2 * tip[g]:g}: the {g}'s tip reaches past the interference point "
+                    f"of the {other} (the tangency of its base circle); at most {top:.6g} mm at centre_distance_mm="
+                    f"{a:g}")
+    eps = (math.sqrt(tip["pinion"] ** 2 - rb["pinion"] ** 2) + math.sqrt(tip["gear"] ** 2 - rb["gear"] ** 2)
+           - loa) / (math.pi * m * math.cos(alpha))
+    if not 1.0 <= eps < 2.0:
+        return (f"{where}: the contact ratio of tip_diameter_pinion_mm={2 * tip['pinion']:g}, tip_diameter_gear_mm="
+                f"{2 * tip['gear']:g} at centre_distance_mm={a:g} is {eps:.4f}; only spur pairs with 1 <= contact "
+                f"ratio < 2 are supported")
+    for g, z in teeth.items():
+        x = gp[f"shift_{g}"]
+        root = r[g] + x * m - gp["rack_dedendum_coeff"] * m
+        bore = gp[f"bore_diameter_{g}_mm"]
+        if not bore / 2.0 < root:
+            return (f"{where}.bore_diameter_{g}_mm={bore:g}: not below the {g}'s root diameter {2 * root:.6g} mm "
+                    f"(from module_mm={m:g}, shift_{g}={x:g} and rack_dedendum_coeff={gp['rack_dedendum_coeff']:g})")
+        inv_point = math.pi / (2 * z) + 2 * x * math.tan(alpha) / z + math.tan(alpha) - alpha
+        point = rb[g] / math.cos(inverse_involute(inv_point)) if inv_point > 0 else rb[g]
+        if point <= tip[g]:
+            tip_key, shift_key = f"tip_diameter_{g}_mm", f"shift_{g}"
+            if tip_key in own and shift_key not in own:
+                return (f"{where}.{tip_key}={2 * tip[g]:g}: the {g}'s teeth come to a point at a diameter of "
+                        f"{2 * point:.6g} mm ({shift_key}={x:g}); the tip diameter must be below it")
+            return (f"{where}.{shift_key}={x:g}: the {g}'s teeth come to a point at a diameter of {2 * point:.6g} "
+                    f"mm, inside {tip_key}={2 * tip[g]:g}; raise {shift_key} or lower {tip_key}")
+    return None
+
+
+def _check_geometry(where: str, gear_pair: dict, own: set = frozenset()):
+    """(geometry, (pinion, gear) outlines) of the pair, or (None, an error message): it must mesh and
+    both teeth must generate."""
     from ..geometry import GeometryError, mesh_geometry
     from ..tooth_profile import pair_outlines
 
     try:
         geom = mesh_geometry(gear_pair_spec(gear_pair))
-        pair_outlines(geom)
+        outlines = pair_outlines(geom)
     except (GeometryError, ValueError) as exc:
-        return None, _geometry_message(where, exc)
-    return geom, None
+        explained = None if "rack." in str(exc) else _geometry_problem(where, gear_pair, own)
+        return None, explained or _geometry_message(where, exc)
+    return (geom, outlines), None
+
+
+def _own(cfg: dict, name: str, section: str) -> dict:
+    """What case *name* itself writes in *section* (the rest it inherits from the base section)."""
+    own = cfg["cases"][name].get(section)
+    return own if isinstance(own, dict) else {}
+
+
+def _operating_line(cfg: dict, name: str, resolved: dict, quantity: str, text: str, error: bool) -> str:
+    """An operating-point problem of case *name*, named by the key the user wrote (the case's or the base's,
+    the speed in the unit it was given in): a problem of the base section reads the same for every case."""
+    from .convert_operating import SPEED_KEYS
+    from .limits import SPEED_UNITS, speed_allowance
+
+    own_op, own_gp = _own(cfg, name, "operating"), _own(cfg, name, "gear_pair")
+    z = resolved["gear_pair"]["z_pinion"]
+    if quantity == "speed":
+        case_speed = any(k in own_op for k in SPEED_KEYS)
+        given = own_op if case_speed else cfg["operating"]
+        key = next((k for k in SPEED_KEYS if k in given), "speed_pinion_rad_per_s")
+        value = SPEED_UNITS[key][1](resolved["operating"]["speed_pinion_rad_per_s"], z)
+        at = f"cases.{name}.operating" if case_speed else "operating"
+        text += speed_allowance(key, z) if error else ""
+        if not case_speed and "z_pinion" in own_gp:
+            return f"cases.{name}.gear_pair.z_pinion={z}: with {at}.{key}={value:g}, {text}"
+        return f"{at}.{key}={value:g}: {text}"
+    torque = resolved["operating"]["torque_pinion_Nm"]
+    if "torque_pinion_Nm" in own_op:
+        return f"cases.{name}.operating.torque_pinion_Nm={torque:g}: {text}"
+    if own_gp:
+        return f"cases.{name}.gear_pair: with operating.torque_pinion_Nm={torque:g}, {text}"
+    return f"operating.torque_pinion_Nm={torque:g}: {text}"
+
+
+def _coating_line(cfg: dict, name: str, thickness_um: float, problem: str) -> str:
+    if "thickness_um" in _own(cfg, name, "coating"):
+        return f"cases.{name}.coating.thickness_um={thickness_um:g}: {problem}"
+    if _own(cfg, name, "gear_pair"):
+        return f"cases.{name}.gear_pair: with coating.thickness_um={thickness_um:g}, {problem}"
+    return f"coating.thickness_um={thickness_um:g}: {problem}"
 
 
 def _check_buildable(plans: dict[str, CasePlan], cfg: dict, base_dir: Path) -> tuple[list[str], list[str]]:
-    """(errors, warnings): geometry that meshes, valid operating points, bounded sizes, tables that validate."""
-    from .limits import check_face_width, check_operating_point, check_response_size
+    """(errors, warnings): geometry that meshes, valid operating points, bounded sizes, coatings thinner than
+    the teeth, tables that validate. Each is named by the key the user wrote: a problem of a base section
+    that no case overrides is reported once, under the base key."""
+    from .limits import check_face_width, check_response_size, coating_thickness_problem, operating_point_problems
 
     problems, warnings, geometries, seen_tables = [], [], {}, set()
     for name, plan in plans.items():
         gp = plan.resolved["gear_pair"]
-        own = cfg["cases"][name].get("gear_pair") or {}
+        own = _own(cfg, name, "gear_pair")
         wide = check_face_width(f"cases.{name}.gear_pair" if {"face_width_mm", "module_mm"} & set(own)
                                 else "gear_pair", gp)  # the key the user wrote: the case's, or the base's
         if wide:
@@ -177,15 +286,25 @@ def _check_buildable(plans: dict[str, CasePlan], cfg: dict, base_dir: Path) -> t
         key = canonical_json(gp)
         if key not in geometries:
             # a pair the case does not touch is the base's: named by the base key the user wrote
-            geometries[key] = _check_geometry(f"cases.{name}.gear_pair" if own else "gear_pair", gp)
+            geometries[key] = _check_geometry(f"cases.{name}.gear_pair" if own else "gear_pair", gp, set(own))
             if geometries[key][1]:
                 problems.append(geometries[key][1])
-        geom = geometries[key][0]
-        if geom is None:
+        if geometries[key][0] is None:
             continue
-        errors, warns = check_operating_point(f"cases.{name}", plan.resolved, geom.base_radius_pinion_m)
-        problems += errors + check_response_size(f"cases.{name}", plan.resolved, cfg["limits"])
-        warnings += warns
+        geom, outlines = geometries[key][0]
+        found, warns = operating_point_problems(plan.resolved, geom.base_radius_pinion_m)
+        errors = [_operating_line(cfg, name, plan.resolved, q, t, True) for q, t in found]
+        warnings += [_operating_line(cfg, name, plan.resolved, q, t, False) for q, t in warns]
+        solver = _own(cfg, name, "solver")
+        own_span = {"span_mesh_periods", "samples_per_mesh_period"} & set(solver) or (
+            plan.resolved["solver"]["span_mesh_periods"] is None and "z_pinion" in own)
+        errors += check_response_size(f"cases.{name}" if own_span else "", plan.resolved, cfg["limits"])
+        coating = plan.stiffness_params["coating"]  # None: uncoated (E_c = E_s or no thickness)
+        if coating is not None and not plan.ingested:
+            thick = coating_thickness_problem(coating["thickness_um"], outlines)
+            if thick:
+                errors.append(_coating_line(cfg, name, coating["thickness_um"], thick))
+        problems += errors
         if plan.ingested and plan.stiffness_key not in seen_tables and not errors:
             seen_tables.add(plan.stiffness_key)
             from ..stiffness.table import StiffnessTableError
@@ -194,14 +313,15 @@ def _check_buildable(plans: dict[str, CasePlan], cfg: dict, base_dir: Path) -> t
             try:
                 stiffness_table(plan.stiffness_params, base_dir)
             except (StiffnessTableError, ValueError, OSError) as exc:
-                problems.append(f"cases.{name}.stiffness_table: {exc}")
+                own_table = cfg["cases"][name].get("stiffness_table") is not None
+                problems.append(f"{f'cases.{name}.' if own_table else ''}stiffness_table: {exc}")
         if plan.stiffness_params["stiffness"]["model"] == "fe" and not plan.ingested and not errors:
             from .stiffness_models import check_fe_case
 
             problem = check_fe_case(plan.stiffness_params, geom)
             if problem:
                 problems.append(f"cases.{name}: {problem}")
-    return list(dict.fromkeys(problems)), warnings
+    return list(dict.fromkeys(problems)), list(dict.fromkeys(warnings))
 
 
 def _plan_cases(cfg: dict, base_dir: Path) -> tuple[dict[str, CasePlan], list[str]]:
@@ -260,7 +380,7 @@ def plan_sweeps(cfg: dict, plans: dict, section: str = "sweeps") -> SweepPlan:
                 problems.append(str(exc))
                 continue
             errors = check_compare_with(name, full, section, cfg)
-            errors += check_continuation_points(f"{section}.{name}", full, plans)
+            errors += sweep_point_problems(f"{section}.{name}", full, plans)
             if errors:
                 problems += errors
                 continue
@@ -274,7 +394,7 @@ def plan_sweeps(cfg: dict, plans: dict, section: str = "sweeps") -> SweepPlan:
         except ConfigError as exc:
             problems.append(str(exc))
             continue
-        errors = check_points(f"{section}.{name}", sweep_batches, plans, full["cases"][0])
+        errors = sweep_point_problems(f"{section}.{name}", full, plans)
         errors += check_uncoated_column(f"{section}.{name}", full, plans)
         if errors:
             problems += errors
@@ -285,6 +405,56 @@ def plan_sweeps(cfg: dict, plans: dict, section: str = "sweeps") -> SweepPlan:
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
     return out
+
+
+#: The swept parameters that set each quantity a point is checked for (the first one swept is named).
+_SETS = {"speed": ("mesh_frequency_Hz",), "torque": ("torque_pinion_Nm",),
+         "coating": ("coating_thickness_um", "coating_E_GPa")}
+
+
+def sweep_point_problems(where: str, spec: dict, plans: dict) -> list[str]:
+    """Every point of a sweep resolved as a case and checked as one, for each of its cases: the operating
+    limits (mesh frequency, line load) and the coating against the teeth, as :func:`_check_buildable` checks
+    a case. The first problem of a sweep, in one line naming the point and the parameter it sets
+    (``sweeps.s: point 4 torque_pinion_Nm = 4000: nominal line load … above 5000 N/mm``); a continuation
+    is checked at its start and stop (what it follows is monotone between) and each coating_E_GPa_values.
+    Schema ranges are :func:`.sweep_spec.grid_problems`'."""
+    import itertools
+
+    from .keys import is_uncoated
+    from .limits import coating_thickness_problem, operating_point_problems
+
+    if is_continuation(spec):
+        axes = [[(spec["parameter"], key, spec[key]) for key in ("start", "stop")]]
+        if spec.get("coating_E_GPa_values"):
+            axes.append([("coating_E_GPa", f"coating_E_GPa_values point {i}", float(v))
+                         for i, v in enumerate(spec["coating_E_GPa_values"], 1)])
+    else:
+        axes = [[(spec[f"parameter{s}"], f"point {i}", v) for i, v in enumerate(sweep_values(spec, s), 1)]
+                for s in ("", "_y") if f"parameter{s}" in spec]
+    for case in spec["cases"]:
+        plan = plans[case]
+        built = _check_geometry("", plan.resolved["gear_pair"])[0]  # cases are planned: it builds
+        geom, outlines = built
+        for point in itertools.product(*axes):
+            resolved = plan.resolved
+            for parameter, _, value in point:
+                resolved = apply_parameter(resolved, parameter, value)
+            found = operating_point_problems(resolved, geom.base_radius_pinion_m)[0]
+            thickness = resolved["coating"]["thickness_um"]
+            if not plan.ingested and not is_uncoated(resolved):
+                problem = coating_thickness_problem(thickness, outlines)
+                if problem:
+                    found.append(("coating", problem))
+            for quantity, text in found:
+                named = sorted((p for p in point if p[0] in _SETS[quantity]), key=lambda p: _SETS[quantity].index(p[0]))
+                parameter, label, value = named[0] if named else point[0]
+                if quantity == "coating" and parameter != "coating_thickness_um":
+                    text = f"with coating.thickness_um = {thickness:g} of case {case!r}, {text}"
+                elif not named:
+                    text = f"case {case!r}: {text}"
+                return [f"{where}: {label} {parameter} = {value:g}: {text}"]
+    return []
 
 
 def check_uncoated_column(where: str, spec: dict, plans: dict) -> list[str]:

@@ -36,7 +36,9 @@ target `snakemake -j2 sweeps_full`. Give the values either as `values: [...]` or
 `step_y`, `stop_y`. Every point is checked at plan time against the range of the case key it
 sets (`coating_E_GPa` as `coating.E_GPa`, `coating_thickness_um` as `coating.thickness_um`,
 `torque_pinion_Nm` and `mesh_frequency_Hz` as in `operating`), named by its number counted from 1
-(`sweeps.m: point 3 coating_E_GPa = -100: must be > 0 …`); a value given twice is refused;
+(`sweeps.m: point 3 coating_E_GPa = -100: must be > 0 …`), and resolved and checked as a case is, for
+each of the sweep's cases: the mesh-frequency and line-load limits, and the coating against the
+teeth (`coating.thickness_um`); a value given twice is refused;
 `values` run in the order given (unsorted is allowed: a chained sweep follows that order).
 
 A sweep is one of two kinds (`method`). **`brute_force`** (the default) simulates every

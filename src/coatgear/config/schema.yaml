@@ -42,7 +42,7 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      thickness_um: {type: number, minimum: 0, maximum: 500, default: 55.0, description: "coating thickness, um"}
+      thickness_um: {type: number, minimum: 0, maximum: 500, default: 55.0, description: "coating thickness, um; at most 5 % of the thinner tooth's thickness at the root circle (checked at plan time for every case and sweep point; 579 um on the paper's pair, 129 um at module 1 mm): the stiffness model carries the layer as a thin skin on both flanks of a substrate core, and its contact as a layer on a half-plane of substrate (docs/stiffness.md, section 3), which FE confirms up to 150 um here, 1.3 % of the root thickness; at 5 % the layers of the two flanks take a tenth of the root section already"}
       E_GPa: {type: number, exclusiveMinimum: 0, maximum: 2000, default: 210.0, description: "coating Young's modulus, GPa"}
       poisson: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5, default: 0.3, description: coating Poisson's ratio}
   stiffness:

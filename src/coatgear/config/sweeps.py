@@ -181,18 +181,3 @@ def brute_force_defaults(name: str, spec: dict, props: dict, where: str = "sweep
                           f"limits.max_sweep_points={budget}; use a coarser {axis} or a narrower range, or raise "
                           f"the limit")
     return out
-
-
-def check_points(where: str, batches: list, plans: dict, case: str) -> list[str]:
-    """Operating-point errors of a sweep's points (the first per sweep: one line, not thousands)."""
-    from ..geometry import mesh_geometry
-    from .convert import gear_pair_spec
-    from .limits import check_operating_point
-
-    geom = mesh_geometry(gear_pair_spec(plans[case].resolved["gear_pair"]))
-    for batch in batches:
-        for point in batch.points:
-            errors, _ = check_operating_point(where, point["dynamics"], geom.base_radius_pinion_m)
-            if errors:
-                return [errors[0] + " (at a point of this sweep)"]
-    return []
