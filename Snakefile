@@ -14,8 +14,21 @@
 #   report.html, claims.parquet                   claims vs computed values, figures, provenance
 #   logs/{rule}/...                               one log per job
 import os
+import sys
 
+from coatgear.config import ConfigError, read_yaml
 from coatgear.config.codehash import source_hash
+
+# Snakemake reads the config file of the directive below with its own YAML loader: coatgear's reads it
+# first, so that a FIFO, a binary, UTF-16 or oversized file or an alias bomb there is refused in one
+# line, not waited on or answered with a traceback. (A --configfile is read by Snakemake before this
+# file runs, which nothing here can guard: docs/architecture.md, "Front doors".)
+if os.path.lexists("config/config.yaml"):
+    try:
+        read_yaml("config/config.yaml")
+    except ConfigError as exc:
+        sys.stderr.write(f"coatgear: {exc}\n")
+        sys.exit(1)
 
 
 configfile: "config/config.yaml"

@@ -269,7 +269,7 @@ def read_yaml(path: str | Path) -> dict:
         _check_aliases(path, node)
         data = loader.construct_document(node)
     except yaml.YAMLError as exc:
-        raise ConfigError(f"{path}: not valid YAML: {exc}") from None
+        raise ConfigError(yaml_error_line(path, exc)) from None
     except RecursionError:
         raise ConfigError(f"{path}: the configuration is nested too deeply") from None
     finally:
@@ -282,6 +282,18 @@ def read_yaml(path: str | Path) -> dict:
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(f"{path}: {p}" for p in problems))
     return data
+
+
+def yaml_error_line(path: Path, exc: yaml.YAMLError) -> str:
+    """A YAML syntax error in one line, at the file, line and column it names (PyYAML's own text spans
+    several lines and names a "<unicode string>")."""
+    mark = getattr(exc, "problem_mark", None)
+    problem = getattr(exc, "problem", None)
+    if mark is None or not problem:
+        return f"{path}: not valid YAML: " + " ".join(str(exc).split())
+    context = getattr(exc, "context", None)
+    where = f"{path}:{mark.line + 1}:{mark.column + 1}"
+    return f"{where}: not valid YAML: {problem}" + (f" ({context})" if context else "")
 
 
 def top_level_problem(data) -> str:
@@ -367,12 +379,27 @@ def non_finite(value, schema: dict, root: dict, path: str, out: dict) -> dict:
     return out
 
 
+def _unknown_keys(path: str, instance: dict, props: dict) -> list[str]:
+    """One line per key the schema does not know, with the nearest known key if one is close (a typo)."""
+    import difflib
+
+    out = []
+    for key in (k for k in instance if k not in props):
+        near = difflib.get_close_matches(str(key), list(props), n=1, cutoff=0.6)
+        hint = f"did you mean {near[0]}?" if near else "see config/README.md for the keys it takes"
+        out.append(f"{path + '.' if path else ''}{key}: unknown key; {hint}")
+    return out
+
+
 def _errors(instance: dict, schema: dict, prefix: str) -> list[str]:
     validator = jsonschema.Draft202012Validator(schema)
     out = []
     for err in sorted(validator.iter_errors(instance), key=lambda e: [str(p) for p in e.absolute_path]):
         path = ".".join([prefix] + [str(p) for p in err.absolute_path]) if prefix else ".".join(
             str(p) for p in err.absolute_path)
+        if err.validator == "additionalProperties" and isinstance(err.instance, dict) and err.validator_value is False:
+            out += _unknown_keys(path, err.instance, err.schema.get("properties", {}))
+            continue
         value = err.instance if not isinstance(err.instance, dict) else "{…}"
         out.append(f"{path or '<top>'}: {err.message.split(' is not valid under')[0]} (value: {value!r})")
     return out

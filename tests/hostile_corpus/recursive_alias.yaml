@@ -1,0 +1,2 @@
+cases: &c {soft: *c}
+reference_case: soft

@@ -1,0 +1,3 @@
+reference_case: [soft]
+cases:
+  soft: {}

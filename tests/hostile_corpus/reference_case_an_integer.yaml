@@ -1,0 +1,3 @@
+reference_case: 1
+cases:
+  soft: {}

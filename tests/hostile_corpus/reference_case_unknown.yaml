@@ -1,0 +1,3 @@
+reference_case: nosuch
+cases:
+  soft: {}

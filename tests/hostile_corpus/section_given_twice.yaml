@@ -1,0 +1,5 @@
+reference_case: soft
+cases:
+  soft: {coating: {E_GPa: 105.0}}
+coating: {E_GPa: 105.0}
+coating: {E_GPa: 210.0}

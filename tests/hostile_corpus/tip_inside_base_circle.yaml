@@ -1,0 +1,4 @@
+reference_case: soft
+cases:
+  soft: {coating: {E_GPa: 105.0}}
+gear_pair: {tip_diameter_pinion_mm: 60.0}

@@ -1,0 +1,2 @@
+- gear_pair
+- cases

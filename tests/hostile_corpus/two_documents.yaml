@@ -1,0 +1,7 @@
+reference_case: soft
+cases:
+  soft: {coating: {E_GPa: 105.0}}
+---
+reference_case: soft
+cases:
+  soft: {coating: {E_GPa: 105.0}}
