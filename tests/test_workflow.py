@@ -239,6 +239,45 @@ def test_diverging_case_fails_alone_with_keep_going(numba_cache, tmp_path):
     assert not list((tmp_path / "results" / "store" / "dynamics").rglob("*.part"))
 
 
+def _outputs_and_records(results: Path) -> dict[str, tuple]:
+    """Every file under *results* but the logs: its bytes' sha256 and its modification time (a file
+    rewritten with the same bytes is told apart); a checksum record by its sha256 and size."""
+    import hashlib
+    import json
+
+    out = {}
+    for p in sorted(results.rglob("*")):
+        rel = p.relative_to(results)
+        if not p.is_file() or rel.parts[0] == "logs":
+            continue
+        if p.parent.name == ".checksums":
+            record = json.loads(p.read_text())
+            out[str(rel)] = (record["sha256"], record["size"])
+        else:
+            out[str(rel)] = (hashlib.sha256(p.read_bytes()).hexdigest(), p.stat().st_mtime_ns)
+    return out
+
+
+@pytest.mark.extended  # CI's second test step
+def test_a_failing_run_leaves_every_earlier_output_and_record_as_it_was(base_run, numba_cache, tmp_path):
+    """A case that passes planning and fails in its simulate job: the run fails, and nothing it had
+    written before is changed or rewritten (no figure, summary, report or case copy is redrawn
+    from the plan that job rejected); only the failed case's own content-addressed store files are
+    new, each with its record, and check_outputs finds every output intact."""
+    from coatgear.check_outputs import problems
+
+    wd = variant(base_run, tmp_path, lambda c: c["cases"].update(
+        wild={"coating": {"E_GPa": 300.0}, "solver": {"max_abs_delta_m": 1e-7}}))
+    before = _outputs_and_records(wd / "results")
+    proc = snakemake(wd, numba_cache, "-j2", "all", check=False)
+    assert proc.returncode != 0 and re.search(r"case 'wild'.*max_abs_delta_m", proc.stderr), proc.stderr[-3000:]
+    after = _outputs_and_records(wd / "results")
+    assert {k: after.get(k) for k in before} == before
+    new = sorted(set(after) - set(before))
+    assert new and all(k.startswith("store/stiffness/") for k in new), new  # wild's stiffness table and its record
+    assert problems(wd / "results") == []
+
+
 def test_bad_stiffness_table_names_file_and_value(numba_cache, tmp_path):
     (tmp_path / "fe.csv").write_text("angle_deg,k\n0,1\n1,nan\n2,3\n")
     config = yaml.safe_load(yaml.safe_dump(SMALL_CONFIG))
