@@ -91,7 +91,7 @@ def test_usage_errors_exit_2(tmp_path, monkeypatch, capsys):
     assert "cases: no case named 'nosuch' (cases: uncoated)" in capsys.readouterr().err
     assert cli.main(["run", "uncoated", "--thickness", "-5", "-n"]) == 2
     err = capsys.readouterr().err
-    assert "config/config.yaml: cases.uncoated@-5um.coating.thickness_um" in err and "-5.0" in err
+    assert err == "coatgear: run: --thickness (case uncoated@-5um): -5.0 is less than the minimum of 0 (value: -5.0)\n"
     assert cli.main(["show", "uncoated", "--configfile", "missing.yaml"]) == 2
     assert "missing.yaml: no such configuration file" in capsys.readouterr().err
     assert cli.main(["sweep", "nosuch", "-n"]) == 2

@@ -696,3 +696,20 @@ def test_a_tooth_that_comes_to_a_point_is_named_by_the_tip_the_case_wrote():
     assert _plan_problems(cfg) == ["cases.soft.gear_pair.tip_diameter_pinion_mm=95: the pinion's teeth come to a "
                                    "point at a diameter of 89.4602 mm (shift_pinion=0.853); the tip diameter must be "
                                    "below it"]
+
+
+@pytest.mark.parametrize("options, line", [
+    (["--thickness", "150"], "run: --thickness 150 (case soft@150um): " + THICK),
+    (["--rpm", "1e6"], "run: --rpm 1e+06 (case soft@1000000rpm): mesh frequency 2.667e+05 Hz is above 50000 Hz, "
+                       "outside the lumped model's validity (allowed: up to 187500 rpm)"),
+    (["--thickness", "600"], "run: --thickness (case soft@600um): 600.0 is greater than the maximum of 500 (value: "
+                             "600.0)"),
+])
+def test_a_derived_case_is_refused_by_the_option_the_user_gave(options, line, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "config").mkdir()
+    (tmp_path / "config" / "config.yaml").write_text(yaml.safe_dump(
+        {"reference_case": "soft", "gear_pair": MODULE_1, "cases": {"soft": {"coating": {"E_GPa": 105.0}}}}))
+    assert cli.main(["run", "soft", *options, "-n"]) == 2
+    assert capsys.readouterr().err.splitlines() == [f"coatgear: {line}"]
+    assert not (tmp_path / "results").exists()

@@ -110,6 +110,28 @@ def _overrides(args) -> dict:
             "coating_E_GPa": args.coating_E, "thickness_um": args.thickness}
 
 
+#: The config key each option of `coatgear run` sets in the case it derives.
+OPTION_OF_KEY = {"coating.thickness_um": "--thickness", "coating.E_GPa": "--coating-E",
+                 "operating.torque_pinion_Nm": "--torque", "operating.speed_pinion_rpm": "--rpm",
+                 "operating.mesh_frequency_Hz": "--mesh-frequency"}
+
+
+def _named_by_option(line: str, config: str, derived: dict) -> str:
+    """A plan problem of a derived case's key, named by the option that set it:
+    ``run: --thickness 150 (case soft@150um): …`` rather than ``cases.soft@150um.coating.thickness_um=150: …``."""
+    for name in derived:
+        for key, option in OPTION_OF_KEY.items():
+            head = f"{config}: cases.{name}.{key}"
+            if not line.startswith(head):
+                continue
+            rest = line[len(head):]
+            if rest.startswith("=") and ": " in rest:
+                value, message = rest[1:].split(": ", 1)
+                return f"run: {option} {value} (case {name}): {message}"
+            return f"run: {option} (case {name}){rest}"
+    return line
+
+
 def cmd_run(args) -> int:
     from .api import derive_case
     from .config import ConfigError
@@ -130,7 +152,11 @@ def cmd_run(args) -> int:
         raise UsageError("\n".join(problems))
     overlay = {"cases": derived} if derived else None
     full = dict(cfg, cases={**configured, **derived})
-    plan = _plan(full, args.configfile)
+    try:
+        plan = _plan(full, args.configfile)
+    except UsageError as exc:  # a derived case's value is the option the user gave, not a config key
+        raise UsageError("\n".join(_named_by_option(ln, args.configfile, derived) for ln in str(exc).splitlines())) \
+            from None
     for name in names:
         p = plan.cases[name]
         _say(f"{name}: {p.label} -> stiffness {p.stiffness_key}, dynamics {p.dynamics_key}, analysis {p.analysis_key}")
