@@ -663,7 +663,7 @@ def test_a_sweep_that_coats_an_uncoated_case_checks_the_case_thickness_at_each_p
      "84.5723 mm (module_mm=4.5, z_pinion=16, z_gear=24, pressure_angle_deg=20)"),
     ("gear_pair", {"tip_diameter_pinion_mm": 86.0, "tip_diameter_gear_mm": 108.0},
      "gear_pair: the contact ratio of tip_diameter_pinion_mm=86, tip_diameter_gear_mm=108 at centre_distance_mm=91.5 "
-     "is 0.7594; only spur pairs with 1 <= contact ratio < 2 are supported"),
+     "and module_mm=4.5 is 0.7594; only spur pairs with 1 <= contact ratio < 2 are supported"),
     ("operating", {"speed_pinion_rpm": 1e6},
      "operating.speed_pinion_rpm=1e+06: mesh frequency 2.667e+05 Hz is above 50000 Hz, outside the lumped model's "
      "validity (allowed: up to 187500 rpm)"),
@@ -713,3 +713,20 @@ def test_a_derived_case_is_refused_by_the_option_the_user_gave(options, line, tm
     assert cli.main(["run", "soft", *options, "-n"]) == 2
     assert capsys.readouterr().err.splitlines() == [f"coatgear: {line}"]
     assert not (tmp_path / "results").exists()
+
+
+def test_an_fe_plan_problem_is_named_in_the_configs_keys_and_units_once_for_the_base():
+    thin = ("stiffness.model = fe: coating.thickness_um=2: layer thinner than the mesh allows "
+            "(stiffness.fe.elements_through_layer=3 elements through it would be 0.667 µm < 1 µm; the FE model "
+            "needs t ≥ 3 µm)")
+    cases = {"soft": {"coating": {"E_GPa": 105.0}}, "stiff": {"coating": {"E_GPa": 420.0}}}
+    base = {"reference_case": "soft", "stiffness": {"model": "fe"}, "coating": {"thickness_um": 2.0}, "cases": cases}
+    assert _plan_problems(base) == [thin]  # once, though both cases inherit it
+    own = {"reference_case": "soft", "cases": {"soft": {"coating": {"E_GPa": 105.0}}, "fe": {
+        "stiffness": {"model": "fe"}, "coating": {"E_GPa": 420.0, "thickness_um": 2.0}}}}
+    assert _plan_problems(own) == [f"cases.fe: {thin}"]
+    budget = {"reference_case": "soft", "stiffness": {"model": "fe", "fe": {"max_elements": 1000}}, "cases": cases}
+    [line] = _plan_problems(budget)
+    assert line.startswith("stiffness.model = fe: pinion: the mesh would need about ") and line.endswith(
+        "triangles > stiffness.fe.max_elements=1000 (coating.thickness_um=55, stiffness.fe.contact_size_um=12, "
+        "stiffness.fe.elements_through_layer=3)"), line

@@ -11,7 +11,9 @@ binary.yaml: {from: issue 24, expect: "the configuration is not text (it holds N
 boolean_for_a_number.yaml: {from: new, expect: "gear_pair.z_pinion: True is not of type 'integer' (value: True)"}
 bore_beyond_root.yaml: {from: new, expect: "gear_pair.bore_diameter_pinion_mm=80: not below the pinion's root diameter 68.427 mm (from module_mm=4.5,"}
 case_face_width_136.yaml: {from: new, expect: "cases.wide.gear_pair.face_width_mm=136: the face is 30.22 modules wide (module_mm=4.5); at most 30 modules, 135 mm (the"}
+case_fe_layer_too_thin.yaml: {from: new, expect: "cases.fe: stiffness.model = fe: coating.thickness_um=2: layer thinner than the mesh allows"}
 case_mesh_frequency_too_high.yaml: {from: new, expect: "cases.fast.operating.mesh_frequency_Hz=60000: mesh frequency 6e+04 Hz is above 50000 Hz, outside the lumped model's"}
+case_module_without_its_pair.yaml: {from: new, expect: "cases.small.gear_pair: the contact ratio of tip_diameter_pinion_mm=88.77, tip_diameter_gear_mm=112.5 at"}
 case_name_300_characters.yaml: {from: issue 24, expect: "cases: 'yyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyy'… (300 characters) does not match the rule for names (they become"}
 case_name_65_characters.yaml: {from: new, expect: "cases: 'xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx' does not match the rule for names (they"}
 case_name_with_a_slash.yaml: {from: new, expect: "cases: 'a/b' does not match the rule for names (they become folder names): a name starts with a letter or a digit and"}
@@ -28,7 +30,7 @@ centre_distance_too_small.yaml: {from: new, expect: "gear_pair.centre_distance_m
 coating_map_nan_modulus.yaml: {from: issue 24, expect: "sweeps.s.values.2: must be a finite number, got nan"}
 coating_map_without_substrate_modulus.yaml: {from: issue 24, expect: "sweeps.s: the coating-modulus axis (105, 155, 205, 255, 305, 355, 405 GPa) must include the substrate modulus E_s = 210"}
 coating_thicker_than_the_tooth.yaml: {from: issue 24, expect: "coating.thickness_um=150: the coating is 5.83 % of the gear's tooth thickness at the root (2.574 mm); at most 5 %,"}
-contact_ratio_below_one.yaml: {from: new, expect: "gear_pair: the contact ratio of tip_diameter_pinion_mm=86, tip_diameter_gear_mm=108 at centre_distance_mm=91.5 is"}
+contact_ratio_below_one.yaml: {from: new, expect: "gear_pair: the contact ratio of tip_diameter_pinion_mm=86, tip_diameter_gear_mm=108 at centre_distance_mm=91.5 and"}
 continuation_modulus_above_schema.yaml: {from: new, expect: "sweeps.s.coating_E_GPa_values: point 2 coating_E_GPa = 5000: must be <= 2000 (as coating.E_GPa of a case)"}
 continuation_torque_line_load.yaml: {from: new, expect: "sweeps.s: stop torque_pinion_Nm = 9000: nominal line load 1.33e+04 N/mm is above 5000 N/mm, beyond any steel flank"}
 continuation_with_a_step.yaml: {from: new, expect: "sweeps.s.step: only for method: brute_force (a continuation sweep runs from start to stop, its step set by"}
@@ -37,6 +39,8 @@ deep_nesting.yaml: {from: new, expect: "the configuration is nested too deeply"}
 empty_case_name_key.yaml: {from: new, expect: "cases: '' does not match the rule for names (they become folder names): a name starts with a letter or a digit and"}
 face_width_1e6.yaml: {from: issue 24, expect: "gear_pair.face_width_mm=1e+06: the face is 2.222e+05 modules wide (module_mm=4.5); at most 30 modules, 135 mm (the"}
 fe_contact_size_inf.yaml: {from: new, expect: "stiffness.fe.contact_size_um: must be a finite number, got inf"}
+fe_layer_too_thin.yaml: {from: new, expect: "stiffness.model = fe: coating.thickness_um=2: layer thinner than the mesh allows (stiffness.fe.elements_through_layer=3"}
+fe_mesh_above_budget.yaml: {from: new, expect: "stiffness.model = fe: pinion: the mesh would need about 2.99e+04 triangles > stiffness.fe.max_elements=1000"}
 gear_tip_past_interference.yaml: {from: issue 24, expect: "gear_pair.tip_diameter_gear_mm=200: the gear's tip reaches past the interference point of the pinion (the tangency of"}
 infinite_face_width.yaml: {from: issue 24, expect: "gear_pair.face_width_mm: must be a finite number, got inf"}
 infinite_mass.yaml: {from: issue 24, expect: "dynamics.mass_pinion_kg: must be a finite number, got inf"}
@@ -57,6 +61,7 @@ negative_mass.yaml: {from: new, expect: "dynamics.mass_gear_kg: -1.0 is less tha
 poisson_one_half.yaml: {from: new, expect: "substrate.poisson: 0.5 is greater than or equal to the maximum of 0.5 (value: 0.5)"}
 pressure_angle_50.yaml: {from: new, expect: "gear_pair.pressure_angle_deg: 50.0 is greater than the maximum of 35 (value: 50.0)"}
 python_tag.yaml: {from: new, expect: "4:10: not valid YAML: could not determine a constructor for the tag 'tag:yaml.org,2002:python/object/apply:os.system'"}
+rack_tip_radius_too_large.yaml: {from: new, expect: "gear_pair.rack_tip_radius_coeff=5.0: tip radius too large for rack_dedendum_coeff=1.25 (the two tip roundings of the"}
 recursive_alias.yaml: {from: new, expect: "1: an alias refers to a node that holds it (a recursive structure); a configuration is a tree"}
 reference_case_a_list.yaml: {from: issue 24, expect: "reference_case: must be the name of a case (a string), got a YAML sequence ['soft'] (cases: ['soft'])"}
 reference_case_an_integer.yaml: {from: new, expect: "reference_case: must be the name of a case (a string), got a YAML integer 1 (cases: ['soft'])"}
@@ -120,4 +125,5 @@ utf16.yaml: {from: issue 24, expect: "the configuration is UTF-16 text; save it 
 utf16le_no_bom.yaml: {from: issue 24, expect: "the configuration is not text (it holds NUL bytes: a binary or UTF-16 file?); save it as UTF-8"}
 utf32.yaml: {from: new, expect: "the configuration is UTF-32 text; save it as UTF-8"}
 z_pinion_5.yaml: {from: new, expect: "gear_pair.z_pinion: 5 is less than the minimum of 6 (value: 5)"}
+zero_speed.yaml: {from: new, expect: "operating.speed_pinion_rad_per_s: 0.0 is less than or equal to the minimum of 0 (value: 0.0)"}
 zero_support_stiffness.yaml: {from: new, expect: "cases.loose.dynamics.support_stiffness_N_per_m: 0.0 is less than or equal to the minimum of 0 (value: 0.0)"}

@@ -153,6 +153,8 @@ def _geometry_message(where: str, exc: Exception) -> str:
     text = _SI_FIELD.sub(lambda m: f"{where}.{m.group(1)}_mm={float(m.group(2)) * 1e3:g}", str(exc))
     text = _DIAMETER.sub(lambda m: f"{where}.{m.group(2)}_diameter_{m.group(1)}_mm={float(m.group(3)) * 1e3:g}:", text)
     text = _METRES.sub(lambda m: f"{float(m.group(1)) * 1e3:.6g} mm", text)
+    text = re.sub(r"\brack\.(\w+)=", lambda m: f"{where}.rack_{m.group(1)}=", text)  # the rack's keys as written
+    text = re.sub(r"(?<![.\w])(addendum|dedendum)_coeff=", r"rack_\1_coeff=", text)
     return text if text.startswith(where) else f"{where}: {text}"
 
 
@@ -192,8 +194,8 @@ def _geometry_problem(where: str, gp: dict, own: set) -> str | None:
            - loa) / (math.pi * m * math.cos(alpha))
     if not 1.0 <= eps < 2.0:
         return (f"{where}: the contact ratio of tip_diameter_pinion_mm={2 * tip['pinion']:g}, tip_diameter_gear_mm="
-                f"{2 * tip['gear']:g} at centre_distance_mm={a:g} is {eps:.4f}; only spur pairs with 1 <= contact "
-                f"ratio < 2 are supported")
+                f"{2 * tip['gear']:g} at centre_distance_mm={a:g} and module_mm={m:g} is {eps:.4f}; only spur pairs "
+                f"with 1 <= contact ratio < 2 are supported")
     for g, z in teeth.items():
         x = gp[f"shift_{g}"]
         root = r[g] + x * m - gp["rack_dedendum_coeff"] * m
@@ -268,6 +270,27 @@ def _coating_line(cfg: dict, name: str, thickness_um: float, problem: str) -> st
     return f"coating.thickness_um={thickness_um:g}: {problem}"
 
 
+_FE_SETTING_M = re.compile(r"\bsettings\.(\w+)_m=([-+0-9.eE]+)")
+_FE_THICKNESS_M = re.compile(r"\bcoating\.thickness_m=([-+0-9.eE]+)")
+_FE_LENGTH_M = re.compile(r"([-+]?[0-9.]+(?:[eE][-+]?[0-9]+)?) m\b")
+
+
+def _fe_line(cfg: dict, name: str, problem: str) -> str:
+    """An FE plan-time problem (:func:`.stiffness_models.check_fe_case`, in SI and the FE settings' names)
+    in the config's keys and units (``coating.thickness_um=2``, ``stiffness.fe.contact_size_um=12``), under
+    the case if it sets one of the keys named (or its gear pair), else once, under the base keys."""
+    text = _FE_SETTING_M.sub(lambda m: f"stiffness.fe.{m.group(1)}_um={float(m.group(2)) * 1e6:.6g}", problem)
+    text = _FE_THICKNESS_M.sub(lambda m: f"coating.thickness_um={float(m.group(1)) * 1e6:.6g}", text)
+    text = text.replace("settings.", "stiffness.fe.")
+    text = _FE_LENGTH_M.sub(lambda m: f"{float(m.group(1)) * 1e6:.3g} µm", text)
+    override = cfg["cases"][name]
+    named = re.findall(r"\b(coating|stiffness\.fe)\.(\w+)=", text)
+    own = any(key in (override.get("coating") or {} if section == "coating"
+                      else (override.get("stiffness") or {}).get("fe") or {}) for section, key in named)
+    own = own or bool(_own(cfg, name, "gear_pair")) or "model" in (override.get("stiffness") or {})
+    return f"cases.{name}: {text}" if own else text
+
+
 def _check_buildable(plans: dict[str, CasePlan], cfg: dict, base_dir: Path) -> tuple[list[str], list[str]]:
     """(errors, warnings): geometry that meshes, valid operating points, bounded sizes, coatings thinner than
     the teeth, tables that validate. Each is named by the key the user wrote: a problem of a base section
@@ -320,7 +343,7 @@ def _check_buildable(plans: dict[str, CasePlan], cfg: dict, base_dir: Path) -> t
 
             problem = check_fe_case(plan.stiffness_params, geom)
             if problem:
-                problems.append(f"cases.{name}: {problem}")
+                problems.append(_fe_line(cfg, name, problem))
     return list(dict.fromkeys(problems)), list(dict.fromkeys(warnings))
 
 
