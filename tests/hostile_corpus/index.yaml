@@ -31,6 +31,7 @@ coating_map_nan_modulus.yaml: {from: issue 24, expect: "sweeps.s.values.2: must 
 coating_map_without_substrate_modulus.yaml: {from: issue 24, expect: "sweeps.s: the coating-modulus axis (105, 155, 205, 255, 305, 355, 405 GPa) must include the substrate modulus E_s = 210"}
 coating_thicker_than_the_tooth.yaml: {from: issue 24, expect: "coating.thickness_um=150: the coating is 5.83 % of the gear's tooth thickness at the root (2.574 mm); at most 5 %,"}
 contact_ratio_below_one.yaml: {from: new, expect: "gear_pair: the contact ratio of tip_diameter_pinion_mm=86, tip_diameter_gear_mm=108 at centre_distance_mm=91.5 and"}
+continuation_case_given_twice.yaml: {from: new, expect: "sweeps.s.cases: case 'soft' is given twice (as item 1 and 2); give each case once"}
 continuation_modulus_above_schema.yaml: {from: new, expect: "sweeps.s.coating_E_GPa_values: point 2 coating_E_GPa = 5000: must be <= 2000 (as coating.E_GPa of a case)"}
 continuation_torque_line_load.yaml: {from: new, expect: "sweeps.s: stop torque_pinion_Nm = 9000: nominal line load 1.33e+04 N/mm is above 5000 N/mm, beyond any steel flank"}
 continuation_with_a_step.yaml: {from: new, expect: "sweeps.s.step: only for method: brute_force (a continuation sweep runs from start to stop, its step set by"}
@@ -50,6 +51,7 @@ key_given_twice.yaml: {from: new, expect: "4: key 'E_GPa' is given twice (first 
 latin1.yaml: {from: new, expect: "the configuration is not UTF-8 text (byte 0xe9 at offset 67); save it as UTF-8"}
 limits_max_jobs_exceeded.yaml: {from: new, expect: "limits.max_jobs=3: the plan has about 9 jobs; raise batch_size of the largest sweep, or the limit"}
 limits_max_jobs_inf.yaml: {from: new, expect: "limits.max_jobs: must be a finite number, got inf"}
+map_of_one_parameter_twice.yaml: {from: new, expect: "sweeps.s.parameter_y: mesh_frequency_Hz is the parameter of the x axis too; a map varies two different parameters"}
 mapping_value_in_scalar.yaml: {from: new, expect: "4:15: not valid YAML: mapping values are not allowed in this context"}
 nan_coating_modulus.yaml: {from: issue 24, expect: "coating.E_GPa: must be a finite number, got nan"}
 nan_face_width.yaml: {from: issue 24, expect: "gear_pair.face_width_mm: must be a finite number, got nan"}
@@ -75,6 +77,7 @@ shift_gear_minus_2.yaml: {from: issue 24, expect: "gear_pair.shift_gear=-2: the 
 speed_given_twice.yaml: {from: new, expect: "operating.speed_pinion_rpm=1500.0, operating.mesh_frequency_Hz=400.0: give the pinion speed once, in one unit"}
 speed_rpm_too_high.yaml: {from: new, expect: "operating.speed_pinion_rpm=1e+06: mesh frequency 2.667e+05 Hz is above 50000 Hz, outside the lumped model's validity"}
 string_for_a_number.yaml: {from: new, expect: "coating.E_GPa: 'hard' is not of type 'number' (value: 'hard')"}
+sweep_case_given_twice.yaml: {from: new, expect: "sweeps.s.cases: case 'soft' is given twice (as item 1 and 2); give each case once"}
 sweep_cases_not_a_list.yaml: {from: new, expect: "sweeps.s.cases: 'soft' is not of type 'array' (value: 'soft')"}
 sweep_mesh_frequency_too_high.yaml: {from: new, expect: "sweeps.s.stop=60000: mesh frequency above 50000 Hz, outside the lumped model's validity"}
 sweep_mesh_frequency_zero.yaml: {from: issue 24, expect: "sweeps.s: point 1 mesh_frequency_Hz = 0: must be > 0 (as operating.mesh_frequency_Hz of a case)"}
@@ -86,6 +89,7 @@ sweep_negative_modulus.yaml: {from: issue 24, expect: "sweeps.coating_map: point
 sweep_negative_thickness.yaml: {from: issue 24, expect: "sweeps.s: point 1 coating_thickness_um = -10: must be >= 0 (as coating.thickness_um of a case)"}
 sweep_negative_torque.yaml: {from: issue 24, expect: "sweeps.s: point 1 torque_pinion_Nm = -60: must be > 0 (as operating.torque_pinion_Nm of a case)"}
 sweep_parameter_y_without_values.yaml: {from: new, expect: "sweeps.s: parameter_y needs values_y or start_y, step_y, stop_y"}
+sweep_point_response_too_large.yaml: {from: new, expect: "sweeps.s.span_mesh_periods=10000000: with samples_per_mesh_period=64 each point would simulate 6.4e+08 samples"}
 sweep_range_without_points.yaml: {from: new, expect: "sweeps.s: the range start..stop holds no point"}
 sweep_repeated_values.yaml: {from: new, expect: "sweeps.s.values: point 3 torque_pinion_Nm = 50 repeats point 1; give each value once"}
 sweep_repeated_y_values.yaml: {from: issue 24, expect: "sweeps.s.values_y: point 3 mesh_frequency_Hz = 1000 repeats point 1; give each value once"}

@@ -395,6 +395,10 @@ def plan_sweeps(cfg: dict, plans: dict, section: str = "sweeps") -> SweepPlan:
     out = SweepPlan()
     problems = []
     for name, spec in sorted(cfg.get(section, {}).items()):
+        shape = sweep_shape_problems(f"{section}.{name}", spec)
+        if shape:
+            problems += shape
+            continue
         if is_continuation(spec):
             try:
                 full = with_defaults(name, spec, section, cfg.get("limits"))
@@ -418,6 +422,7 @@ def plan_sweeps(cfg: dict, plans: dict, section: str = "sweeps") -> SweepPlan:
             problems.append(str(exc))
             continue
         errors = sweep_point_problems(f"{section}.{name}", full, plans)
+        errors += sweep_response_problems(f"{section}.{name}", full, cfg["limits"])
         errors += check_uncoated_column(f"{section}.{name}", full, plans)
         if errors:
             problems += errors
@@ -478,6 +483,38 @@ def sweep_point_problems(where: str, spec: dict, plans: dict) -> list[str]:
                     text = f"case {case!r}: {text}"
                 return [f"{where}: {label} {parameter} = {value:g}: {text}"]
     return []
+
+
+def sweep_shape_problems(where: str, spec: dict) -> list[str]:
+    """What makes a sweep's gathered table ambiguous, refused before it is planned: a case given twice in
+    ``cases`` (its rows would be gathered twice, and a map's figure refuses two rows at one grid point)
+    and a map whose two axes set the same parameter (the second would overwrite the first)."""
+    out = []
+    cases = spec.get("cases") or []
+    for i, case in enumerate(cases):
+        if case in cases[:i]:
+            out.append(f"{where}.cases: case {case!r} is given twice (as item {cases.index(case) + 1} and "
+                       f"{i + 1}); give each case once")
+            break
+    if spec.get("parameter_y") is not None and spec.get("parameter_y") == spec.get("parameter"):
+        out.append(f"{where}.parameter_y: {spec['parameter_y']} is the parameter of the x axis too; a map varies "
+                   f"two different parameters")
+    return out
+
+
+def sweep_response_problems(where: str, spec: dict, limits: dict) -> list[str]:
+    """A brute-force sweep point simulates span_mesh_periods x samples_per_mesh_period samples, held to the
+    budget of a case's response (``limits.max_response_MB``)."""
+    from .limits import RESPONSE_COLUMNS
+
+    span, spp = spec["span_mesh_periods"], spec["samples_per_mesh_period"]
+    rows = span * spp + 1
+    mb = rows * RESPONSE_COLUMNS * 8 / 1e6
+    if mb <= limits["max_response_MB"]:
+        return []
+    return [f"{where}.span_mesh_periods={span}: with samples_per_mesh_period={spp} each point would simulate "
+            f"{rows:.4g} samples ({mb:.4g} MB), above limits.max_response_MB={limits['max_response_MB']:g}; lower "
+            f"span_mesh_periods or samples_per_mesh_period, or raise the limit"]
 
 
 def check_uncoated_column(where: str, spec: dict, plans: dict) -> list[str]:

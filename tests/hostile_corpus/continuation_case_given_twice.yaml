@@ -1,0 +1,5 @@
+reference_case: soft
+cases:
+  soft: {coating: {E_GPa: 105.0}}
+sweeps:
+  s: {method: continuation, parameter: mesh_frequency_Hz, start: 500.0, stop: 1000.0, cases: [soft, soft]}
