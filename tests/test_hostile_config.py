@@ -730,3 +730,20 @@ def test_an_fe_plan_problem_is_named_in_the_configs_keys_and_units_once_for_the_
     assert line.startswith("stiffness.model = fe: pinion: the mesh would need about ") and line.endswith(
         "triangles > stiffness.fe.max_elements=1000 (coating.thickness_um=55, stiffness.fe.contact_size_um=12, "
         "stiffness.fe.elements_through_layer=3)"), line
+
+
+def test_a_coating_sweep_of_a_case_with_an_ingested_table_is_refused():
+    """Its stiffness is the table's at every point: the sweep would repeat one point, silently."""
+    from coatgear.config import plan_workflow
+
+    cfg = _table_config(str(REPO / "config" / "examples" / "fe_mesh_stiffness.csv"))
+    for sweep, parameter in (({"parameter": "coating_E_GPa", "values": [105.0, 420.0]}, "coating_E_GPa"),
+                             ({"parameter": "mesh_frequency_Hz", "values": [1000.0], "parameter_y":
+                               "coating_thickness_um", "values_y": [10.0, 20.0]}, "coating_thickness_um")):
+        with pytest.raises(ConfigError) as err:
+            plan_workflow(validate_config(dict(cfg, sweeps={"s": dict(sweep, cases=["soft", "fe"])})), REPO)
+        assert problems(err.value) == [
+            f"sweeps.s: case 'fe' takes its stiffness from a table (cases.fe.stiffness_table), which has no coating "
+            f"in it: every {parameter} of the sweep would be the same point"]
+    torque = {"s": {"parameter": "torque_pinion_Nm", "values": [50.0, 60.0], "cases": ["fe"]}}
+    plan_workflow(validate_config(dict(cfg, sweeps=torque)), REPO)  # the table held fixed: the dynamics vary

@@ -460,6 +460,11 @@ def sweep_point_problems(where: str, spec: dict, plans: dict) -> list[str]:
     else:
         axes = [[(spec[f"parameter{s}"], f"point {i}", v) for i, v in enumerate(sweep_values(spec, s), 1)]
                 for s in ("", "_y") if f"parameter{s}" in spec]
+    coating_axes = [points[0][0] for points in axes if points[0][0].startswith("coating_")]
+    for case in spec["cases"]:
+        if plans[case].ingested and coating_axes:
+            return [f"{where}: case {case!r} takes its stiffness from a table (cases.{case}.stiffness_table), "
+                    f"which has no coating in it: every {coating_axes[0]} of the sweep would be the same point"]
     for case in spec["cases"]:
         plan = plans[case]
         built = _check_geometry("", plan.resolved["gear_pair"])[0]  # cases are planned: it builds
