@@ -60,6 +60,7 @@ nan_speed.yaml: {from: issue 24, expect: "operating.speed_pinion_rad_per_s: must
 nan_ste_phase.yaml: {from: issue 24, expect: "dynamics.ste_phase_deg: must be a finite number, got nan"}
 nan_support_stiffness.yaml: {from: issue 24, expect: "dynamics.support_stiffness_N_per_m: must be a finite number, got nan"}
 negative_mass.yaml: {from: new, expect: "dynamics.mass_gear_kg: -1.0 is less than or equal to the minimum of 0 (value: -1.0)"}
+no_steady_part_left.yaml: {from: new, expect: "analysis.transient_fraction=0.99: with solver.span_mesh_periods=4 it drops 4 of the 4 whole mesh periods and leaves no"}
 poisson_one_half.yaml: {from: new, expect: "substrate.poisson: 0.5 is greater than or equal to the maximum of 0.5 (value: 0.5)"}
 pressure_angle_50.yaml: {from: new, expect: "gear_pair.pressure_angle_deg: 50.0 is greater than the maximum of 35 (value: 50.0)"}
 python_tag.yaml: {from: new, expect: "4:10: not valid YAML: could not determine a constructor for the tag 'tag:yaml.org,2002:python/object/apply:os.system'"}
@@ -91,6 +92,7 @@ sweep_negative_torque.yaml: {from: issue 24, expect: "sweeps.s: point 1 torque_p
 sweep_parameter_y_without_values.yaml: {from: new, expect: "sweeps.s: parameter_y needs values_y or start_y, step_y, stop_y"}
 sweep_point_response_too_large.yaml: {from: new, expect: "sweeps.s.span_mesh_periods=10000000: with samples_per_mesh_period=64 each point would simulate 6.4e+08 samples"}
 sweep_range_without_points.yaml: {from: new, expect: "sweeps.s: the range start..stop holds no point"}
+sweep_range_without_step.yaml: {from: new, expect: "sweeps.s: give values or start, step and stop"}
 sweep_repeated_values.yaml: {from: new, expect: "sweeps.s.values: point 3 torque_pinion_Nm = 50 repeats point 1; give each value once"}
 sweep_repeated_y_values.yaml: {from: issue 24, expect: "sweeps.s.values_y: point 3 mesh_frequency_Hz = 1000 repeats point 1; give each value once"}
 sweep_start_nan.yaml: {from: issue 24, expect: "sweeps.s.start: must be a finite number, got nan"}
@@ -101,12 +103,14 @@ sweep_torque_line_load.yaml: {from: new, expect: "sweeps.s: point 4 torque_pinio
 sweep_transient_longer_than_span.yaml: {from: new, expect: "sweeps.s.transient_mesh_periods=95: leave at least 10 of span_mesh_periods=100 for the steady part"}
 sweep_unknown_case.yaml: {from: new, expect: "sweeps.s.cases: no case named 'nosuch' (cases: ['soft'])"}
 sweep_unknown_parameter.yaml: {from: new, expect: "sweeps.s.parameter: 'colour' is not one of ['mesh_frequency_Hz', 'torque_pinion_Nm', 'coating_E_GPa',"}
+sweep_values_and_range.yaml: {from: new, expect: "sweeps.s: give values or start, step and stop, not both"}
 sweep_values_nan.yaml: {from: issue 24, expect: "sweeps.s.values.1: must be a finite number, got nan"}
 sweep_values_strings.yaml: {from: new, expect: "sweeps.s.values.1: 'fast' is not of type 'number' (value: 'fast')"}
 sweep_zero_step.yaml: {from: new, expect: "sweeps.s.step: 0.0 is less than or equal to the minimum of 0 (value: 0.0)"}
 sweeps_full_named_to_escape.yaml: {from: new, expect: "sweeps_full: '../up' does not match the rule for names (they become folder names): a name starts with a letter or a"}
 sweeps_full_values_nan.yaml: {from: new, expect: "sweeps_full.f.values.0: must be a finite number, got nan"}
 tab_indentation.yaml: {from: new, expect: "5:1: not valid YAML: found character that cannot start any token (while scanning for the next token)"}
+table_a_number.yaml: {from: new, expect: "cases.fe.stiffness_table: must be null or a mapping with path (value: 5)"}
 table_missing.yaml: {from: new, expect: "cases.fe.stiffness_table.path: no such file 'no_such_table.csv'"}
 table_path_5000_characters.yaml: {from: issue 24, expect: "cases.fe.stiffness_table.path: 'tttttttttttttttttttttttttttttttttttttttt'… (5004 characters) is a path the system"}
 table_path_a_device.yaml: {from: new, expect: "cases.fe.stiffness_table.path: '/dev/zero' is a character device, not a table file"}

@@ -291,6 +291,24 @@ def _fe_line(cfg: dict, name: str, problem: str) -> str:
     return f"cases.{name}: {text}" if own else text
 
 
+def _steady_part_problems(cfg: dict, name: str, resolved: dict) -> list[str]:
+    """The analysis drops ceil(transient_fraction x span) whole mesh periods (analysis.steady.trim_transient);
+    at least one must be left, or the analyse job would fail."""
+    import math
+
+    from .limits import span_mesh_periods
+
+    n_total = span_mesh_periods(resolved)
+    fraction = resolved["analysis"]["transient_fraction"]
+    drop = math.ceil(fraction * n_total - 1e-9)
+    if drop < n_total:
+        return []
+    own = "transient_fraction" in _own(cfg, name, "analysis") or "span_mesh_periods" in _own(cfg, name, "solver")
+    return [f"{f'cases.{name}.' if own else ''}analysis.transient_fraction={fraction:g}: with solver.span_mesh_periods="
+            f"{n_total} it drops {drop} of the {n_total} whole mesh periods and leaves no steady part to analyse; "
+            f"lower it or raise span_mesh_periods"]
+
+
 def _check_buildable(plans: dict[str, CasePlan], cfg: dict, base_dir: Path) -> tuple[list[str], list[str]]:
     """(errors, warnings): geometry that meshes, valid operating points, bounded sizes, coatings thinner than
     the teeth, tables that validate. Each is named by the key the user wrote: a problem of a base section
@@ -322,6 +340,7 @@ def _check_buildable(plans: dict[str, CasePlan], cfg: dict, base_dir: Path) -> t
         own_span = {"span_mesh_periods", "samples_per_mesh_period"} & set(solver) or (
             plan.resolved["solver"]["span_mesh_periods"] is None and "z_pinion" in own)
         errors += check_response_size(f"cases.{name}" if own_span else "", plan.resolved, cfg["limits"])
+        errors += _steady_part_problems(cfg, name, plan.resolved)
         coating = plan.stiffness_params["coating"]  # None: uncoated (E_c = E_s or no thickness)
         if coating is not None and not plan.ingested:
             thick = coating_thickness_problem(coating["thickness_um"], outlines)

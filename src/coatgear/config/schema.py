@@ -391,12 +391,37 @@ def _unknown_keys(path: str, instance: dict, props: dict) -> list[str]:
     return out
 
 
+def _alternative(branch: dict) -> str:
+    """One branch of a oneOf/anyOf in words: ``values``, ``start, step and stop``, ``null``, ``a mapping with path``."""
+    if "required" in branch and "type" not in branch:
+        keys = branch["required"]
+        return keys[0] if len(keys) == 1 else ", ".join(keys[:-1]) + f" and {keys[-1]}"
+    kind = {"null": "null", "object": "a mapping", "array": "a list", "string": "a string", "number": "a number",
+            "integer": "an integer", "boolean": "true or false"}.get(branch.get("type"), str(branch.get("type")))
+    return kind + (f" with {', '.join(branch['required'])}" if branch.get("required") else "")
+
+
+def _alternatives_line(path: str, err) -> str:
+    """A oneOf/anyOf refusal in words (jsonschema's own message is the whole value): what to give instead."""
+    options = [_alternative(b) for b in err.validator_value]
+    said = " or ".join(options) if len(options) == 2 else ", ".join(options[:-1]) + f", or {options[-1]}"
+    if "is valid under each of" in err.message:
+        return f"{path}: give {said}, not both"
+    value = err.instance if not isinstance(err.instance, dict) else "{…}"
+    return f"{path}: must be {said} (value: {value!r})" if not all("required" in b and "type" not in b
+                                                                   for b in err.validator_value) \
+        else f"{path}: give {said}"
+
+
 def _errors(instance: dict, schema: dict, prefix: str) -> list[str]:
     validator = jsonschema.Draft202012Validator(schema)
     out = []
     for err in sorted(validator.iter_errors(instance), key=lambda e: [str(p) for p in e.absolute_path]):
         path = ".".join([prefix] + [str(p) for p in err.absolute_path]) if prefix else ".".join(
             str(p) for p in err.absolute_path)
+        if err.validator in ("oneOf", "anyOf") and all(isinstance(b, dict) for b in err.validator_value):
+            out.append(_alternatives_line(path or "<top>", err))
+            continue
         if err.validator == "additionalProperties" and isinstance(err.instance, dict) and err.validator_value is False:
             out += _unknown_keys(path, err.instance, err.schema.get("properties", {}))
             continue
@@ -414,6 +439,16 @@ def _fill_defaults(instance: dict, schema: dict) -> None:
             instance[key] = copy.deepcopy(sub["default"])
         if isinstance(instance.get(key), dict) and sub.get("type") == "object":
             _fill_defaults(instance[key], sub)
+
+
+def _one_per_path(problems: list[str]) -> list[str]:
+    """A value the config's outline (a case's section types) and its section's schema both refuse is
+    named once: the section's line, which says what to give, is kept over the bare type error."""
+    def bare(line: str) -> bool:
+        return "is not of type" in line.split(": ", 1)[-1]
+
+    said = {p.split(": ", 1)[0] for p in problems if not bare(p)}  # paths with a line that says more
+    return [p for p in problems if not (bare(p) and p.split(": ", 1)[0] in said)]
 
 
 def deep_merge(base: dict, override: dict) -> dict:
@@ -464,6 +499,7 @@ def validate_config(config: dict) -> dict:
                         f"(cases: {sorted(cases)})")
     elif cases and ref not in cases:
         problems.append(f"reference_case: no case named {ref!r} (cases: {sorted(cases)})")
+    problems = _one_per_path(problems)
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(dict.fromkeys(problems)))
     _fill_defaults(cfg, schema)
