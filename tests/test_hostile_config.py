@@ -316,7 +316,9 @@ def test_a_hostile_config_file_is_refused_in_one_line_within_a_second(name, tmp_
     data, message = FILES[name]
     path = tmp_path / name
     path.write_bytes(data)
-    assert _within(1.0, cli.main, ["check", str(path)]) == 2
+    # the bound for the alias bomb; the others a hang guard (3000 nested brackets take 0.1 s
+    # to compose quietly, and more than 1 s on two cores shared by a few test runs)
+    assert _within(1.0 if name == "bomb.yaml" else 5.0, cli.main, ["check", str(path)]) == 2
     [line] = capsys.readouterr().err.splitlines()
     if message is None:  # a recursive alias: named by line
         assert line == f"coatgear: {path}:1: an alias refers to a node that holds it (a recursive structure); a " \
