@@ -142,7 +142,7 @@ def test_check_prints_every_error_one_line_each(tmp_path, capsys):
     assert cli.main(["check", str(fast)]) == 2
     err = capsys.readouterr().err  # the key the user wrote, in its unit
     assert "cases.fast.operating.speed_pinion_rpm=1e+06: mesh frequency 2.667e+05 Hz is above" in err
-    assert "(allowed: up to 187500 rpm)" in err
+    assert "(allowed: 37.5 to 187500 rpm)" in err
 
 
 # --------------------------------------------------------------------------- run (dry), show

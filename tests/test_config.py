@@ -158,7 +158,7 @@ def _plan_error(cfg, change) -> str:
      r"cases.soft.solver.span_mesh_periods=1000000: .* MB\), above limits.max_response_MB=4000"),
     (lambda c: c["cases"]["soft"].update(operating={"speed_pinion_rad_per_s": 1e7}),
      r"cases.soft.operating.speed_pinion_rad_per_s=1e\+07: mesh frequency 2.546e\+07 Hz is above 50000 Hz.*"
-     r"allowed: up to 19635 rad/s"),
+     r"allowed: 3.92699 to 19635 rad/s"),
     (lambda c: c["cases"]["soft"].update(operating={"torque_pinion_Nm": 6000.0, "torque_gear_Nm": 9000.0}),
      r"cases.soft.operating.torque_pinion_Nm=6000: nominal line load 8868 N/mm is above 5000 N/mm"),
     (lambda c: c["cases"]["soft"].update(gear_pair={"tip_diameter_pinion_mm": 60.0, "shift_pinion": -2.0}),

@@ -668,10 +668,10 @@ def test_a_sweep_that_coats_an_uncoated_case_checks_the_case_thickness_at_each_p
      "and module_mm=4.5 is 0.7594; only spur pairs with 1 <= contact ratio < 2 are supported"),
     ("operating", {"speed_pinion_rpm": 1e6},
      "operating.speed_pinion_rpm=1e+06: mesh frequency 2.667e+05 Hz is above 50000 Hz, outside the lumped model's "
-     "validity (allowed: up to 187500 rpm)"),
+     "validity (allowed: 37.5 to 187500 rpm)"),
     ("operating", {"mesh_frequency_Hz": 60000.0},
      "operating.mesh_frequency_Hz=60000: mesh frequency 6e+04 Hz is above 50000 Hz, outside the lumped model's "
-     "validity (allowed: up to 50000 Hz)"),
+     "validity (allowed: 10 to 50000 Hz)"),
     ("operating", {"torque_pinion_Nm": 6000.0},
      "operating.torque_pinion_Nm=6000: nominal line load 8868 N/mm is above 5000 N/mm, beyond any steel flank "
      "(allowed: up to 3382.89 N m)"),
@@ -703,7 +703,7 @@ def test_a_tooth_that_comes_to_a_point_is_named_by_the_tip_the_case_wrote():
 @pytest.mark.parametrize("options, line", [
     (["--thickness", "150"], "run: --thickness 150 (case soft@150um): " + THICK),
     (["--rpm", "1e6"], "run: --rpm 1e+06 (case soft@1000000rpm): mesh frequency 2.667e+05 Hz is above 50000 Hz, "
-                       "outside the lumped model's validity (allowed: up to 187500 rpm)"),
+                       "outside the lumped model's validity (allowed: 37.5 to 187500 rpm)"),
     (["--thickness", "600"], "run: --thickness (case soft@600um): 600.0 is greater than the maximum of 500 (value: "
                              "600.0)"),
 ])

@@ -76,10 +76,12 @@ section_not_a_mapping.yaml: {from: new, expect: "coating: 105.0 is not of type '
 sequence_as_key.yaml: {from: new, expect: "4: a key is a YAML sequence; a key must be a string"}
 shift_gear_minus_2.yaml: {from: issue 24, expect: "gear_pair.shift_gear=-2: the gear's teeth come to a point at a diameter of 109.359 mm, inside"}
 speed_given_twice.yaml: {from: new, expect: "operating.speed_pinion_rpm=1500.0, operating.mesh_frequency_Hz=400.0: give the pinion speed once, in one unit"}
+speed_quasi_static.yaml: {from: new, expect: "operating.speed_pinion_rpm=1: mesh frequency 0.2667 Hz is below 10 Hz, where the mesh excitation is quasi-static and a"}
 speed_rpm_too_high.yaml: {from: new, expect: "operating.speed_pinion_rpm=1e+06: mesh frequency 2.667e+05 Hz is above 50000 Hz, outside the lumped model's validity"}
 string_for_a_number.yaml: {from: new, expect: "coating.E_GPa: 'hard' is not of type 'number' (value: 'hard')"}
 sweep_case_given_twice.yaml: {from: new, expect: "sweeps.s.cases: case 'soft' is given twice (as item 1 and 2); give each case once"}
 sweep_cases_not_a_list.yaml: {from: new, expect: "sweeps.s.cases: 'soft' is not of type 'array' (value: 'soft')"}
+sweep_mesh_frequency_quasi_static.yaml: {from: new, expect: "sweeps.s: point 1 mesh_frequency_Hz = 5: mesh frequency 5 Hz is below 10 Hz, where the mesh excitation is quasi-static"}
 sweep_mesh_frequency_too_high.yaml: {from: new, expect: "sweeps.s.stop=60000: mesh frequency above 50000 Hz, outside the lumped model's validity"}
 sweep_mesh_frequency_zero.yaml: {from: issue 24, expect: "sweeps.s: point 1 mesh_frequency_Hz = 0: must be > 0 (as operating.mesh_frequency_Hz of a case)"}
 sweep_modulus_above_schema.yaml: {from: new, expect: "sweeps.s: point 4 coating_E_GPa = 3100: must be <= 2000 (as coating.E_GPa of a case)"}

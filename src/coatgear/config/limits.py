@@ -2,7 +2,8 @@
 
 Refused (errors): a mesh frequency above :data:`MAX_MESH_FREQUENCY_HZ` (far above
 the first gear-body modes, where a lumped 6-DOF model with rigid blanks says
-nothing), a nominal line load above :data:`MAX_LINE_LOAD_N_PER_MM` (several times
+nothing) or below :data:`MIN_MESH_FREQUENCY_HZ` (quasi-static; the run would exhaust
+its step budget), a nominal line load above :data:`MAX_LINE_LOAD_N_PER_MM` (several times
 the contact-stress capacity of hardened steel), a face width above
 :data:`MAX_FACE_WIDTH_MODULES` modules (the model spreads the load evenly across the
 face, which a spur face carries only up to some 10-20 modules; beyond, misalignment
@@ -17,6 +18,10 @@ from __future__ import annotations
 import math
 
 MAX_MESH_FREQUENCY_HZ = 50_000.0
+#: Below this the mesh excitation is quasi-static (the pair's mesh mode lies at a few kHz: the response
+#: is the static deflection), and the run's cost grows as f_n/f_m: the paper's 800 mesh periods at 1 Hz
+#: would take some 1e8 steps, beyond the step budget (solver.max_steps), and end the job as diverged.
+MIN_MESH_FREQUENCY_HZ = 10.0
 WARN_MESH_FREQUENCY_HZ = 20_000.0
 MAX_LINE_LOAD_N_PER_MM = 5_000.0
 MAX_FACE_WIDTH_MODULES = 30.0  # b/m; the paper's pair: 20 mm / 4.5 mm = 4.4
@@ -60,6 +65,9 @@ def operating_point_problems(resolved: dict, base_radius_pinion_m: float) -> tup
     if f_m > MAX_MESH_FREQUENCY_HZ:
         errors.append(("speed", f"mesh frequency {f_m:.4g} Hz is above {MAX_MESH_FREQUENCY_HZ:g} Hz, outside the "
                                 f"lumped model's validity"))
+    elif f_m < MIN_MESH_FREQUENCY_HZ:
+        errors.append(("speed", f"mesh frequency {f_m:.4g} Hz is below {MIN_MESH_FREQUENCY_HZ:g} Hz, where the "
+                                f"mesh excitation is quasi-static and a run would exhaust the step budget"))
     elif f_m > WARN_MESH_FREQUENCY_HZ:
         warnings.append(("speed", f"mesh frequency {f_m:.4g} Hz is unusually high; gear-body modes the model "
                                   f"leaves out may lie below it"))
@@ -81,10 +89,10 @@ SPEED_UNITS = {"speed_pinion_rad_per_s": ("rad/s", lambda w, z: w),
 
 
 def speed_allowance(speed_key: str, z_pinion: int) -> str:
-    """"(allowed: up to …)" of the mesh-frequency limit, in the unit of the key the user gave the speed in."""
+    """"(allowed: … to …)" of the mesh-frequency limits, in the unit of the key the user gave the speed in."""
     unit, of = SPEED_UNITS[speed_key]
-    top = of(2.0 * math.pi * MAX_MESH_FREQUENCY_HZ / z_pinion, z_pinion)
-    return f" (allowed: up to {top:.6g} {unit})"
+    low, top = (of(2.0 * math.pi * f / z_pinion, z_pinion) for f in (MIN_MESH_FREQUENCY_HZ, MAX_MESH_FREQUENCY_HZ))
+    return f" (allowed: {low:.6g} to {top:.6g} {unit})"
 
 
 def check_operating_point(where: str, resolved: dict, base_radius_pinion_m: float) -> tuple[list[str], list[str]]:
