@@ -19,8 +19,9 @@ import math
 
 MAX_MESH_FREQUENCY_HZ = 50_000.0
 #: Below this the mesh excitation is quasi-static (the pair's mesh mode lies at a few kHz: the response
-#: is the static deflection), and the run's cost grows as f_n/f_m: the paper's 800 mesh periods at 1 Hz
-#: would take some 1e8 steps, beyond the step budget (solver.max_steps), and end the job as diverged.
+#: is the static deflection), and a run's steps grow as f_n/f_m, the mode still being resolved: by that
+#: estimate (not measured) the paper's 800 mesh periods at 1 Hz take of the order of 1e8 steps, beyond
+#: the step budget (solver.max_steps, 5e7), which ends the job as diverged.
 MIN_MESH_FREQUENCY_HZ = 10.0
 WARN_MESH_FREQUENCY_HZ = 20_000.0
 MAX_LINE_LOAD_N_PER_MM = 5_000.0
