@@ -98,6 +98,7 @@ sweep_range_without_step.yaml: {from: new, expect: "sweeps.s: give values or sta
 sweep_repeated_values.yaml: {from: new, expect: "sweeps.s.values: point 3 torque_pinion_Nm = 50 repeats point 1; give each value once"}
 sweep_repeated_y_values.yaml: {from: issue 24, expect: "sweeps.s.values_y: point 3 mesh_frequency_Hz = 1000 repeats point 1; give each value once"}
 sweep_start_nan.yaml: {from: issue 24, expect: "sweeps.s.start: must be a finite number, got nan"}
+sweep_step_below_resolution.yaml: {from: new, expect: "sweeps.s.step: points 1 and 2 of torque_pinion_Nm are both 50 to 12 decimals, one point; use a coarser step"}
 sweep_stop_inf.yaml: {from: issue 24, expect: "sweeps.s.stop: must be a finite number, got inf"}
 sweep_thickness_against_the_tooth.yaml: {from: new, expect: "sweeps.s: point 3 coating_thickness_um = 150: the coating is 5.83 % of the gear's tooth thickness at the root (2.574"}
 sweep_too_many_points.yaml: {from: new, expect: "sweeps.s.step: the sweep has 3990001 points (cases x directions x values), above limits.max_sweep_points=200000; use a"}
@@ -106,6 +107,7 @@ sweep_transient_longer_than_span.yaml: {from: new, expect: "sweeps.s.transient_m
 sweep_unknown_case.yaml: {from: new, expect: "sweeps.s.cases: no case named 'nosuch' (cases: ['soft'])"}
 sweep_unknown_parameter.yaml: {from: new, expect: "sweeps.s.parameter: 'colour' is not one of ['mesh_frequency_Hz', 'torque_pinion_Nm', 'coating_E_GPa',"}
 sweep_values_and_range.yaml: {from: new, expect: "sweeps.s: give values or start, step and stop, not both"}
+sweep_values_equal_by_rounding.yaml: {from: new, expect: "sweeps.s.values: points 1 and 2 of torque_pinion_Nm are both 50 to 12 decimals, one point; give each value once"}
 sweep_values_nan.yaml: {from: issue 24, expect: "sweeps.s.values.1: must be a finite number, got nan"}
 sweep_values_strings.yaml: {from: new, expect: "sweeps.s.values.1: 'fast' is not of type 'number' (value: 'fast')"}
 sweep_zero_step.yaml: {from: new, expect: "sweeps.s.step: 0.0 is less than or equal to the minimum of 0 (value: 0.0)"}

@@ -440,7 +440,8 @@ def plan_sweeps(cfg: dict, plans: dict, section: str = "sweeps") -> SweepPlan:
         except ConfigError as exc:
             problems.append(str(exc))
             continue
-        errors = sweep_point_problems(f"{section}.{name}", full, plans)
+        errors = sweep_resolution_problems(f"{section}.{name}", full)
+        errors = errors or sweep_point_problems(f"{section}.{name}", full, plans)
         errors += sweep_response_problems(f"{section}.{name}", full, cfg["limits"])
         errors += check_uncoated_column(f"{section}.{name}", full, plans)
         if errors:
@@ -523,6 +524,26 @@ def sweep_shape_problems(where: str, spec: dict) -> list[str]:
     if spec.get("parameter_y") is not None and spec.get("parameter_y") == spec.get("parameter"):
         out.append(f"{where}.parameter_y: {spec['parameter_y']} is the parameter of the x axis too; a map varies "
                    f"two different parameters")
+    return out
+
+
+def sweep_resolution_problems(where: str, spec: dict) -> list[str]:
+    """Two points of an axis that are one value to 12 decimals (a step below the values' resolution, or
+    values that differ by rounding only): they would be one point computed twice and drawn as two."""
+    out = []
+    for suffix in ("", "_y"):
+        if f"parameter{suffix}" not in spec:
+            continue
+        first = {}
+        for i, v in enumerate(sweep_values(spec, suffix), 1):
+            key = round(v, 12)
+            if key in first:
+                given = f"values{suffix}" if f"values{suffix}" in spec else f"step{suffix}"
+                out.append(f"{where}.{given}: points {first[key]} and {i} of {spec[f'parameter{suffix}']} are both "
+                           f"{v:.12g} to 12 decimals, one point; " + ("use a coarser step" if given.startswith("step")
+                                                                       else "give each value once"))
+                break
+            first[key] = i
     return out
 
 
