@@ -38,7 +38,9 @@ sets (`coating_E_GPa` as `coating.E_GPa`, `coating_thickness_um` as `coating.thi
 `torque_pinion_Nm` and `mesh_frequency_Hz` as in `operating`), named by its number counted from 1
 (`sweeps.m: point 3 coating_E_GPa = -100: must be > 0 …`), and resolved and checked as a case is, for
 each of the sweep's cases: the mesh-frequency and line-load limits, and the coating against the
-teeth (`coating.thickness_um`); a value given twice is refused;
+teeth (`coating.thickness_um`), and a point simulates at most `limits.max_response_MB`; a value
+given twice (or two values equal to 12 decimals), a case given twice in `cases`, a map of one
+parameter on both axes and a coating sweep of a case with an ingested table are refused;
 `values` run in the order given (unsorted is allowed: a chained sweep follows that order).
 
 A sweep is one of two kinds (`method`). **`brute_force`** (the default) simulates every
