@@ -8,8 +8,11 @@ two cases with the same physics share one result, renaming a case recomputes
 nothing and a code change recomputes only the stages it touches.
 
 Planning also checks, before any job runs, what can be checked without
-computing: the torque balance, that the geometry meshes, that a stiffness table
-reads and validates. Every problem is collected and raised at once.
+computing: the torque balance, that the geometry meshes, the operating limits, the
+coating against the teeth, that a stiffness table reads and validates, and every
+sweep point as a case. Every problem is collected and raised at once, each named by
+the key the user wrote (a base section's once, not per case that inherits it) in
+the config's units.
 
 This is the one module that assembles: the keys come from :mod:`.keys`, each
 sweep's defaults, checks and jobs from :mod:`.sweeps` (brute force) or
