@@ -91,7 +91,7 @@ def test_usage_errors_exit_2(tmp_path, monkeypatch, capsys):
     assert "cases: no case named 'nosuch' (cases: uncoated)" in capsys.readouterr().err
     assert cli.main(["run", "uncoated", "--thickness", "-5", "-n"]) == 2
     err = capsys.readouterr().err
-    assert "config/config.yaml: cases.uncoated@-5um.coating.thickness_um" in err and "-5.0" in err
+    assert err == "coatgear: run: --thickness (case uncoated@-5um): -5.0 is less than the minimum of 0 (value: -5.0)\n"
     assert cli.main(["show", "uncoated", "--configfile", "missing.yaml"]) == 2
     assert "missing.yaml: no such configuration file" in capsys.readouterr().err
     assert cli.main(["sweep", "nosuch", "-n"]) == 2
@@ -140,8 +140,9 @@ def test_check_prints_every_error_one_line_each(tmp_path, capsys):
     assert "key 'cases' is given twice" in capsys.readouterr().err
     fast = write_config(tmp_path, dict(TINY, cases={"uncoated": {}, "fast": {"operating": {"speed_pinion_rpm": 1e6}}}))
     assert cli.main(["check", str(fast)]) == 2
-    assert "cases.fast.operating.speed_pinion_rad_per_s=104720: mesh frequency 2.667e+05 Hz is above" in \
-        capsys.readouterr().err
+    err = capsys.readouterr().err  # the key the user wrote, in its unit
+    assert "cases.fast.operating.speed_pinion_rpm=1e+06: mesh frequency 2.667e+05 Hz is above" in err
+    assert "(allowed: 37.5 to 187500 rpm)" in err
 
 
 # --------------------------------------------------------------------------- run (dry), show
