@@ -291,6 +291,11 @@ FILES = {  # name: (bytes, the one message after "<path>: ")
 }
 
 
+# A guard against a hang, not a speed target: an unguarded loader takes minutes on these inputs
+# (the alias bomb: 1e9 nodes); how fast they are refused is benchmarks/bench_hostile_loader.py's.
+HANG_GUARD_S = 60.0
+
+
 def _within(seconds: float, fn, *args):
     """fn(*args) in a daemon thread: its result, or a failure (not a hung test run) if it takes longer."""
     import threading
@@ -313,13 +318,11 @@ def _within(seconds: float, fn, *args):
 
 
 @pytest.mark.parametrize("name", list(FILES))
-def test_a_hostile_config_file_is_refused_in_one_line_within_a_second(name, tmp_path, capsys):
+def test_a_hostile_config_file_is_refused_in_one_line(name, tmp_path, capsys):
     data, message = FILES[name]
     path = tmp_path / name
     path.write_bytes(data)
-    # the issue's bound for the alias bomb; the others a hang guard (3000 nested brackets take 0.1 s
-    # to compose quietly, and more than 1 s on two cores shared by a few test runs)
-    assert _within(1.0 if name == "bomb.yaml" else 5.0, cli.main, ["check", str(path)]) == 2
+    assert _within(HANG_GUARD_S, cli.main, ["check", str(path)]) == 2
     [line] = capsys.readouterr().err.splitlines()
     if message is None:  # a recursive alias: named by line
         assert line == f"coatgear: {path}:1: an alias refers to a node that holds it (a recursive structure); a " \
@@ -341,9 +344,9 @@ def test_paths_that_are_not_files_are_refused_without_being_opened(tmp_path, cap
              (Path("/dev/null"), "a character device"), (tmp_path / "link.yaml", "a broken symbolic link")]
     for path, kind in cases:
         with pytest.raises(ConfigError) as err:
-            _within(5.0, read_yaml, path)
+            _within(HANG_GUARD_S, read_yaml, path)
         assert str(err.value) == f"{path}: the configuration is {kind}, not a file"
-    assert _within(5.0, cli.main, ["check", str(fifo)]) == 2
+    assert _within(HANG_GUARD_S, cli.main, ["check", str(fifo)]) == 2
     assert capsys.readouterr().err == f"coatgear: {fifo}: the configuration is a FIFO (named pipe), not a file\n"
 
 
@@ -447,7 +450,7 @@ def _table_problems(cfg: dict, base_dir: Path) -> list[str]:
     from coatgear.config import plan_cases
 
     with pytest.raises(ConfigError) as err:
-        _within(10.0, plan_cases, validate_config(cfg), base_dir)
+        _within(HANG_GUARD_S, plan_cases, validate_config(cfg), base_dir)
     return problems(err.value)
 
 
@@ -493,7 +496,7 @@ def _refusal_lines(cfg: dict, base_dir: Path) -> list[str]:
     from coatgear.config import plan_cases
 
     try:
-        _within(30.0, plan_cases, validate_config(cfg), base_dir)
+        _within(HANG_GUARD_S, plan_cases, validate_config(cfg), base_dir)
     except ConfigError as exc:
         return problems(exc)
     return []

@@ -70,7 +70,11 @@ def test_the_index_names_every_file_of_the_corpus_and_nothing_else():
 
 
 def _check(path: Path, cwd: Path, capsys, monkeypatch) -> list[str]:
-    """`coatgear check <path>` in-process from *cwd*, within 5 s: its stderr lines (exit code 2 asserted)."""
+    """`coatgear check <path>` in-process from *cwd*: its stderr lines (exit code 2 asserted).
+
+    The 60 s limit guards against a hang (an unguarded loader takes minutes on the bombs and
+    the FIFO); it is not a speed target (benchmarks/bench_hostile_loader.py measures those).
+    """
     monkeypatch.chdir(cwd)
     out = {}
 
@@ -82,8 +86,8 @@ def _check(path: Path, cwd: Path, capsys, monkeypatch) -> list[str]:
 
     worker = threading.Thread(target=work, daemon=True)
     worker.start()
-    worker.join(timeout=5.0)
-    assert not worker.is_alive(), f"coatgear check {path.name} took more than 5 s"
+    worker.join(timeout=60.0)
+    assert not worker.is_alive(), f"coatgear check {path.name} did not end within 60 s"
     assert "error" not in out, f"coatgear check {path.name} raised {out.get('error')!r}"
     captured = capsys.readouterr()
     assert out["code"] == 2, captured
