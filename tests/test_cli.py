@@ -125,6 +125,23 @@ def test_check_accepts_the_paper_config(capsys):
     assert "valid; 3 cases (soft, stiff, uncoated)" in capsys.readouterr().out
 
 
+def test_check_takes_the_configfile_as_every_command_does(tmp_path, capsys):
+    path = write_config(tmp_path, dict(TINY, cases={"uncoated": {"coating": {"E_GPa": -1.0}}}))
+    assert cli.main(["check", "--configfile", str(path)]) == 2
+    assert capsys.readouterr().err.startswith(f"coatgear: {path}: cases.uncoated.coating.E_GPa")
+    assert cli.main(["check", "--configfile", str(REPO / "config" / "config.yaml")]) == 0
+    assert "valid; 3 cases" in capsys.readouterr().out
+    assert cli.main(["check", str(path), "--configfile", str(REPO / "config" / "config.yaml")]) == 2
+    assert "two configurations given" in capsys.readouterr().err
+
+
+def test_hints_carry_the_configfile_the_user_gave():
+    assert cli._config_option("config/config.yaml") == ""
+    assert cli._config_option("./config/config.yaml") == ""
+    assert cli._config_option("config/my.yaml") == " --configfile config/my.yaml"
+    assert cli._config_option("my dir/c.yaml") == " --configfile 'my dir/c.yaml'"
+
+
 def test_check_prints_every_error_one_line_each(tmp_path, capsys):
     bad = dict(TINY, cases={"uncoated": {"coating": {"E_GPa": -1.0}},
                             "fast": {"operating": {"speed_pinion_rpm": 1e6}}},

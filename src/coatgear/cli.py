@@ -2,7 +2,7 @@
 
     coatgear run [CASE ...] [--rpm N | --mesh-frequency HZ] [--torque NM] [--coating-E GPA]
                  [--thickness UM] [-j N] [--configfile PATH] [--dry-run]
-    coatgear check [CONFIG]
+    coatgear check [CONFIG | --configfile PATH]
     coatgear show CASE [--configfile PATH] [--results DIR]
     coatgear sweep NAME [-j N] [--configfile PATH] [--dry-run]
 
@@ -163,8 +163,17 @@ def cmd_run(args) -> int:
     targets = [f"results/cases/{n}/{w}.parquet" for n in dict.fromkeys(names) for w in CASE_FILES]
     rc = run_snakemake(args, args.configfile, overlay, targets)
     if rc == 0 and not args.dry_run:
-        _say(f"done; see `coatgear show {names[0]}`" + (" (and the others)" if len(names) > 1 else ""))
+        _say(f"done; see `coatgear show {names[0]}{_config_option(args.configfile)}`"
+             + (" (and the others)" if len(names) > 1 else ""))
     return EXIT_OK if rc == 0 else EXIT_FAILED
+
+
+def _config_option(configfile: str) -> str:
+    """`` --configfile PATH`` for a hint the user can paste, or nothing for the default config."""
+    import shlex
+
+    return "" if os.path.normpath(configfile) == os.path.normpath(DEFAULT_CONFIG) else \
+        f" --configfile {shlex.quote(configfile)}"
 
 
 # --------------------------------------------------------------------------- sweep
@@ -196,6 +205,10 @@ def cmd_sweep(args) -> int:
 
 # --------------------------------------------------------------------------- check
 def cmd_check(args) -> int:
+    if args.configfile is not None and args.config is not None and args.configfile != args.config:
+        raise UsageError(f"check: two configurations given ({args.config} and --configfile {args.configfile}); "
+                         "give one")
+    args.config = args.configfile or args.config or DEFAULT_CONFIG
     plan = _plan(_load(args.config), args.config)
     for w in plan.warnings:
         _say(f"warning: {args.config}: {w}")
@@ -222,10 +235,9 @@ def cmd_show(args) -> int:
     missing = [p for p in (metrics, stiffness) if not p.is_file()]
     if missing:
         _say(f"case {args.case!r} is not computed yet with this config and code (no {missing[0]}); "
-             f"run: coatgear run {args.case}" + ("" if args.configfile == DEFAULT_CONFIG
-                                                  else f" --configfile {args.configfile}"))
+             f"run: coatgear run {args.case}{_config_option(args.configfile)}")
         return EXIT_FAILED
-    rerun = f"coatgear run {args.case}" + ("" if args.configfile == DEFAULT_CONFIG else f" --configfile {args.configfile}")
+    rerun = f"coatgear run {args.case}{_config_option(args.configfile)}"
     for path in (metrics, stiffness):  # only verified files are read: a corrupted one is named, not parsed
         problem = io.integrity_problem(path)
         if problem:
@@ -333,8 +345,10 @@ def build_parser() -> argparse.ArgumentParser:
                            description="Validate a configuration as the workflow plans it (schema, duplicate keys, "
                                        "geometry, operating limits, stiffness tables, sweeps, budgets) and print "
                                        "every problem, one line each with its config path and value. Exit 2 if any.")
-    check.add_argument("config", nargs="?", default=DEFAULT_CONFIG, metavar="CONFIG",
-                       help="the configuration file (default: %(default)s)")
+    check.add_argument("config", nargs="?", default=None, metavar="CONFIG",
+                       help=f"the configuration file (default: {DEFAULT_CONFIG}); or --configfile, as the other "
+                            "commands take it")
+    check.add_argument("--configfile", default=None, metavar="PATH", help="the configuration file, as CONFIG")
     check.set_defaults(func=cmd_check)
 
     show = sub.add_parser("show", help="print a computed case in engineering units",
