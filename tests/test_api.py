@@ -77,3 +77,16 @@ def test_readme_notebook_example_runs(monkeypatch):
     pd.testing.assert_frame_equal(table, r.stiffness, check_exact=True)
     sim = coatgear.simulate("config/config.yaml", "soft", table=table, rpm=3000, torque_Nm=100, **SHORT)
     pd.testing.assert_frame_equal(sim.response, r.response, check_exact=True)
+
+
+def test_no_config_means_the_paper_cases_of_the_shipped_config():
+    """``run_case(None, name)`` plans the case of config/config.yaml of that name: same physics, same keys."""
+    from coatgear.api import _case_plan
+
+    shipped = REPO / "config" / "config.yaml"
+    for name in ("soft", "uncoated", "stiff"):
+        own, theirs = _case_plan(None, name, {}), _case_plan(shipped, name, {})
+        assert [own.key(s) for s in ("stiffness", "dynamics", "analysis")] == \
+            [theirs.key(s) for s in ("stiffness", "dynamics", "analysis")], name
+        assert own.label == theirs.label
+    assert _case_plan(None, None, {}).name == "uncoated"  # the reference case

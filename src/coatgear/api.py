@@ -12,7 +12,9 @@
   ``<case>@<value><unit>,…`` (``soft@3000rpm``); the command line uses the same names.
 
 Without a config (``None``) a case is the schema's defaults: the paper's FZG-A pair,
-20CrMnTi substrate, 55 µm coating, 60 N m at 1500 rpm (Xiao et al. 2020, Tables 1–3).
+20CrMnTi substrate, 55 µm coating, 60 N m at 1500 rpm (Xiao et al. 2020, Tables 1–3), and the
+paper's three cases ``soft``, ``uncoated`` (the reference) and ``stiff`` are there, as in
+config/config.yaml.
 Everything here imports numba, pandas or matplotlib only when it runs.
 """
 
@@ -36,8 +38,14 @@ _TAGGED = re.compile(r"^(-?[0-9]+(?:\.[0-9]*)?(?:e-?[0-9]+)?)([A-Za-z]+)$")
 _LABEL_UNITS = {"rpm": "{:g} rpm", "mesh_frequency_Hz": "f_m = {:g} Hz", "torque_Nm": "T_p = {:g} N m",
                 "coating_E_GPa": "E_c = {:g} GPa", "thickness_um": "h = {:g} µm"}
 MAX_CASE_NAME = 64  # the schema's limit (case names become directory names)
-DEFAULT_CONFIG: dict = {"cases": {"paper": {"label": "the paper's pair (schema defaults)"}},
-                        "reference_case": "paper"}
+#: the config of ``None``: the schema's defaults (the paper's pair, Tables 1–3) with the paper's three
+#: coating cases of config/config.yaml (E_c = 105, 210 = E_s and 420 GPa) under the same names and
+#: its sampling, so that each has the content keys of the shipped config's case (tested)
+DEFAULT_CONFIG: dict = {"solver": {"samples_per_mesh_period": 256},
+                        "cases": {"soft": {"label": "E_c = 105 GPa", "coating": {"E_GPa": 105.0}},
+                                  "uncoated": {"label": "E_c = E_s = 210 GPa", "coating": {"E_GPa": 210.0}},
+                                  "stiff": {"label": "E_c = 420 GPa", "coating": {"E_GPa": 420.0}}},
+                        "reference_case": "uncoated"}
 
 
 def _config_error(message: str):
