@@ -24,9 +24,10 @@ import numpy as np
 from numba import njit
 
 from .kernel import (
-    COL_EVENTS, DP_A, DP_C, ERROR_EXPONENT, MAX_FACTOR, MIN_FACTOR, MODE_APART, N_PCOL, N_WORK, SAFETY,
+    COL_EVENTS, DP_A, DP_C, ERROR_EXPONENT, MAX_FACTOR, MIN_FACTOR, MODE_APART, N_PCOL, N_POLY, N_POLY_ROWS, N_WORK,
+    SAFETY,
     STATUS_DELTA, STATUS_MAX_STEPS, STATUS_NAN, STATUS_OK, STATUS_UNDERFLOW, branch_at, breakpoint_phases, delta_of,
-    dense_eval, in_step_dip, mode_of, rhs, rhs_call, state_error, step_stats,
+    dense_eval, dense_sample, dip_possible, in_step_dip, mode_of, rhs, rhs_call, state_error, step_extrema, step_stats,
 )
 from .params import N_STATE, P_B, P_DMAX, P_H0, P_PHI0, P_TMESH
 from . import variational as var
@@ -189,8 +190,7 @@ def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, plain, orb):
             states_out[0, i] = Y[i]
         mode_out[0] = mode
         i_out = 1
-        poly = np.empty((8, 5))
-        comp = np.zeros((N_STATE, 4))
+        poly = np.empty((N_POLY_ROWS, N_POLY))
         if section_out.shape[0] > 0:
             for i in range(N_STATE):
                 section_out[0, i] = Y[i]
@@ -264,7 +264,7 @@ def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, plain, orb):
         detect_dips = True
         if orb is not None:
             detect_dips = orb[4]
-        if new_mode == mode and detect_dips:
+        if new_mode == mode and detect_dips and dip_possible(Y, Y_new, h, k_st, b, mode):
             theta_hi, new_mode = in_step_dip(Y, Y_new, h, k_st, p, b, mode, yout)
             if new_mode != mode:
                 n_dips += 1
@@ -299,8 +299,10 @@ def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, plain, orb):
             # exact statistics of this step on its dense output
             k_per = int(np.floor((t + 0.5 * h_used) / t_mesh))
             if k_per >= stats_from and k_per < n_stat_rows:
-                step_stats(h_used, Y, k_st, p, curve, phi0 + t / t_mesh - nper, in1, mode, poly, comp,
-                           period_stats, k_per, w_stage)
+                todo = step_stats(h_used, Y, k_st, p, mode, in1, poly, period_stats, k_per, w_stage)
+                if todo != 0:
+                    step_extrema(todo, h_used, p, curve, phi0 + t / t_mesh - nper, in1, mode, poly, period_stats,
+                                 k_per)
                 if event:
                     period_stats[k_per, COL_EVENTS] += 1.0
             k_end = int(np.floor(t_new / t_mesh + 0.5))
@@ -310,9 +312,7 @@ def drive(p, curve, Y0, n_aug, t_end, t_stop, max_steps, counters, plain, orb):
             # outputs in (t, t_new]; the slack keeps the last sample, whose time i·dt_out can
             # round one ulp past t_end = n_periods·T_m
             while i_out < n_out and i_out * dt_out <= t_new + 1e-9 * dt_out:
-                dense_eval(Y, h_used, k_st, (i_out * dt_out - t) / h_used, yout)
-                for i in range(N_STATE):
-                    states_out[i_out, i] = yout[i]
+                dense_sample(Y, h_used, k_st, (i_out * dt_out - t) / h_used, states_out, i_out)
                 mode_out[i_out] = mode
                 i_out += 1
         if orb is not None:

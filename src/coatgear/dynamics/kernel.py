@@ -31,6 +31,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from .lanes import abs4, add4, load4, load4_2d, max4, min4, mul4, store4_2d
 from .params import (
     P_AT, P_B, P_CB, P_CM, P_CT, P_DMAX, P_EA, P_H0, P_KB, P_LOA,
     P_MU, P_PB, P_PHE, P_PHI0, P_RTOL, P_SEND, P_SPITCH,
@@ -96,6 +97,10 @@ GL_W = np.array([5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0])
 N_NODES = GL_X.shape[0] + 2  # with the two step ends
 # ∫₀¹ θ^(i+j) dθ = 1/(i+j+1): ∫ p² of p = Σ a_i θ^i is aᵀ H a
 HILBERT5 = 1.0 / (np.arange(5)[:, None] + np.arange(5)[None, :] + 1.0)
+# Rows of step_stats' scratch (columns: the N_POLY polynomial signals): the coefficients
+# a0 … a4 in θ, then per step the ends' min and max, the reach Σ|a_j|, the slope bound, ∫p, ∫p².
+ROW_LO, ROW_HI, ROW_REACH, ROW_SLOPE, ROW_INT, ROW_INT2 = range(5, 11)
+N_POLY_ROWS = 11
 ROOT_ITER = 60
 
 
@@ -249,6 +254,38 @@ def dense_eval(y, h, k_stages, theta, out):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _dense_lanes(y, h, k_stages, i0, b0, b1, b2, b3, b4, b5, b6, out, row):
+    """out[row, i0:i0 + 4] = y + h Σ_s k_s b_s for the states i0 … i0 + 3 (b_s: the stage weights at θ)."""
+    acc = add4(0.0, mul4(load4_2d(k_stages, 0, i0), b0))
+    acc = add4(acc, mul4(load4_2d(k_stages, 1, i0), b1))
+    acc = add4(acc, mul4(load4_2d(k_stages, 2, i0), b2))
+    acc = add4(acc, mul4(load4_2d(k_stages, 3, i0), b3))
+    acc = add4(acc, mul4(load4_2d(k_stages, 4, i0), b4))
+    acc = add4(acc, mul4(load4_2d(k_stages, 5, i0), b5))
+    acc = add4(acc, mul4(load4_2d(k_stages, 6, i0), b6))
+    store4_2d(out, row, i0, add4(load4(y, i0), mul4(h, acc)))
+
+
+@njit(cache=True, error_model="numpy")
+def dense_sample(y, h, k_stages, theta, out, row):
+    """:func:`dense_eval` of the 10 states into out[row]: the same sums, four states a lane (0-3, 4-7, 6-9)."""
+    q0 = theta
+    q1 = theta * theta
+    q2 = q1 * theta
+    q3 = q2 * theta
+    b0 = DP_P[0, 0] * q0 + DP_P[0, 1] * q1 + DP_P[0, 2] * q2 + DP_P[0, 3] * q3
+    b1 = DP_P[1, 0] * q0 + DP_P[1, 1] * q1 + DP_P[1, 2] * q2 + DP_P[1, 3] * q3
+    b2 = DP_P[2, 0] * q0 + DP_P[2, 1] * q1 + DP_P[2, 2] * q2 + DP_P[2, 3] * q3
+    b3 = DP_P[3, 0] * q0 + DP_P[3, 1] * q1 + DP_P[3, 2] * q2 + DP_P[3, 3] * q3
+    b4 = DP_P[4, 0] * q0 + DP_P[4, 1] * q1 + DP_P[4, 2] * q2 + DP_P[4, 3] * q3
+    b5 = DP_P[5, 0] * q0 + DP_P[5, 1] * q1 + DP_P[5, 2] * q2 + DP_P[5, 3] * q3
+    b6 = DP_P[6, 0] * q0 + DP_P[6, 1] * q1 + DP_P[6, 2] * q2 + DP_P[6, 3] * q3
+    _dense_lanes(y, h, k_stages, 0, b0, b1, b2, b3, b4, b5, b6, out, row)
+    _dense_lanes(y, h, k_stages, 4, b0, b1, b2, b3, b4, b5, b6, out, row)
+    _dense_lanes(y, h, k_stages, 6, b0, b1, b2, b3, b4, b5, b6, out, row)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def stiffness_slope_at(curve, p, zone, s_m):
     """Pair stiffness and its slope dk/ds at s, from the same spline cell as :func:`stiffness_at`."""
     x = (s_m - p[P_ZORIGIN + zone]) * p[P_INV_DS]
@@ -265,20 +302,20 @@ def stiffness_slope_at(curve, p, zone, s_m):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def poly_val(poly, sig, th):
-    """Value of polynomial signal ``sig`` at θ on the current step (coefficients a0 … a4 in θ)."""
-    return poly[sig, 0] + th * (poly[sig, 1] + th * (poly[sig, 2] + th * (poly[sig, 3] + th * poly[sig, 4])))
+    """Value of polynomial signal ``sig`` at θ on the current step (coefficients a0 … a4 in θ: poly[0:5, sig])."""
+    return poly[0, sig] + th * (poly[1, sig] + th * (poly[2, sig] + th * (poly[3, sig] + th * poly[4, sig])))
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def poly_der(poly, sig, th):
     """d/dθ of :func:`poly_val`."""
-    return poly[sig, 1] + th * (2.0 * poly[sig, 2] + th * (3.0 * poly[sig, 3] + th * 4.0 * poly[sig, 4]))
+    return poly[1, sig] + th * (2.0 * poly[2, sig] + th * (3.0 * poly[3, sig] + th * 4.0 * poly[4, sig]))
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def poly_der2(poly, sig, th):
     """d²/dθ² of :func:`poly_val`."""
-    return 2.0 * poly[sig, 2] + th * (6.0 * poly[sig, 3] + th * 12.0 * poly[sig, 4])
+    return 2.0 * poly[2, sig] + th * (6.0 * poly[3, sig] + th * 12.0 * poly[4, sig])
 
 
 @njit(cache=True, error_model="numpy")
@@ -360,73 +397,126 @@ def force_stationary(p, curve, poly, h, phase_t, in1, mode, a, b, ga, gb):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _set_poly(poly, sig, a0, comp, i, sign):
-    poly[sig, 0] = a0
-    for j in range(4):
-        poly[sig, 1 + j] = sign * comp[i, j]
+def _dense_coefficients4(h, k_stages, i0):
+    """Dense-output coefficients of θ, θ², θ³, θ⁴ of the states i0 … i0 + 3: h Σ_s k_s P[s, j] (Shampine 1986).
+
+    Four lanes; per lane the same sum in the same order as a scalar loop over the
+    stages (stage 1 has P[1] = 0 and is left out).
+    """
+    k0 = load4_2d(k_stages, 0, i0)
+    k2 = load4_2d(k_stages, 2, i0)
+    k3 = load4_2d(k_stages, 3, i0)
+    k4 = load4_2d(k_stages, 4, i0)
+    k5 = load4_2d(k_stages, 5, i0)
+    k6 = load4_2d(k_stages, 6, i0)
+    c1 = add4(add4(add4(add4(add4(add4(0.0, mul4(k0, DP_P[0, 0])), mul4(k2, DP_P[2, 0])), mul4(k3, DP_P[3, 0])),
+                         mul4(k4, DP_P[4, 0])), mul4(k5, DP_P[5, 0])), mul4(k6, DP_P[6, 0]))
+    c2 = add4(add4(add4(add4(add4(add4(0.0, mul4(k0, DP_P[0, 1])), mul4(k2, DP_P[2, 1])), mul4(k3, DP_P[3, 1])),
+                         mul4(k4, DP_P[4, 1])), mul4(k5, DP_P[5, 1])), mul4(k6, DP_P[6, 1]))
+    c3 = add4(add4(add4(add4(add4(add4(0.0, mul4(k0, DP_P[0, 2])), mul4(k2, DP_P[2, 2])), mul4(k3, DP_P[3, 2])),
+                         mul4(k4, DP_P[4, 2])), mul4(k5, DP_P[5, 2])), mul4(k6, DP_P[6, 2]))
+    c4 = add4(add4(add4(add4(add4(add4(0.0, mul4(k0, DP_P[0, 3])), mul4(k2, DP_P[2, 3])), mul4(k3, DP_P[3, 3])),
+                         mul4(k4, DP_P[4, 3])), mul4(k5, DP_P[5, 3])), mul4(k6, DP_P[6, 3]))
+    return mul4(c1, h), mul4(c2, h), mul4(c3, h), mul4(c4, h)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _store_coefficients(poly, row, a, b, c):
+    """Row ``row`` of the signals' coefficients from those of the states 0-3 (a), 4-7 (b), 6-9 (c)."""
+    store4_2d(poly, row, 0, a)
+    store4_2d(poly, row, 4, (a[1] - a[3] + b[0], b[1], b[2], c[0] - c[2] + c[3]))
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _signal_terms4(poly, col):
+    """Per lane of four polynomial signals (coefficients poly[0:5, col:col + 4]): their step terms.
+
+    Into poly rows ROW_LO … ROW_INT2: min and max of the step ends, the reach Σ|a_j|
+    (|p(θ) − a0| ≤ Σ|a_j| on [0, 1]), the slope bound 2|a2| + 3|a3| + 4|a4| and
+    ∫₀¹ p dθ, ∫₀¹ p² dθ = aᵀ H a (H the 5×5 Hilbert matrix), each summed in the
+    order of the scalar formula.
+    """
+    a0 = load4_2d(poly, 0, col)
+    a1 = load4_2d(poly, 1, col)
+    a2 = load4_2d(poly, 2, col)
+    a3 = load4_2d(poly, 3, col)
+    a4 = load4_2d(poly, 4, col)
+    v1 = add4(add4(add4(add4(a0, a1), a2), a3), a4)
+    store4_2d(poly, ROW_LO, col, min4(a0, v1))
+    store4_2d(poly, ROW_HI, col, max4(a0, v1))
+    b1, b2, b3, b4 = abs4(a1), abs4(a2), abs4(a3), abs4(a4)
+    store4_2d(poly, ROW_REACH, col, add4(add4(add4(b1, b2), b3), b4))
+    store4_2d(poly, ROW_SLOPE, col, add4(add4(mul4(2.0, b2), mul4(3.0, b3)), mul4(4.0, b4)))
+    H = HILBERT5
+    i1 = add4(add4(add4(add4(add4(0.0, mul4(a0, H[0, 0])), mul4(a1, H[0, 1])), mul4(a2, H[0, 2])),
+                   mul4(a3, H[0, 3])), mul4(a4, H[0, 4]))
+    # ∫p² = Σ_a 2 a_a (a_a H_aa / 2 + Σ_{b>a} a_b H_ab)
+    r0 = add4(add4(add4(add4(mul4(mul4(0.5, a0), H[0, 0]), mul4(a1, H[0, 1])), mul4(a2, H[0, 2])),
+                   mul4(a3, H[0, 3])), mul4(a4, H[0, 4]))
+    r1 = add4(add4(add4(mul4(mul4(0.5, a1), H[1, 1]), mul4(a2, H[1, 2])), mul4(a3, H[1, 3])), mul4(a4, H[1, 4]))
+    r2 = add4(add4(mul4(mul4(0.5, a2), H[2, 2]), mul4(a3, H[2, 3])), mul4(a4, H[2, 4]))
+    r3 = add4(mul4(mul4(0.5, a3), H[3, 3]), mul4(a4, H[3, 4]))
+    r4 = mul4(mul4(0.5, a4), H[4, 4])
+    i2 = add4(0.0, mul4(mul4(2.0, a0), r0))
+    i2 = add4(i2, mul4(mul4(2.0, a1), r1))
+    i2 = add4(i2, mul4(mul4(2.0, a2), r2))
+    i2 = add4(i2, mul4(mul4(2.0, a3), r3))
+    i2 = add4(i2, mul4(mul4(2.0, a4), r4))
+    store4_2d(poly, ROW_INT, col, i1)
+    store4_2d(poly, ROW_INT2, col, i2)
 
 
 @njit(cache=True, error_model="numpy")
-def step_stats(h, y, k_stages, p, curve, phase_t, in1, mode, poly, comp, stats, k, w_stage):
+def step_stats(h, y, k_stages, p, mode, in1, poly, stats, k, w_stage):
     """Add one accepted step [t, t + h] to row k of the period statistics (columns ST_*, COL_*).
 
     Per signal: min and max over the step's dense output — at both ends, with this
     step's discrete state (the one-sided limits at breakpoints and events), and at
-    every interior zero of the derivative found as a sign change between the ends
-    and the Gauss nodes — and the integrals ∫x dt, ∫x² dt. For the signals linear
-    in the state the dense output is a quartic in θ: integrals in closed form. For
-    W (``w_stage``: W at the 7 stages, stage 0 at (t, y)) the integrals are the
-    step's own Dormand–Prince quadrature h Σ b_s W_s, h Σ b_s W_s² — the 5th-order
-    solution of z′ = W, z′ = W² integrated along (so as accurate as the state) —
-    and the extremum search on the dense output runs only where the stage values
-    come within their own spread of the period's running extremes.
-    ``phase_t`` is the mesh phase at t on the step's branch (as in :func:`rhs`).
+    every interior zero of the derivative (:func:`step_extrema`) — and the
+    integrals ∫x dt, ∫x² dt. For the signals linear in the state the dense output
+    is a quartic in θ: integrals in closed form. For W (``w_stage``: W at the 7
+    stages, stage 0 at (t, y)) the integrals are the step's own Dormand–Prince
+    quadrature h Σ b_s W_s, h Σ b_s W_s² — the 5th-order solution of z′ = W,
+    z′ = W² integrated along (so as accurate as the state).
+
+    Returns the searches of interior extrema still to do, as the bit mask that
+    :func:`step_extrema` takes (bit ``sig`` for polynomial signal sig, bit N_POLY
+    for W): only where the step could reach beyond the period's running extremes.
+    ``poly`` (N_POLY_ROWS, N_POLY) is scratch: the coefficients a0 … a4 of the
+    polynomial signals (column = signal), then their per-step terms; the search
+    reads the coefficients from it. No calls here (the search is the caller's
+    second call): numba's reference-count pruning then removes every array's
+    incref/decref pair, two atomic operations per array and step otherwise.
     """
-    n = y.shape[0]
     sh = 0.0
     if mode != MODE_APART:
         sh = -p[P_B] if mode == MODE_DRIVE else p[P_B]
-    # dense output y(θ) = y + h Σ_s k_s Σ_j P[s, j] θ^(j+1) (Shampine 1986; DP_P[1] = 0)
-    for i in range(n):
-        if i == 7:
-            continue  # ẋ_g: not a metric signal
-        c1 = c2 = c3 = c4 = 0.0
-        for s in range(7):
-            if s == 1:
-                continue
-            ks = k_stages[s, i]
-            c1 += ks * DP_P[s, 0]
-            c2 += ks * DP_P[s, 1]
-            c3 += ks * DP_P[s, 2]
-            c4 += ks * DP_P[s, 3]
-        comp[i, 0] = h * c1
-        comp[i, 1] = h * c2
-        comp[i, 2] = h * c3
-        comp[i, 3] = h * c4
-    _set_poly(poly, SIG_XP, y[0], comp, 0, 1.0)
-    _set_poly(poly, SIG_YP, y[1], comp, 1, 1.0)
-    _set_poly(poly, SIG_XG, y[2], comp, 2, 1.0)
-    _set_poly(poly, SIG_YG, y[3], comp, 3, 1.0)
-    _set_poly(poly, SIG_XP_DOT, y[5], comp, 5, 1.0)
-    _set_poly(poly, SIG_YP_DOT, y[6], comp, 6, 1.0)
-    poly[SIG_DELTA, 0] = y[1] - y[3] + y[4]
-    poly[SIG_DELTA_DOT, 0] = y[6] - y[8] + y[9]
-    for j in range(4):
-        poly[SIG_DELTA, 1 + j] = comp[1, j] - comp[3, j] + comp[4, j]
-        poly[SIG_DELTA_DOT, 1 + j] = comp[6, j] - comp[8, j] + comp[9, j]
-    d_lo = d_hi = 0.0
-    d_i1 = d_i2 = 0.0
+    # dense output y(θ) = y + h Σ_s k_s Σ_j P[s, j] θ^(j+1), four states a lane:
+    # states 0-3 are the signals x_p … y_g; 4-7 and 6-9 give δ = y_p − y_g + v, ẋ_p, ẏ_p, δ̇
+    a1, a2, a3, a4 = _dense_coefficients4(h, k_stages, 0)
+    b1, b2, b3, b4 = _dense_coefficients4(h, k_stages, 4)
+    c1, c2, c3, c4 = _dense_coefficients4(h, k_stages, 6)
+    poly[0, SIG_XP] = y[0]
+    poly[0, SIG_YP] = y[1]
+    poly[0, SIG_XG] = y[2]
+    poly[0, SIG_YG] = y[3]
+    poly[0, SIG_DELTA] = y[1] - y[3] + y[4]
+    poly[0, SIG_XP_DOT] = y[5]
+    poly[0, SIG_YP_DOT] = y[6]
+    poly[0, SIG_DELTA_DOT] = y[6] - y[8] + y[9]
+    _store_coefficients(poly, 1, a1, b1, c1)
+    _store_coefficients(poly, 2, a2, b2, c2)
+    _store_coefficients(poly, 3, a3, b3, c3)
+    _store_coefficients(poly, 4, a4, b4, c4)
+    _signal_terms4(poly, 0)
+    _signal_terms4(poly, 4)
+    todo = 0
     for sig in range(N_POLY):
         c = 4 * sig
-        a0 = poly[sig, 0]
-        lo = a0
-        hi = a0
-        v1 = a0 + poly[sig, 1] + poly[sig, 2] + poly[sig, 3] + poly[sig, 4]
-        lo = min(lo, v1)
-        hi = max(hi, v1)
-        # |p(θ) − a0| <= Σ|a_j| on [0, 1]: search the interior only if the step could
-        # reach beyond the period's running extremes (or δ's own, which f(δ) needs)
-        reach = abs(poly[sig, 1]) + abs(poly[sig, 2]) + abs(poly[sig, 3]) + abs(poly[sig, 4])
+        a0 = poly[0, sig]
+        reach = poly[ROW_REACH, sig]
+        # search the interior only if the step could reach beyond the period's running
+        # extremes (or δ's own, which f(δ) needs)
         search = a0 - reach < stats[k, c + ST_MIN] or a0 + reach > stats[k, c + ST_MAX]
         if sig == SIG_DELTA and not search and mode != MODE_APART:
             # δ's extremes matter also where they could move those of f(δ) = δ ∓ b (a margin
@@ -436,49 +526,29 @@ def step_stats(h, y, k_stages, p, curve, phase_t, in1, mode, poly, comp, stats, 
             search = a0 + sh - r < stats[k, cf + ST_MIN] or a0 + sh + r > stats[k, cf + ST_MAX]
         # p'(θ) = a1 + 2a2 θ + 3a3 θ² + 4a4 θ³ keeps the sign of a1 on [0, 1] if |a1| exceeds the
         # rest's bound: then the step is monotone, the ends are its extremes and nothing is searched
-        slope_bound = 2.0 * abs(poly[sig, 2]) + 3.0 * abs(poly[sig, 3]) + 4.0 * abs(poly[sig, 4])
-        if search and abs(poly[sig, 1]) <= slope_bound * (1.0 + 1e-12):
-            g_prev = poly[sig, 1]
-            th_prev = 0.0
-            for j in range(GL_X.shape[0] + 1):
-                th = GL_X[j] if j < GL_X.shape[0] else 1.0
-                g = poly_der(poly, sig, th)
-                if (g > 0.0 and g_prev < 0.0) or (g < 0.0 and g_prev > 0.0):
-                    x = poly_stationary(poly, sig, th_prev, th, g_prev)
-                    v = poly_val(poly, sig, x)
-                    lo = min(lo, v)
-                    hi = max(hi, v)
-                g_prev, th_prev = g, th
-        # ∫₀¹ p dθ and ∫₀¹ p² dθ of p = Σ a_j θ^j, exactly
-        i1 = 0.0
-        i2 = 0.0
-        for a in range(5):
-            pa = poly[sig, a]
-            i1 += pa * HILBERT5[0, a]
-            acc = 0.5 * pa * HILBERT5[a, a]
-            for b in range(a + 1, 5):
-                acc += poly[sig, b] * HILBERT5[a, b]
-            i2 += 2.0 * pa * acc
-        stats[k, c + ST_MIN] = min(stats[k, c + ST_MIN], lo)
-        stats[k, c + ST_MAX] = max(stats[k, c + ST_MAX], hi)
-        stats[k, c + ST_INT] += h * i1
-        stats[k, c + ST_INT2] += h * i2
-        if sig == SIG_DELTA:
-            d_lo, d_hi, d_i1, d_i2 = lo, hi, i1, i2
+        if search and abs(poly[1, sig]) <= poly[ROW_SLOPE, sig] * (1.0 + 1e-12):
+            todo |= 1 << sig
+        # min and max are exact, so the ends now and the interior later give the same extremes
+        stats[k, c + ST_MIN] = min(stats[k, c + ST_MIN], poly[ROW_LO, sig])
+        stats[k, c + ST_MAX] = max(stats[k, c + ST_MAX], poly[ROW_HI, sig])
+        stats[k, c + ST_INT] += h * poly[ROW_INT, sig]
+        stats[k, c + ST_INT2] += h * poly[ROW_INT2, sig]
     # f(δ) of Eq. (7): δ ∓ b on the step's contact branch, 0 apart
     c = 4 * SIG_F
     if mode == MODE_APART:
         f_lo = f_hi = f_i1 = f_i2 = 0.0
     else:
-        f_lo, f_hi = d_lo + sh, d_hi + sh
+        d_i1 = poly[ROW_INT, SIG_DELTA]
+        f_lo, f_hi = poly[ROW_LO, SIG_DELTA] + sh, poly[ROW_HI, SIG_DELTA] + sh
         f_i1 = d_i1 + sh
-        f_i2 = d_i2 + 2.0 * sh * d_i1 + sh * sh
+        f_i2 = poly[ROW_INT2, SIG_DELTA] + 2.0 * sh * d_i1 + sh * sh
     stats[k, c + ST_MIN] = min(stats[k, c + ST_MIN], f_lo)
     stats[k, c + ST_MAX] = max(stats[k, c + ST_MAX], f_hi)
     stats[k, c + ST_INT] += h * f_i1
     stats[k, c + ST_INT2] += h * f_i2
     # W: integrals from the stages; extrema at the ends (stage 0 and 6 are (t, y) and (t + h, y_new))
-    # and, where the step could reach the running extremes, at interior stationary points
+    # and, where the stage values come within their own spread of the running extremes, at
+    # interior stationary points
     c = 4 * SIG_W
     w_i1 = w_i2 = 0.0
     w_slo = w_shi = w_stage[0]
@@ -488,10 +558,66 @@ def step_stats(h, y, k_stages, p, curve, phase_t, in1, mode, poly, comp, stats, 
         w_i2 += DP_B[s] * ws * ws
         w_slo = min(w_slo, ws)
         w_shi = max(w_shi, ws)
-    w_lo = min(w_stage[0], w_stage[6])
-    w_hi = max(w_stage[0], w_stage[6])
     spread = w_shi - w_slo
     if mode != MODE_APART and (w_slo - spread < stats[k, c + ST_MIN] or w_shi + spread > stats[k, c + ST_MAX]):
+        todo |= 1 << N_POLY
+    stats[k, c + ST_MIN] = min(stats[k, c + ST_MIN], min(w_stage[0], w_stage[6]))
+    stats[k, c + ST_MAX] = max(stats[k, c + ST_MAX], max(w_stage[0], w_stage[6]))
+    stats[k, c + ST_INT] += h * w_i1
+    stats[k, c + ST_INT2] += h * w_i2
+    stats[k, COL_T_TRACKED] += h
+    if mode == MODE_APART:
+        stats[k, COL_T_APART] += h
+    elif mode == MODE_BACK:
+        stats[k, COL_T_BACK] += h
+    if in1 > 0.0:
+        stats[k, COL_T_DOUBLE] += h
+    # every array is used once more here, past the branches: numba releases each at the one exit
+    y.shape, k_stages.shape, p.shape, poly.shape, stats.shape, w_stage.shape
+    return todo
+
+
+@njit(cache=True, error_model="numpy")
+def step_extrema(todo, h, p, curve, phase_t, in1, mode, poly, stats, k):
+    """The interior extrema of one step that :func:`step_stats` left to do (bit mask ``todo``), into row k.
+
+    A polynomial signal's: the zeros of its derivative found as sign changes between
+    the ends and the Gauss nodes, refined on the polynomial (:func:`poly_stationary`);
+    δ's count for f(δ) = δ ∓ b too. W's: W on the dense output at the Gauss nodes and
+    θ = 1 and at the zeros of dW/dθ between them (:func:`force_stationary`).
+    ``poly`` holds the step's coefficients as step_stats left them; ``phase_t`` is the
+    mesh phase at t on the step's branch (as in :func:`rhs`).
+    """
+    sh = 0.0
+    if mode != MODE_APART:
+        sh = -p[P_B] if mode == MODE_DRIVE else p[P_B]
+    for sig in range(N_POLY):
+        if not todo & (1 << sig):
+            continue
+        c = 4 * sig
+        lo = np.inf
+        hi = -np.inf
+        g_prev = poly[1, sig]
+        th_prev = 0.0
+        for j in range(GL_X.shape[0] + 1):
+            th = GL_X[j] if j < GL_X.shape[0] else 1.0
+            g = poly_der(poly, sig, th)
+            if (g > 0.0 and g_prev < 0.0) or (g < 0.0 and g_prev > 0.0):
+                x = poly_stationary(poly, sig, th_prev, th, g_prev)
+                v = poly_val(poly, sig, x)
+                lo = min(lo, v)
+                hi = max(hi, v)
+            g_prev, th_prev = g, th
+        stats[k, c + ST_MIN] = min(stats[k, c + ST_MIN], lo)
+        stats[k, c + ST_MAX] = max(stats[k, c + ST_MAX], hi)
+        if sig == SIG_DELTA and mode != MODE_APART:
+            cf = 4 * SIG_F
+            stats[k, cf + ST_MIN] = min(stats[k, cf + ST_MIN], lo + sh)
+            stats[k, cf + ST_MAX] = max(stats[k, cf + ST_MAX], hi + sh)
+    if todo & (1 << N_POLY):
+        c = 4 * SIG_W
+        w_lo = np.inf
+        w_hi = -np.inf
         w_prev, g_prev = force_at(p, curve, poly, 0.0, h, phase_t, in1, mode)
         th_prev = 0.0
         for j in range(GL_X.shape[0] + 1):
@@ -505,17 +631,8 @@ def step_stats(h, y, k_stages, p, curve, phase_t, in1, mode, poly, comp, stats, 
                 w_lo = min(w_lo, wx)
                 w_hi = max(w_hi, wx)
             th_prev, g_prev = th, g
-    stats[k, c + ST_MIN] = min(stats[k, c + ST_MIN], w_lo)
-    stats[k, c + ST_MAX] = max(stats[k, c + ST_MAX], w_hi)
-    stats[k, c + ST_INT] += h * w_i1
-    stats[k, c + ST_INT2] += h * w_i2
-    stats[k, COL_T_TRACKED] += h
-    if mode == MODE_APART:
-        stats[k, COL_T_APART] += h
-    elif mode == MODE_BACK:
-        stats[k, COL_T_BACK] += h
-    if in1 > 0.0:
-        stats[k, COL_T_DOUBLE] += h
+        stats[k, c + ST_MIN] = min(stats[k, c + ST_MIN], w_lo)
+        stats[k, c + ST_MAX] = max(stats[k, c + ST_MAX], w_hi)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -535,37 +652,52 @@ def mode_of(delta_m, b_m):
 
 
 @njit(cache=True, error_model="numpy")
+def dip_possible(y, y_new, h, k_stages, b, mode):
+    """Whether δ may cross a backlash boundary and back inside one accepted step (see :func:`in_step_dip`).
+
+    Only if δ̇ changes sign in the step, and a boundary of another mode lies within
+    δ's reach. On the step δ is the dense output's quartic δ0 + h Σ_j c_j θ^j, so it
+    stays within R = h Σ|c_j| of δ0: if no boundary of another mode lies that near
+    (with a margin far above the round-off between the two ways of evaluating it),
+    the extremum cannot be in another mode (most sign changes of δ̇ are oscillations
+    well inside the contact). One exit and no calls: numba's reference-count pruning
+    then removes the arrays' atomic incref/decref pairs (this runs every step).
+    """
+    r0 = y[6] - y[8] + y[9]  # δ̇ = ẏ_p − ẏ_g + v̇ at the step's start and end
+    r1 = y_new[6] - y_new[8] + y_new[9]
+    possible = r0 * r1 < 0.0
+    if possible:
+        reach = 0.0
+        for j in range(4):
+            c = 0.0
+            for s in range(7):
+                c += (k_stages[s, 1] - k_stages[s, 3] + k_stages[s, 4]) * DP_P[s, j]
+            reach += abs(c)
+        d0 = y[1] - y[3] + y[4]
+        reach = h * reach * (1.0 + 1e-9) + 1e-12 * abs(d0)
+        if mode == MODE_DRIVE:
+            possible = not d0 - reach > b
+        elif mode == MODE_BACK:
+            possible = not d0 + reach < -b
+        else:
+            possible = not (d0 - reach > -b and d0 + reach < b)
+    y.shape, y_new.shape, k_stages.shape  # used past the branch: released at the one exit
+    return possible
+
+
+@njit(cache=True, error_model="numpy")
 def in_step_dip(y, y_new, h, k_stages, p, b, mode, yout):
     """(θ, mode) of a backlash boundary crossed and re-crossed inside one accepted step.
 
     Both step ends may lie in the same contact mode while δ dips past ±b and back in
-    between (near grazing). Then δ̇ changes sign in the step; the extremum is located
-    on the dense output by bisection, and if δ there lies in another mode, the step
-    must end before it: returns θ of the extremum and that mode (else (1, mode)).
+    between (near grazing). Then δ̇ changes sign in the step; where that dip is
+    possible (:func:`dip_possible`) the extremum is located on the dense output by
+    bisection, and if δ there lies in another mode, the step must end before it:
+    returns θ of the extremum and that mode (else (1, mode)).
     """
-    r0 = y[6] - y[8] + y[9]  # δ̇ = ẏ_p − ẏ_g + v̇ at the step's start and end
-    r1 = y_new[6] - y_new[8] + y_new[9]
-    if r0 * r1 >= 0.0:
+    if not dip_possible(y, y_new, h, k_stages, b, mode):
         return 1.0, mode
-    # On the step δ is the dense output's quartic δ0 + h Σ_j c_j θ^j, so it stays within
-    # R = h Σ|c_j| of δ0: if no boundary of another mode lies that near (with a margin far
-    # above the round-off between the two ways of evaluating it), the extremum cannot be
-    # in another mode and the bisection below is skipped (most sign changes of δ̇ are
-    # oscillations well inside the contact).
-    reach = 0.0
-    for j in range(4):
-        c = 0.0
-        for s in range(7):
-            c += (k_stages[s, 1] - k_stages[s, 3] + k_stages[s, 4]) * DP_P[s, j]
-        reach += abs(c)
-    d0 = y[1] - y[3] + y[4]
-    reach = h * reach * (1.0 + 1e-9) + 1e-12 * abs(d0)
-    if mode == MODE_DRIVE and d0 - reach > b:
-        return 1.0, mode
-    if mode == MODE_BACK and d0 + reach < -b:
-        return 1.0, mode
-    if mode == MODE_APART and d0 - reach > -b and d0 + reach < b:
-        return 1.0, mode
+    r0 = y[6] - y[8] + y[9]
     lo, hi = 0.0, 1.0
     for _ in range(60):
         mid = 0.5 * (lo + hi)
