@@ -31,7 +31,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .lanes import abs4, add4, load4, load4_2d, max4, min4, mul4, store4_2d
+from .lanes import (
+    add4, dense_coefficients_intrinsic, lane, lanes4, load4, load4_2d, mul4, signal_terms_intrinsic, store4_2d,
+)
 from .params import (
     P_AT, P_B, P_CB, P_CM, P_CT, P_DMAX, P_EA, P_H0, P_KB, P_LOA,
     P_MU, P_PB, P_PHE, P_PHI0, P_RTOL, P_SEND, P_SPITCH,
@@ -97,10 +99,8 @@ GL_W = np.array([5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0])
 N_NODES = GL_X.shape[0] + 2  # with the two step ends
 # ∫₀¹ θ^(i+j) dθ = 1/(i+j+1): ∫ p² of p = Σ a_i θ^i is aᵀ H a
 HILBERT5 = 1.0 / (np.arange(5)[:, None] + np.arange(5)[None, :] + 1.0)
-# Rows of step_stats' scratch (columns: the N_POLY polynomial signals): the coefficients
-# a0 … a4 in θ, then per step the ends' min and max, the reach Σ|a_j|, the slope bound, ∫p, ∫p².
-ROW_LO, ROW_HI, ROW_REACH, ROW_SLOPE, ROW_INT, ROW_INT2 = range(5, 11)
-N_POLY_ROWS = 11
+# step_stats' scratch: the coefficients a0 … a4 in θ (rows) of the N_POLY polynomial signals (columns)
+N_POLY_ROWS = 5
 ROOT_ITER = 60
 
 
@@ -396,74 +396,65 @@ def force_stationary(p, curve, poly, h, phase_t, in1, mode, a, b, ga, gb):
     return x
 
 
-@njit(cache=True, error_model="numpy", inline="always")
-def _dense_coefficients4(h, k_stages, i0):
-    """Dense-output coefficients of θ, θ², θ³, θ⁴ of the states i0 … i0 + 3: h Σ_s k_s P[s, j] (Shampine 1986).
-
-    Four lanes; per lane the same sum in the same order as a scalar loop over the
-    stages (stage 1 has P[1] = 0 and is left out).
-    """
-    k0 = load4_2d(k_stages, 0, i0)
-    k2 = load4_2d(k_stages, 2, i0)
-    k3 = load4_2d(k_stages, 3, i0)
-    k4 = load4_2d(k_stages, 4, i0)
-    k5 = load4_2d(k_stages, 5, i0)
-    k6 = load4_2d(k_stages, 6, i0)
-    c1 = add4(add4(add4(add4(add4(add4(0.0, mul4(k0, DP_P[0, 0])), mul4(k2, DP_P[2, 0])), mul4(k3, DP_P[3, 0])),
-                         mul4(k4, DP_P[4, 0])), mul4(k5, DP_P[5, 0])), mul4(k6, DP_P[6, 0]))
-    c2 = add4(add4(add4(add4(add4(add4(0.0, mul4(k0, DP_P[0, 1])), mul4(k2, DP_P[2, 1])), mul4(k3, DP_P[3, 1])),
-                         mul4(k4, DP_P[4, 1])), mul4(k5, DP_P[5, 1])), mul4(k6, DP_P[6, 1]))
-    c3 = add4(add4(add4(add4(add4(add4(0.0, mul4(k0, DP_P[0, 2])), mul4(k2, DP_P[2, 2])), mul4(k3, DP_P[3, 2])),
-                         mul4(k4, DP_P[4, 2])), mul4(k5, DP_P[5, 2])), mul4(k6, DP_P[6, 2]))
-    c4 = add4(add4(add4(add4(add4(add4(0.0, mul4(k0, DP_P[0, 3])), mul4(k2, DP_P[2, 3])), mul4(k3, DP_P[3, 3])),
-                         mul4(k4, DP_P[4, 3])), mul4(k5, DP_P[5, 3])), mul4(k6, DP_P[6, 3]))
-    return mul4(c1, h), mul4(c2, h), mul4(c3, h), mul4(c4, h)
+# Dense-output coefficients of θ … θ⁴ of the states i0 … i0 + 3: h Σ_s k_s P[s, j] (Shampine 1986), per
+# lane the scalar sum over the stages in order (stage 1 has P[1] = 0 and is left out).
+_dense_coefficients4 = dense_coefficients_intrinsic(DP_P)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _store_coefficients(poly, row, a, b, c):
     """Row ``row`` of the signals' coefficients from those of the states 0-3 (a), 4-7 (b), 6-9 (c)."""
     store4_2d(poly, row, 0, a)
-    store4_2d(poly, row, 4, (a[1] - a[3] + b[0], b[1], b[2], c[0] - c[2] + c[3]))
+    store4_2d(poly, row, 4, lanes4(lane(a, 1) - lane(a, 3) + lane(b, 0), lane(b, 1), lane(b, 2),
+                                   lane(c, 0) - lane(c, 2) + lane(c, 3)))
+
+
+# Step terms of four polynomial signals (coefficients poly[0:5, col:col + 4]), a lane each: a0, a1, the
+# min and max of the step ends, the reach Σ|a_j| (|p(θ) − a0| ≤ Σ|a_j| on [0, 1]), the slope bound
+# 2|a2| + 3|a3| + 4|a4|, ∫₀¹ p dθ and ∫₀¹ p² dθ = aᵀ H a (H the 5×5 Hilbert matrix), each summed in
+# the order of the scalar formula.
+_signal_terms4 = signal_terms_intrinsic(HILBERT5)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _signal_terms4(poly, col):
-    """Per lane of four polynomial signals (coefficients poly[0:5, col:col + 4]): their step terms.
+def _signal_row(row, lo, hi, i1, i2, h):
+    """A signal's (min, max, ∫x dt, ∫x² dt) in a period's row, with one step's terms added."""
+    return lanes4(min(lane(row, 0), lo), max(lane(row, 1), hi), lane(row, 2) + h * i1, lane(row, 3) + h * i2)
 
-    Into poly rows ROW_LO … ROW_INT2: min and max of the step ends, the reach Σ|a_j|
-    (|p(θ) − a0| ≤ Σ|a_j| on [0, 1]), the slope bound 2|a2| + 3|a3| + 4|a4| and
-    ∫₀¹ p dθ, ∫₀¹ p² dθ = aᵀ H a (H the 5×5 Hilbert matrix), each summed in the
-    order of the scalar formula.
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _add_row4(stats, k, c0, lo, hi, i1, i2, h):
+    """Four signals' step terms into row k from column c0 (each signal's min, max, ∫, ∫², adjacent).
+
+    Returns the running min and max before the step, a lane per signal.
     """
-    a0 = load4_2d(poly, 0, col)
-    a1 = load4_2d(poly, 1, col)
-    a2 = load4_2d(poly, 2, col)
-    a3 = load4_2d(poly, 3, col)
-    a4 = load4_2d(poly, 4, col)
-    v1 = add4(add4(add4(add4(a0, a1), a2), a3), a4)
-    store4_2d(poly, ROW_LO, col, min4(a0, v1))
-    store4_2d(poly, ROW_HI, col, max4(a0, v1))
-    b1, b2, b3, b4 = abs4(a1), abs4(a2), abs4(a3), abs4(a4)
-    store4_2d(poly, ROW_REACH, col, add4(add4(add4(b1, b2), b3), b4))
-    store4_2d(poly, ROW_SLOPE, col, add4(add4(mul4(2.0, b2), mul4(3.0, b3)), mul4(4.0, b4)))
-    H = HILBERT5
-    i1 = add4(add4(add4(add4(add4(0.0, mul4(a0, H[0, 0])), mul4(a1, H[0, 1])), mul4(a2, H[0, 2])),
-                   mul4(a3, H[0, 3])), mul4(a4, H[0, 4]))
-    # ∫p² = Σ_a 2 a_a (a_a H_aa / 2 + Σ_{b>a} a_b H_ab)
-    r0 = add4(add4(add4(add4(mul4(mul4(0.5, a0), H[0, 0]), mul4(a1, H[0, 1])), mul4(a2, H[0, 2])),
-                   mul4(a3, H[0, 3])), mul4(a4, H[0, 4]))
-    r1 = add4(add4(add4(mul4(mul4(0.5, a1), H[1, 1]), mul4(a2, H[1, 2])), mul4(a3, H[1, 3])), mul4(a4, H[1, 4]))
-    r2 = add4(add4(mul4(mul4(0.5, a2), H[2, 2]), mul4(a3, H[2, 3])), mul4(a4, H[2, 4]))
-    r3 = add4(mul4(mul4(0.5, a3), H[3, 3]), mul4(a4, H[3, 4]))
-    r4 = mul4(mul4(0.5, a4), H[4, 4])
-    i2 = add4(0.0, mul4(mul4(2.0, a0), r0))
-    i2 = add4(i2, mul4(mul4(2.0, a1), r1))
-    i2 = add4(i2, mul4(mul4(2.0, a2), r2))
-    i2 = add4(i2, mul4(mul4(2.0, a3), r3))
-    i2 = add4(i2, mul4(mul4(2.0, a4), r4))
-    store4_2d(poly, ROW_INT, col, i1)
-    store4_2d(poly, ROW_INT2, col, i2)
+    s0 = load4_2d(stats, k, c0)
+    s1 = load4_2d(stats, k, c0 + 4)
+    s2 = load4_2d(stats, k, c0 + 8)
+    s3 = load4_2d(stats, k, c0 + 12)
+    store4_2d(stats, k, c0, _signal_row(s0, lane(lo, 0), lane(hi, 0), lane(i1, 0), lane(i2, 0), h))
+    store4_2d(stats, k, c0 + 4, _signal_row(s1, lane(lo, 1), lane(hi, 1), lane(i1, 1), lane(i2, 1), h))
+    store4_2d(stats, k, c0 + 8, _signal_row(s2, lane(lo, 2), lane(hi, 2), lane(i1, 2), lane(i2, 2), h))
+    store4_2d(stats, k, c0 + 12, _signal_row(s3, lane(lo, 3), lane(hi, 3), lane(i1, 3), lane(i2, 3), h))
+    return (lanes4(lane(s0, 0), lane(s1, 0), lane(s2, 0), lane(s3, 0)),
+            lanes4(lane(s0, 1), lane(s1, 1), lane(s2, 1), lane(s3, 1)))
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _search_bits4(a0, a1, reach, slope, run_min, run_max):
+    """Bit masks of four signals: could the step reach beyond the running extremes; is it not monotone.
+
+    p′(θ) = a1 + 2a2 θ + 3a3 θ² + 4a4 θ³ keeps the sign of a1 on [0, 1] if |a1| exceeds
+    the rest's bound: then the step is monotone, the ends are its extremes.
+    """
+    reach_out = 0
+    not_monotone = 0
+    for i in range(4):
+        if (lane(a0, i) - lane(reach, i) < lane(run_min, i)) | (lane(a0, i) + lane(reach, i) > lane(run_max, i)):
+            reach_out |= 1 << i
+        if abs(lane(a1, i)) <= lane(slope, i) * (1.0 + 1e-12):
+            not_monotone |= 1 << i
+    return reach_out, not_monotone
 
 
 @njit(cache=True, error_model="numpy")
@@ -483,8 +474,7 @@ def step_stats(h, y, k_stages, p, mode, in1, poly, stats, k, w_stage):
     :func:`step_extrema` takes (bit ``sig`` for polynomial signal sig, bit N_POLY
     for W): only where the step could reach beyond the period's running extremes.
     ``poly`` (N_POLY_ROWS, N_POLY) is scratch: the coefficients a0 … a4 of the
-    polynomial signals (column = signal), then their per-step terms; the search
-    reads the coefficients from it. No calls here (the search is the caller's
+    polynomial signals (column = signal), which the search reads. No calls here (the search is the caller's
     second call): numba's reference-count pruning then removes every array's
     incref/decref pair, two atomic operations per array and step otherwise.
     """
@@ -508,40 +498,34 @@ def step_stats(h, y, k_stages, p, mode, in1, poly, stats, k, w_stage):
     _store_coefficients(poly, 2, a2, b2, c2)
     _store_coefficients(poly, 3, a3, b3, c3)
     _store_coefficients(poly, 4, a4, b4, c4)
-    _signal_terms4(poly, 0)
-    _signal_terms4(poly, 4)
-    todo = 0
-    for sig in range(N_POLY):
-        c = 4 * sig
-        a0 = poly[0, sig]
-        reach = poly[ROW_REACH, sig]
-        # search the interior only if the step could reach beyond the period's running
-        # extremes (or δ's own, which f(δ) needs)
-        search = a0 - reach < stats[k, c + ST_MIN] or a0 + reach > stats[k, c + ST_MAX]
-        if sig == SIG_DELTA and not search and mode != MODE_APART:
-            # δ's extremes matter also where they could move those of f(δ) = δ ∓ b (a margin
-            # far above the round-off of the bound: skipping never changes an extreme)
-            cf = 4 * SIG_F
-            r = reach + 1e-12 * (abs(a0) + reach)
-            search = a0 + sh - r < stats[k, cf + ST_MIN] or a0 + sh + r > stats[k, cf + ST_MAX]
-        # p'(θ) = a1 + 2a2 θ + 3a3 θ² + 4a4 θ³ keeps the sign of a1 on [0, 1] if |a1| exceeds the
-        # rest's bound: then the step is monotone, the ends are its extremes and nothing is searched
-        if search and abs(poly[1, sig]) <= poly[ROW_SLOPE, sig] * (1.0 + 1e-12):
-            todo |= 1 << sig
-        # min and max are exact, so the ends now and the interior later give the same extremes
-        stats[k, c + ST_MIN] = min(stats[k, c + ST_MIN], poly[ROW_LO, sig])
-        stats[k, c + ST_MAX] = max(stats[k, c + ST_MAX], poly[ROW_HI, sig])
-        stats[k, c + ST_INT] += h * poly[ROW_INT, sig]
-        stats[k, c + ST_INT2] += h * poly[ROW_INT2, sig]
+    a0a, a1a, lo_a, hi_a, reach_a, slope_a, i1_a, i2_a = _signal_terms4(poly, 0)
+    a0b, a1b, lo_b, hi_b, reach_b, slope_b, i1_b, i2_b = _signal_terms4(poly, 4)
+    # min and max are exact: the ends now and the interior extrema later give the same extremes
+    min_a, max_a = _add_row4(stats, k, 4 * SIG_XP, lo_a, hi_a, i1_a, i2_a, h)
+    min_b, max_b = _add_row4(stats, k, 4 * SIG_DELTA, lo_b, hi_b, i1_b, i2_b, h)
+    # search the interior only where the step could reach beyond the period's running
+    # extremes and is not monotone
+    out_a, free_a = _search_bits4(a0a, a1a, reach_a, slope_a, min_a, max_a)
+    out_b, free_b = _search_bits4(a0b, a1b, reach_b, slope_b, min_b, max_b)
+    reach_out = out_a | (out_b << 4)
+    if mode != MODE_APART:
+        # δ's extremes matter also where they could move those of f(δ) = δ ∓ b (a margin
+        # far above the round-off of the bound: skipping never changes an extreme)
+        cf = 4 * SIG_F
+        a0 = lane(a0b, 0)
+        r = lane(reach_b, 0) + 1e-12 * (abs(a0) + lane(reach_b, 0))
+        if (a0 + sh - r < stats[k, cf + ST_MIN]) | (a0 + sh + r > stats[k, cf + ST_MAX]):
+            reach_out |= 1 << SIG_DELTA
+    todo = reach_out & (free_a | (free_b << 4))
     # f(δ) of Eq. (7): δ ∓ b on the step's contact branch, 0 apart
     c = 4 * SIG_F
     if mode == MODE_APART:
         f_lo = f_hi = f_i1 = f_i2 = 0.0
     else:
-        d_i1 = poly[ROW_INT, SIG_DELTA]
-        f_lo, f_hi = poly[ROW_LO, SIG_DELTA] + sh, poly[ROW_HI, SIG_DELTA] + sh
+        d_i1 = lane(i1_b, 0)
+        f_lo, f_hi = lane(lo_b, 0) + sh, lane(hi_b, 0) + sh
         f_i1 = d_i1 + sh
-        f_i2 = poly[ROW_INT2, SIG_DELTA] + 2.0 * sh * d_i1 + sh * sh
+        f_i2 = lane(i2_b, 0) + 2.0 * sh * d_i1 + sh * sh
     stats[k, c + ST_MIN] = min(stats[k, c + ST_MIN], f_lo)
     stats[k, c + ST_MAX] = max(stats[k, c + ST_MAX], f_hi)
     stats[k, c + ST_INT] += h * f_i1

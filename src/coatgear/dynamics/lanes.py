@@ -1,19 +1,21 @@
 """Four-lane float64 arithmetic for the statistics kernel: one LLVM vector instruction per operation.
 
-A lane value is a numba ``UniTuple(float64, 4)``; each function below is one
-IEEE operation per lane (no fast-math flags, no fused multiply–add, no
-reassociation), so a sum written lane-wise rounds exactly as the same sum
-written with scalars. They exist because numba compiles with LLVM's SLP
+A lane value (type :data:`LANES`) is an LLVM ``<4 x double>`` register value; each
+function below is one IEEE operation per lane (no fast-math flags, no fused
+multiply–add, no reassociation), so a sum written lane-wise rounds exactly as the
+same sum written with scalars. They exist because numba compiles with LLVM's SLP
 vectoriser off and its loop vectoriser declines loops of 4–10 iterations
-(measured: the scalar per-step statistics of :func:`.kernel.step_stats` compile
-to scalar code only), while the statistics are four or eight of the same
-polynomial computation side by side.
+(measured: the scalar per-step statistics of :func:`.kernel.step_stats` compiled to
+scalar code only), while the statistics are four or eight of the same polynomial
+computation side by side. A type of its own, not a tuple: one IR instruction per
+operation keeps the JIT compile time down.
 
-``load4``/``store4`` read and write four consecutive float64 of a C-contiguous
+``load4``/``store4_2d`` read and write four consecutive float64 of a C-contiguous
 array (1-D: from index i; 2-D: row r from column c); the caller keeps them in
 bounds. ``add4``, ``sub4``, ``mul4`` take two lane values or a lane value and a
 float64 (broadcast to every lane); ``min4``/``max4`` are numba's ``min``/``max``
-lane by lane (``b if b < a else a``, ``b if b > a else a``).
+lane by lane (``b if b < a else a``, ``b if b > a else a``); ``lanes4`` builds a
+lane value from four float64, ``lane`` reads one.
 """
 
 from __future__ import annotations
@@ -21,19 +23,27 @@ from __future__ import annotations
 from llvmlite import ir
 from numba import types
 from numba.core import cgutils
-from numba.extending import intrinsic
+from numba.extending import intrinsic, models, register_model
 
-LANES = types.UniTuple(types.float64, 4)
 _F64 = ir.DoubleType()
 _VEC = ir.VectorType(_F64, 4)
 _I32 = ir.IntType(32)
 
 
-def _to_vec(builder, tup):
-    vec = ir.Constant(_VEC, ir.Undefined)
-    for j in range(4):
-        vec = builder.insert_element(vec, builder.extract_value(tup, j), ir.Constant(_I32, j))
-    return vec
+class Lanes4(types.Type):
+    """Four float64 in one LLVM vector register."""
+
+    def __init__(self):
+        super().__init__(name="Lanes4(float64)")
+
+
+LANES = Lanes4()
+
+
+@register_model(Lanes4)
+class _Lanes4Model(models.PrimitiveModel):
+    def __init__(self, dmm, fe_type):
+        super().__init__(dmm, fe_type, _VEC)
 
 
 def _splat(builder, x):
@@ -43,21 +53,14 @@ def _splat(builder, x):
     return vec
 
 
-def _operand(builder, ty, value):
-    return _to_vec(builder, value) if isinstance(ty, types.UniTuple) else _splat(builder, value)
-
-
-def _from_vec(builder, context, vec):
-    tup = ir.Constant(context.get_value_type(LANES), ir.Undefined)
-    for j in range(4):
-        tup = builder.insert_value(tup, builder.extract_element(vec, ir.Constant(_I32, j)), j)
-    return tup
-
-
 def _check(*tys):
     for ty in tys:
         if not (ty == LANES or ty == types.float64):
-            raise TypeError(f"lanes: operands are UniTuple(float64, 4) or float64, not {ty}")
+            raise TypeError(f"lanes: operands are Lanes4 or float64, not {ty}")
+
+
+def _operand(builder, ty, value):
+    return value if ty == LANES else _splat(builder, value)
 
 
 def _binary(op):
@@ -67,9 +70,9 @@ def _binary(op):
         def codegen(context, builder, sig, args):
             x = _operand(builder, sig.args[0], args[0])
             y = _operand(builder, sig.args[1], args[1])
-            return _from_vec(builder, context, getattr(builder, op)(x, y))
+            return getattr(builder, op)(x, y)
         return LANES(a, b), codegen
-    typer.__name__ = op
+    typer.__name__ = f"lanes_{op}"
     return intrinsic(typer)
 
 
@@ -85,8 +88,9 @@ def _select(pred):
         def codegen(context, builder, sig, args):
             x = _operand(builder, sig.args[0], args[0])
             y = _operand(builder, sig.args[1], args[1])
-            return _from_vec(builder, context, builder.select(builder.fcmp_ordered(pred, y, x), y, x))
+            return builder.select(builder.fcmp_ordered(pred, y, x), y, x)
         return LANES(a, b), codegen
+    typer.__name__ = "lanes_min" if pred == "<" else "lanes_max"
     return intrinsic(typer)
 
 
@@ -101,8 +105,32 @@ def abs4(typingctx, a):
 
     def codegen(context, builder, sig, args):
         fabs = cgutils.get_or_insert_function(builder.module, ir.FunctionType(_VEC, [_VEC]), "llvm.fabs.v4f64")
-        return _from_vec(builder, context, builder.call(fabs, [_to_vec(builder, args[0])]))
+        return builder.call(fabs, [_operand(builder, sig.args[0], args[0])])
     return LANES(a), codegen
+
+
+@intrinsic
+def lanes4(typingctx, a, b, c, d):
+    """The lane value (a, b, c, d)."""
+    _check(a, b, c, d)
+
+    def codegen(context, builder, sig, args):
+        vec = ir.Constant(_VEC, ir.Undefined)
+        for j in range(4):
+            vec = builder.insert_element(vec, args[j], ir.Constant(_I32, j))
+        return vec
+    return LANES(a, b, c, d), codegen
+
+
+@intrinsic
+def lane(typingctx, v, i):
+    """Lane i of v."""
+    if v != LANES or not isinstance(i, types.Integer):
+        raise TypeError(f"lane: (Lanes4, integer), not ({v}, {i})")
+
+    def codegen(context, builder, sig, args):
+        return builder.extract_element(args[0], builder.trunc(args[1], _I32))
+    return types.float64(v, i), codegen
 
 
 def _pointer(context, builder, aryty, ary, idx):
@@ -111,9 +139,9 @@ def _pointer(context, builder, aryty, ary, idx):
     return builder.bitcast(ptr, _VEC.as_pointer())
 
 
-def _check_array(arr, nidx):
-    if not (isinstance(arr, types.Array) and arr.dtype == types.float64 and arr.layout == "C" and arr.ndim == nidx):
-        raise TypeError(f"lanes: a C-contiguous float64 array of {nidx} dimension(s), not {arr}")
+def _check_array(arr, ndim):
+    if not (isinstance(arr, types.Array) and arr.dtype == types.float64 and arr.layout == "C" and arr.ndim == ndim):
+        raise TypeError(f"lanes: a C-contiguous float64 array of {ndim} dimension(s), not {arr}")
 
 
 @intrinsic
@@ -122,8 +150,7 @@ def load4(typingctx, arr, i):
     _check_array(arr, 1)
 
     def codegen(context, builder, sig, args):
-        ptr = _pointer(context, builder, sig.args[0], args[0], [args[1]])
-        return _from_vec(builder, context, builder.load(ptr, align=8))
+        return builder.load(_pointer(context, builder, sig.args[0], args[0], [args[1]]), align=8)
     return LANES(arr, i), codegen
 
 
@@ -133,8 +160,7 @@ def load4_2d(typingctx, arr, r, c):
     _check_array(arr, 2)
 
     def codegen(context, builder, sig, args):
-        ptr = _pointer(context, builder, sig.args[0], args[0], [args[1], args[2]])
-        return _from_vec(builder, context, builder.load(ptr, align=8))
+        return builder.load(_pointer(context, builder, sig.args[0], args[0], [args[1], args[2]]), align=8)
     return LANES(arr, r, c), codegen
 
 
@@ -142,10 +168,97 @@ def load4_2d(typingctx, arr, r, c):
 def store4_2d(typingctx, arr, r, c, v):
     """arr[r, c:c + 4] = v of a 2-D array."""
     _check_array(arr, 2)
-    _check(v)
+    if v != LANES:
+        raise TypeError(f"store4_2d: a Lanes4 value, not {v}")
 
     def codegen(context, builder, sig, args):
-        ptr = _pointer(context, builder, sig.args[0], args[0], [args[1], args[2]])
-        builder.store(_to_vec(builder, args[3]), ptr, align=8)
+        builder.store(args[3], _pointer(context, builder, sig.args[0], args[0], [args[1], args[2]]), align=8)
         return context.get_dummy_value()
     return types.none(arr, r, c, v), codegen
+
+
+# --- whole formulas as one intrinsic each: one typed call instead of dozens (JIT compile time) ---
+
+def _const4(x):
+    return ir.Constant(_VEC, [float(x)] * 4)
+
+
+def _emit_dense_coefficients(builder, context, aryty, ary, h, i0, weights):
+    """h Σ_s k[s, i0:i0 + 4] W[s, j] for j = 0 … 3 (W = weights, stages with an all-zero row left out)."""
+    rows = [s for s in range(weights.shape[0]) if any(weights[s] != 0.0)]
+    ks = {s: builder.load(_pointer(context, builder, aryty, ary, [ir.Constant(ir.IntType(64), s), i0]), align=8)
+          for s in rows}
+    hv = _splat(builder, h)
+    out = []
+    for j in range(weights.shape[1]):
+        acc = _const4(0.0)
+        for s in rows:
+            acc = builder.fadd(acc, builder.fmul(ks[s], _const4(weights[s, j])))
+        out.append(builder.fmul(acc, hv))
+    return out
+
+
+def dense_coefficients_intrinsic(weights):
+    """An intrinsic f(h, k_stages, i0) → 4 lane values: the dense-output coefficients of θ^(j+1) of four states.
+
+    ``weights`` (stages × 4, e.g. Shampine's P) are constants of the generated code.
+    Per lane the scalar sum ``c = 0.0; c += k[s, i] * W[s, j]`` over the stages in
+    order, then ``h * c``.
+    """
+    def typer(typingctx, h, k_stages, i0):
+        _check(h)
+        _check_array(k_stages, 2)
+        rty = types.UniTuple(LANES, weights.shape[1])
+
+        def codegen(context, builder, sig, args):
+            vals = _emit_dense_coefficients(builder, context, sig.args[1], args[1], args[0], args[2], weights)
+            return context.make_tuple(builder, sig.return_type, vals)
+        return rty(h, k_stages, i0), codegen
+    typer.__name__ = "dense_coefficients4"
+    return intrinsic(typer)
+
+
+def signal_terms_intrinsic(hilbert):
+    """An intrinsic f(poly, col) → 8 lane values of four polynomial signals (poly[0:5, col:col + 4]).
+
+    Returns a0, a1, min and max of the step ends (p(0) = a0, p(1) = a0 + a1 + … + a4),
+    the reach Σ|a_j|, the slope bound 2|a2| + 3|a3| + 4|a4|, ∫₀¹ p = Σ_a a_a H[0, a]
+    and ∫₀¹ p² = Σ_a 2 a_a (a_a H[a, a] / 2 + Σ_{b>a} a_b H[a, b]) with H = ``hilbert``,
+    each summed in this order from 0.0 (as the scalar loops do).
+    """
+    n = hilbert.shape[0]
+
+    def typer(typingctx, poly, col):
+        _check_array(poly, 2)
+        rty = types.UniTuple(LANES, 8)
+
+        def codegen(context, builder, sig, args):
+            b = builder
+            a = [b.load(_pointer(context, b, sig.args[0], args[0], [ir.Constant(ir.IntType(64), j), args[1]]),
+                        align=8) for j in range(n)]
+            fabs = cgutils.get_or_insert_function(b.module, ir.FunctionType(_VEC, [_VEC]), "llvm.fabs.v4f64")
+            absa = [b.call(fabs, [a[j]]) for j in range(n)]
+            v1 = a[0]
+            for j in range(1, n):
+                v1 = b.fadd(v1, a[j])
+            lo = b.select(b.fcmp_ordered("<", v1, a[0]), v1, a[0])
+            hi = b.select(b.fcmp_ordered(">", v1, a[0]), v1, a[0])
+            reach = absa[1]
+            for j in range(2, n):
+                reach = b.fadd(reach, absa[j])
+            slope = b.fmul(_const4(2.0), absa[2])
+            for j in range(3, n):
+                slope = b.fadd(slope, b.fmul(_const4(float(j)), absa[j]))
+            i1 = _const4(0.0)
+            for j in range(n):
+                i1 = b.fadd(i1, b.fmul(a[j], _const4(hilbert[0, j])))
+            i2 = _const4(0.0)
+            for j in range(n):
+                acc = b.fmul(b.fmul(_const4(0.5), a[j]), _const4(hilbert[j, j]))
+                for m in range(j + 1, n):
+                    acc = b.fadd(acc, b.fmul(a[m], _const4(hilbert[j, m])))
+                i2 = b.fadd(i2, b.fmul(b.fmul(_const4(2.0), a[j]), acc))
+            return context.make_tuple(b, sig.return_type, [a[0], a[1], lo, hi, reach, slope, i1, i2])
+        return rty(poly, col), codegen
+    typer.__name__ = "signal_terms4"
+    return intrinsic(typer)
