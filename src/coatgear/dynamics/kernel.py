@@ -24,6 +24,15 @@ refined on the polynomial), and integrates the signal and its square over the
 step: in closed form on the same polynomial for the signals linear in the state,
 by the step's own 5th-order quadrature of the stage values for the mesh force W.
 Extrema, means and RMS are then independent of the output grid.
+
+Cost per step (the statistics run on every step of a tracked period): the
+polynomial signals are computed four at a time in vector registers (:mod:`.lanes`,
+lane by lane the same IEEE sums as the scalar formulas, so the same bits), and the
+functions called every step (:func:`step_stats`, :func:`dip_possible`,
+:func:`dense_sample`) make no calls and have one exit: numba's reference-count
+pruning then removes every array argument's atomic incref/decref pair, which a
+function with calls inside branches keeps (two atomic operations per array and
+call). The rare interior searches are the separate :func:`step_extrema`.
 """
 
 from __future__ import annotations

@@ -1,23 +1,24 @@
 """Four-lane float64 arithmetic for the statistics kernel: one LLVM vector instruction per operation.
 
-A lane value (type :data:`LANES`) is an LLVM ``<4 x double>`` register value; each
-function below is one IEEE operation per lane (no fast-math flags, no fused
+A lane value (type :data:`LANES`) is an LLVM ``<4 x double>`` register value; every
+operation here is one IEEE operation per lane (no fast-math flags, no fused
 multiply–add, no reassociation), so a sum written lane-wise rounds exactly as the
-same sum written with scalars. They exist because numba compiles with LLVM's SLP
-vectoriser off and its loop vectoriser declines loops of 4–10 iterations
-(measured: the scalar per-step statistics of :func:`.kernel.step_stats` compiled to
-scalar code only), while the statistics are four or eight of the same polynomial
-computation side by side. A type of its own, not a tuple: one IR instruction per
-operation keeps the JIT compile time down.
+same sum written with scalars, term by term in the same order. They exist because
+numba compiles with LLVM's SLP vectoriser off and its loop vectoriser declines
+loops of 4–10 iterations (measured: the scalar per-step statistics of
+:func:`.kernel.step_stats` compiled to scalar code only), while the statistics are
+four or eight of the same polynomial computation side by side.
 
-``load4``/``store4_2d`` read and write four consecutive float64 of a C-contiguous
-array (1-D: from index i; 2-D: row r from column c); the caller keeps them in
-bounds. ``add4``, ``sub4``, ``mul4`` take two lane values or a lane value and a
-float64 (broadcast to every lane); ``min4``/``max4`` are numba's ``min``/``max``
-lane by lane (``b if b < a else a``, ``b if b > a else a``); ``lanes4`` builds a
-lane value from four float64, ``lane`` reads one.
+``load4``/``load4_2d``/``store4_2d`` read and write four consecutive float64 of a
+C-contiguous array (1-D: from index i; 2-D: row r from column c); the caller keeps
+them in bounds. ``add4`` and ``mul4`` take two lane values or a lane value and a
+float64 (broadcast to every lane); ``lanes4`` builds a lane value from four
+float64, ``lane`` reads one. The two long formulas of the statistics are one
+intrinsic each (:func:`dense_coefficients_intrinsic`, :func:`signal_terms_intrinsic`):
+a type of its own and whole formulas as single calls keep numba's typing work,
+and so the JIT compile time, at that of the scalar code (measured: tuples and
+one call per operation cost 4 s more).
 """
-
 from __future__ import annotations
 
 from llvmlite import ir
@@ -77,36 +78,7 @@ def _binary(op):
 
 
 add4 = _binary("fadd")
-sub4 = _binary("fsub")
 mul4 = _binary("fmul")
-
-
-def _select(pred):
-    def typer(typingctx, a, b):
-        _check(a, b)
-
-        def codegen(context, builder, sig, args):
-            x = _operand(builder, sig.args[0], args[0])
-            y = _operand(builder, sig.args[1], args[1])
-            return builder.select(builder.fcmp_ordered(pred, y, x), y, x)
-        return LANES(a, b), codegen
-    typer.__name__ = "lanes_min" if pred == "<" else "lanes_max"
-    return intrinsic(typer)
-
-
-min4 = _select("<")
-max4 = _select(">")
-
-
-@intrinsic
-def abs4(typingctx, a):
-    """|a| lane by lane (llvm.fabs, as numba's abs of a float)."""
-    _check(a)
-
-    def codegen(context, builder, sig, args):
-        fabs = cgutils.get_or_insert_function(builder.module, ir.FunctionType(_VEC, [_VEC]), "llvm.fabs.v4f64")
-        return builder.call(fabs, [_operand(builder, sig.args[0], args[0])])
-    return LANES(a), codegen
 
 
 @intrinsic
