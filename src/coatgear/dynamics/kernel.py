@@ -41,7 +41,8 @@ import numpy as np
 from numba import njit
 
 from .lanes import (
-    add4, dense_coefficients_intrinsic, lane, lanes4, load4, load4_2d, mul4, signal_terms_intrinsic, store4_2d,
+    add_rows4, dense_coefficients_intrinsic, dense_sample_intrinsic, lane, lanes4, search_bits4, signal_terms_intrinsic,
+    store4_2d,
 )
 from .params import (
     P_AT, P_B, P_CB, P_CM, P_CT, P_DMAX, P_EA, P_H0, P_KB, P_LOA,
@@ -262,36 +263,9 @@ def dense_eval(y, h, k_stages, theta, out):
         out[i] = y[i] + h * acc
 
 
-@njit(cache=True, error_model="numpy", inline="always")
-def _dense_lanes(y, h, k_stages, i0, b0, b1, b2, b3, b4, b5, b6, out, row):
-    """out[row, i0:i0 + 4] = y + h Σ_s k_s b_s for the states i0 … i0 + 3 (b_s: the stage weights at θ)."""
-    acc = add4(0.0, mul4(load4_2d(k_stages, 0, i0), b0))
-    acc = add4(acc, mul4(load4_2d(k_stages, 1, i0), b1))
-    acc = add4(acc, mul4(load4_2d(k_stages, 2, i0), b2))
-    acc = add4(acc, mul4(load4_2d(k_stages, 3, i0), b3))
-    acc = add4(acc, mul4(load4_2d(k_stages, 4, i0), b4))
-    acc = add4(acc, mul4(load4_2d(k_stages, 5, i0), b5))
-    acc = add4(acc, mul4(load4_2d(k_stages, 6, i0), b6))
-    store4_2d(out, row, i0, add4(load4(y, i0), mul4(h, acc)))
-
-
-@njit(cache=True, error_model="numpy")
-def dense_sample(y, h, k_stages, theta, out, row):
-    """:func:`dense_eval` of the 10 states into out[row]: the same sums, four states a lane (0-3, 4-7, 6-9)."""
-    q0 = theta
-    q1 = theta * theta
-    q2 = q1 * theta
-    q3 = q2 * theta
-    b0 = DP_P[0, 0] * q0 + DP_P[0, 1] * q1 + DP_P[0, 2] * q2 + DP_P[0, 3] * q3
-    b1 = DP_P[1, 0] * q0 + DP_P[1, 1] * q1 + DP_P[1, 2] * q2 + DP_P[1, 3] * q3
-    b2 = DP_P[2, 0] * q0 + DP_P[2, 1] * q1 + DP_P[2, 2] * q2 + DP_P[2, 3] * q3
-    b3 = DP_P[3, 0] * q0 + DP_P[3, 1] * q1 + DP_P[3, 2] * q2 + DP_P[3, 3] * q3
-    b4 = DP_P[4, 0] * q0 + DP_P[4, 1] * q1 + DP_P[4, 2] * q2 + DP_P[4, 3] * q3
-    b5 = DP_P[5, 0] * q0 + DP_P[5, 1] * q1 + DP_P[5, 2] * q2 + DP_P[5, 3] * q3
-    b6 = DP_P[6, 0] * q0 + DP_P[6, 1] * q1 + DP_P[6, 2] * q2 + DP_P[6, 3] * q3
-    _dense_lanes(y, h, k_stages, 0, b0, b1, b2, b3, b4, b5, b6, out, row)
-    _dense_lanes(y, h, k_stages, 4, b0, b1, b2, b3, b4, b5, b6, out, row)
-    _dense_lanes(y, h, k_stages, 6, b0, b1, b2, b3, b4, b5, b6, out, row)
+# :func:`dense_eval` of the 10 states into out[row] (arguments y, h, k_stages, θ, out, row): the same
+# sums, four states a lane (0-3, 4-7, 6-9), for the output samples.
+dense_sample = dense_sample_intrinsic(DP_P)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -425,47 +399,6 @@ def _store_coefficients(poly, row, a, b, c):
 _signal_terms4 = signal_terms_intrinsic(HILBERT5)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
-def _signal_row(row, lo, hi, i1, i2, h):
-    """A signal's (min, max, ∫x dt, ∫x² dt) in a period's row, with one step's terms added."""
-    return lanes4(min(lane(row, 0), lo), max(lane(row, 1), hi), lane(row, 2) + h * i1, lane(row, 3) + h * i2)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _add_row4(stats, k, c0, lo, hi, i1, i2, h):
-    """Four signals' step terms into row k from column c0 (each signal's min, max, ∫, ∫², adjacent).
-
-    Returns the running min and max before the step, a lane per signal.
-    """
-    s0 = load4_2d(stats, k, c0)
-    s1 = load4_2d(stats, k, c0 + 4)
-    s2 = load4_2d(stats, k, c0 + 8)
-    s3 = load4_2d(stats, k, c0 + 12)
-    store4_2d(stats, k, c0, _signal_row(s0, lane(lo, 0), lane(hi, 0), lane(i1, 0), lane(i2, 0), h))
-    store4_2d(stats, k, c0 + 4, _signal_row(s1, lane(lo, 1), lane(hi, 1), lane(i1, 1), lane(i2, 1), h))
-    store4_2d(stats, k, c0 + 8, _signal_row(s2, lane(lo, 2), lane(hi, 2), lane(i1, 2), lane(i2, 2), h))
-    store4_2d(stats, k, c0 + 12, _signal_row(s3, lane(lo, 3), lane(hi, 3), lane(i1, 3), lane(i2, 3), h))
-    return (lanes4(lane(s0, 0), lane(s1, 0), lane(s2, 0), lane(s3, 0)),
-            lanes4(lane(s0, 1), lane(s1, 1), lane(s2, 1), lane(s3, 1)))
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _search_bits4(a0, a1, reach, slope, run_min, run_max):
-    """Bit masks of four signals: could the step reach beyond the running extremes; is it not monotone.
-
-    p′(θ) = a1 + 2a2 θ + 3a3 θ² + 4a4 θ³ keeps the sign of a1 on [0, 1] if |a1| exceeds
-    the rest's bound: then the step is monotone, the ends are its extremes.
-    """
-    reach_out = 0
-    not_monotone = 0
-    for i in range(4):
-        if (lane(a0, i) - lane(reach, i) < lane(run_min, i)) | (lane(a0, i) + lane(reach, i) > lane(run_max, i)):
-            reach_out |= 1 << i
-        if abs(lane(a1, i)) <= lane(slope, i) * (1.0 + 1e-12):
-            not_monotone |= 1 << i
-    return reach_out, not_monotone
-
-
 @njit(cache=True, error_model="numpy")
 def step_stats(h, y, k_stages, p, mode, in1, poly, stats, k, w_stage):
     """Add one accepted step [t, t + h] to row k of the period statistics (columns ST_*, COL_*).
@@ -510,12 +443,12 @@ def step_stats(h, y, k_stages, p, mode, in1, poly, stats, k, w_stage):
     a0a, a1a, lo_a, hi_a, reach_a, slope_a, i1_a, i2_a = _signal_terms4(poly, 0)
     a0b, a1b, lo_b, hi_b, reach_b, slope_b, i1_b, i2_b = _signal_terms4(poly, 4)
     # min and max are exact: the ends now and the interior extrema later give the same extremes
-    min_a, max_a = _add_row4(stats, k, 4 * SIG_XP, lo_a, hi_a, i1_a, i2_a, h)
-    min_b, max_b = _add_row4(stats, k, 4 * SIG_DELTA, lo_b, hi_b, i1_b, i2_b, h)
+    min_a, max_a = add_rows4(stats, k, 4 * SIG_XP, lo_a, hi_a, i1_a, i2_a, h)
+    min_b, max_b = add_rows4(stats, k, 4 * SIG_DELTA, lo_b, hi_b, i1_b, i2_b, h)
     # search the interior only where the step could reach beyond the period's running
     # extremes and is not monotone
-    out_a, free_a = _search_bits4(a0a, a1a, reach_a, slope_a, min_a, max_a)
-    out_b, free_b = _search_bits4(a0b, a1b, reach_b, slope_b, min_b, max_b)
+    out_a, free_a = search_bits4(a0a, a1a, reach_a, slope_a, min_a, max_a)
+    out_b, free_b = search_bits4(a0b, a1b, reach_b, slope_b, min_b, max_b)
     reach_out = out_a | (out_b << 4)
     if mode != MODE_APART:
         # δ's extremes matter also where they could move those of f(δ) = δ ∓ b (a margin
