@@ -416,9 +416,10 @@ def step_stats(h, y, k_stages, p, mode, in1, poly, stats, k, w_stage):
     :func:`step_extrema` takes (bit ``sig`` for polynomial signal sig, bit N_POLY
     for W): only where the step could reach beyond the period's running extremes.
     ``poly`` (N_POLY_ROWS, N_POLY) is scratch: the coefficients a0 … a4 of the
-    polynomial signals (column = signal), which the search reads. No calls here (the search is the caller's
-    second call): numba's reference-count pruning then removes every array's
-    incref/decref pair, two atomic operations per array and step otherwise.
+    polynomial signals (column = signal), which the search reads. No calls here
+    (the search is the caller's second call): numba's reference-count pruning then
+    removes every array's incref/decref pair, two atomic operations per array and
+    step otherwise.
     """
     sh = 0.0
     if mode != MODE_APART:
