@@ -95,3 +95,8 @@ rule all:
         "results/claims.parquet",
         sweep_outputs(SWEEPS),
         continuation_outputs(SWEEPS),
+    message:
+        # one line instead of Snakemake's list of every input (several thousand characters)
+        "all: {} cases, {} sweeps, the figures and the report".format(
+            len(CASES), len(SWEEPS.specs) + len(SWEEPS.continuation)
+        )
