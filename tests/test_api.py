@@ -38,10 +38,23 @@ def test_derived_case_names_round_trip_and_leave_an_unchanged_case_alone():
     assert name == "soft@2000Hz,100Nm,30.5um"
     assert entry["operating"] == {"mesh_frequency_Hz": 2000, "torque_pinion_Nm": 100.0}  # old speed and T_g gone
     assert entry["coating"] == {"E_GPa": 105.0, "thickness_um": 30.5}
-    assert entry["label"] == "E_c = 105 GPa, f_m = 2000 Hz, T_p = 100 N m, h = 30.5 µm"
+    # the coating in words from the resolved values, then the operating point
+    assert entry["label"] == "E_c = 105 GPa, h = 30.5 µm, f_m = 2000 Hz, T_p = 100 N m"
     assert parse_case_name(name) == ("soft", {"mesh_frequency_Hz": 2000.0, "torque_Nm": 100.0, "thickness_um": 30.5})
     assert derive_case(cfg, name) == (name, entry)
     assert derive_case(cfg, "soft") == ("soft", cfg["cases"]["soft"])
+
+
+def test_a_derived_case_label_describes_its_own_coating_never_its_parents():
+    cfg = {"cases": {"uncoated": {"label": "E_c = E_s = 210 GPa", "coating": {"E_GPa": 210.0}},
+                     "soft": {"label": "E_c = 105 GPa", "coating": {"E_GPa": 105.0}}}, "reference_case": "uncoated"}
+    assert derive_case(cfg, "uncoated", coating_E_GPa=650)[1]["label"] == "E_c = 650 GPa, h = 55 µm"
+    assert derive_case(cfg, "soft", thickness_um=0)[1]["label"] == "uncoated (h = 0 µm)"
+    assert derive_case(cfg, "soft", coating_E_GPa=210)[1]["label"] == "uncoated (E_c = E_s = 210 GPa)"
+    assert derive_case(cfg, "soft", rpm=3000)[1]["label"] == "E_c = 105 GPa, 3000 rpm"  # the parent's coating stays
+    # the substrate the user set is the one compared
+    steel = dict(cfg, substrate={"E_GPa": 200.0})
+    assert derive_case(steel, "soft", coating_E_GPa=200)[1]["label"] == "uncoated (E_c = E_s = 200 GPa)"
 
 
 def readme_block(heading: str) -> str:

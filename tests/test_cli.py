@@ -112,7 +112,7 @@ def test_a_failed_snakemake_run_exits_1_and_the_overlay_adds_only_the_derived_ca
     assert cli.main(["run", "uncoated", "--torque", "100", "--coating-E", "420"]) == 1
     cmd, overlay = calls[0]
     name = "uncoated@100Nm,420GPa"
-    assert overlay == {"cases": {name: {"label": "uncoated, T_p = 100 N m, E_c = 420 GPa",
+    assert overlay == {"cases": {name: {"label": "E_c = 420 GPa, h = 55 µm, T_p = 100 N m",
                                         "coating": {"E_GPa": 420.0}, "operating": {"torque_pinion_Nm": 100.0}}}}
     assert cmd[cmd.index("-j") + 2:cmd.index("--configfile")] == [f"results/cases/{name}/{w}.parquet"
                                                                   for w in cli.CASE_FILES]

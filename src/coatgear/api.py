@@ -148,9 +148,33 @@ def derive_case(cfg: Mapping, case: str, **overrides) -> tuple[str, dict]:
     if len(name) > MAX_CASE_NAME:
         raise _config_error(f"case {name!r}: a derived case name is at most {MAX_CASE_NAME} characters "
                             f"(it is {len(name)}); use a shorter base case name")
-    label = entry.get("label", base)
-    entry["label"] = ", ".join([label] + [_LABEL_UNITS[k].format(values[k]) for k in order])
+    coating_given = {"coating_E_GPa", "thickness_um"} & set(values)
+    coating_label = _coating_label(cfg, entry) if coating_given else None
+    label = coating_label or entry.get("label", base)
+    entry["label"] = ", ".join([label] + [_LABEL_UNITS[k].format(values[k]) for k in order
+                                          if not (coating_label and k in coating_given)])
     return name, entry
+
+
+def _coating_label(cfg: Mapping, entry: Mapping) -> str | None:
+    """A derived case's coating in words, from its resolved values (never the parent's label, which
+    described the parent's coating): ``E_c = 650 GPa, h = 55 µm``, or ``uncoated (…)`` when the layer
+    is the substrate or has no thickness. None if the config does not validate (planning says why)."""
+    from .config.schema import ConfigError, deep_merge, validate_config
+
+    try:
+        base = {k: v for k, v in cfg.items() if k not in ("cases", "reference_case", "sweeps", "sweeps_full")}
+        valid = validate_config(base | {"cases": {"x": {}}, "reference_case": "x"})
+    except ConfigError:
+        return None
+    coating = deep_merge(valid["coating"], entry.get("coating") or {})
+    E_s = deep_merge(valid["substrate"], entry.get("substrate") or {})["E_GPa"]
+    E_c, h = float(coating["E_GPa"]), float(coating["thickness_um"])
+    if h == 0.0:
+        return "uncoated (h = 0 µm)"
+    if E_c == E_s:
+        return f"uncoated (E_c = E_s = {E_s:g} GPa)"
+    return f"E_c = {E_c:g} GPa, h = {h:g} µm"
 
 
 def plan_single(cfg: Mapping, case: str, base_dir: Path | None = None, **overrides):
