@@ -240,7 +240,12 @@ def test_report_is_self_contained_escaped_and_deterministic(products, tables, su
     assert text.startswith("<!DOCTYPE html>") and text.rstrip().endswith("</html>")
     assert text.count("<html") == 1 and text.count("</body>") == 1
     assert text.count('src="data:image/png;base64,') == len(pngs)
-    assert not re.search(r'(src|href)="(?!data:)', text)  # nothing to fetch
+    assert not re.search(r'(src|href)="(?!data:|#)', text)  # nothing to fetch (in-page links only)
+    # the table of contents links every section and figure to an anchor that exists
+    for target in re.findall(r'href="#([^"]+)"', text):
+        assert f'id="{target}"' in text, target
+    assert text.count('<a href="#figure-') == len(pngs)
+    assert "<details><summary>resolved config (" in text  # folded away
     assert "<b>&</b>" not in text and html.escape('"<b>&</b>"') in text
     assert "Figure &lt;fig5&gt;" in text
     for claim, verdict, expl in claims[["claim", "verdict", "explanation"]].itertuples(index=False):

@@ -271,8 +271,9 @@ def claim_increments(summary, stiff, ref, opts) -> dict:
     ratio = float(per_doubling.max() / per_doubling.min())
     if ratio <= EVEN_INCREMENT_RATIO:
         return _result(computed, "reproduced",
-                      f"The stiffness grows far more slowly than E_c, and the increments per doubling agree "
-                      f"within a factor {ratio:.2g}.", resolution)
+                      f"The stiffness grows far more slowly than E_c, and the increments per doubling differ "
+                      f"by {100 * (ratio - 1):.2g} % (the larger is {ratio:.4g} times the smaller; at most "
+                      f"{EVEN_INCREMENT_RATIO:g} counts as 'about the same').", resolution)
     return _result(computed, "partly",
                   f"The stiffness grows far more slowly than E_c, but the increments per doubling differ by a "
                   f"factor {ratio:.2g} (more than {EVEN_INCREMENT_RATIO:g}), so they are not 'about the same'.",

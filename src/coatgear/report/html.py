@@ -73,6 +73,8 @@ td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}
 th.unit,td.unit{color:#444;white-space:nowrap}
 .sweep ul{margin:.3em 0 .8em 0}.sweep li{margin:.15em 0}
 .note{font-size:.9em;color:#333}
+nav.contents{font-size:.9em}nav.contents h2{margin-top:1em}nav.contents ol{font-size:.95em}
+details{margin:.5em 0}summary{cursor:pointer;font-weight:bold}
 """.strip()
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -259,12 +261,29 @@ def _verdict_counts_html(claims: pd.DataFrame) -> str:
     return f"<ul>{items}</ul>"
 
 
-def _figure_html(title: str, data: bytes) -> str:
+def _figure_html(title: str, data: bytes, anchor: str = "") -> str:
     if not data.startswith(PNG_MAGIC):
         raise ValueError(f"figure {title!r}: not a PNG image")
     b64 = base64.b64encode(data).decode("ascii")
-    return (f'<figure><img alt="{_e(title)}" src="data:image/png;base64,{b64}">'
+    at = f' id="{_e(anchor)}"' if anchor else ""
+    return (f'<figure{at}><img alt="{_e(title)}" src="data:image/png;base64,{b64}">'
             f"<figcaption>{_e(title)}</figcaption></figure>")
+
+
+_H2 = re.compile(r'<h2 id="([^"]+)">(.*?)</h2>')
+
+
+def _contents_html(parts: Sequence[str], figure_titles: Sequence[str]) -> str:
+    """The table of contents: every section (its <h2 id>) in order, the figures listed under theirs."""
+    items = []
+    for part in parts:
+        for anchor, heading in _H2.findall(part):
+            sub = ""
+            if anchor == "figures" and figure_titles:
+                sub = "<ol>" + "".join(f'<li><a href="#figure-{i + 1}">{_e(t)}</a></li>'
+                                       for i, t in enumerate(figure_titles)) + "</ol>"
+            items.append(f'<li><a href="#{anchor}">{heading}</a>{sub}</li>')
+    return f'<nav class="contents"><h2>Contents</h2><ul>{"".join(items)}</ul></nav>'
 
 
 def _table_html(name: str, df: pd.DataFrame) -> str:
@@ -280,7 +299,9 @@ def _provenance_html(provenance: Mapping) -> str:
     for key, value in provenance.items():
         if isinstance(value, (Mapping, list, tuple)):
             text = json.dumps(_jsonable(value), sort_keys=True, indent=2, ensure_ascii=False, allow_nan=True)
-            blocks.append(f"<h3>{_e(key)}</h3>\n<pre>{_e(text)}</pre>")
+            n_lines = text.count("\n") + 1  # folded: the resolved config alone is some 400 lines
+            blocks.append(f"<details><summary>{_e(key)} ({n_lines} lines of JSON)</summary>\n"
+                          f"<pre>{_e(text)}</pre></details>")
         else:
             items.append(f"<tr><th>{_e(key)}</th><td>{_e(value)}</td></tr>")
     table = f"<table><tbody>{''.join(items)}</tbody></table>" if items else ""
@@ -323,7 +344,8 @@ def render_report(claims: pd.DataFrame, figures: Sequence[tuple[str, bytes]],
         parts += ['<h2 id="cases">Cases</h2>', cases_html(summary)]
     if sweeps:
         parts += ['<h2 id="sweeps">Sweeps</h2>', sweeps_html(sweeps)]
-    parts += ['<h2 id="figures">Figures</h2>', *[_figure_html(t, p) for t, p in figures]]
+    parts += ['<h2 id="figures">Figures</h2>',
+              *[_figure_html(t, p, f"figure-{i + 1}") for i, (t, p) in enumerate(figures)]]
     if fe_section:  # the FE validation (docs/fe.md §5), only when its tables are the job's inputs
         parts.append(fe_section)
     if tables:
@@ -332,6 +354,8 @@ def render_report(claims: pd.DataFrame, figures: Sequence[tuple[str, bytes]],
     if run:
         parts.append(run_html(run))
     parts += [_provenance_html(provenance), "</body>", "</html>"]
+    body = parts.index("<body>") + 3  # after the title and the source
+    parts.insert(body, _contents_html(parts[body:], [t for t, _ in figures]))
     return "\n".join(parts) + "\n"
 
 
