@@ -8,6 +8,8 @@ and returns the list of paths written.  No physics is computed here beyond unit 
 
 from __future__ import annotations
 
+import re
+
 from pathlib import Path
 from typing import Mapping, Sequence
 
@@ -275,7 +277,29 @@ SUMMARY_METRICS = (("delta_m_p2p", r"DTE $\delta$, peak-to-peak"), ("x_p_m_p2p",
 
 
 def _fmt_pct(value: float) -> str:
-    return f"{value:+.2f} %" if abs(value) < 10 else f"{value:+.1f} %"
+    """A bar's change in %: two decimals, but at least two significant digits (never "−0.00 %")."""
+    if value == 0.0:
+        return "0 %"
+    if abs(value) >= 10:
+        return f"{value:+.1f} %"
+    decimals = max(2, 1 - int(np.floor(np.log10(abs(value)))))
+    return f"{value:+.{decimals}f} %"
+
+
+# raw ("E_c = 105 GPa") or as style.case_label typesets it ("$E_\mathrm{c}$ = 105 GPa")
+_E_C = r"(?:E_c|\$E_\\mathrm\{c\}\$)"
+_UNCOATED_LABEL = re.compile(r"^\s*(uncoated\b|" + _E_C + r"\s*=\s*E_s\b|\$E_\\mathrm\{c\}=E_\\mathrm\{s\}\$)")
+_MODULUS_LABEL = re.compile(r"^\s*" + _E_C + r"\s*=\s*")
+
+
+def short_case_label(label: str, width: int = 12) -> str:
+    """A case's label short enough for a tick under a narrow panel: 'E_c = 105 GPa' -> '105 GPa',
+    'E_c = E_s = 210 GPa' -> 'uncoated'; anything longer is cut with '…' (the legend has it whole)."""
+    text = "uncoated" if _UNCOATED_LABEL.match(label) else _MODULUS_LABEL.sub("", label)
+    if len(text) <= width:
+        return text
+    cut = text[:width - 1]
+    return (cut.replace("$", "") if cut.count("$") % 2 else cut) + "…"  # never an unclosed $…$
 
 
 def metrics_bars(summary: pd.DataFrame, stem, columns: Sequence[tuple[str, str]] = SUMMARY_METRICS,
@@ -333,7 +357,7 @@ def metrics_bars(summary: pd.DataFrame, stem, columns: Sequence[tuple[str, str]]
                     continue
                 bax.annotate(_fmt_pct(p), (x[i], p), xytext=(0, 2 if p >= 0 else -2), textcoords="offset points",
                              ha="center", va="bottom" if p >= 0 else "top", fontsize=6.0)
-            bax.set_xticks(x, [""] * len(keys))
+            bax.set_xticks(x, [short_case_label(str(labels.get(k, k))) for k in keys], fontsize=6.0)
             bax.set_xlim(-0.6, len(values) - 0.4)
             bax.grid(axis="x", visible=False)
             if j == 0:
