@@ -188,6 +188,9 @@ def _panels(lam, xi_max, refine=1):
     h = min(1.0, 2.5 / max(xi_max, 1.0)) / refine
     n_uni = max(int(np.ceil((s_max - geo_top) / h)), 0)
     edges = np.concatenate([edges, np.linspace(geo_top, s_max, n_uni + 1)[1:]])
+    # no panel longer than h (the geometric ones near s = 1 would not resolve cos(s ξ) for large ξ)
+    split = [np.linspace(lo, hi, int(np.ceil((hi - lo) / h)) + 1)[:-1] for lo, hi in zip(edges[:-1], edges[1:])]
+    edges = np.append(np.concatenate(split), edges[-1])
     lo, hi = edges[:-1], edges[1:]
     nodes = (0.5 * (hi - lo))[:, None] * _GL_X[None, :] + (0.5 * (hi + lo))[:, None]
     weights = (0.5 * (hi - lo))[:, None] * _GL_W[None, :]
@@ -306,13 +309,14 @@ def interface_stresses(x_m, a_m, p0_Pa, mu, E_s, nu_s, E_c, nu_c, t_m, refine=1)
     return g.sigma_z_Pa[0], g.tau_xz_Pa[0]
 
 
-def surface_tensile_max(a_m, p0_Pa, mu, E_s, nu_s, E_c, nu_c, t_m, n=801):
+def surface_tensile_max(a_m, p0_Pa, mu, E_s, nu_s, E_c, nu_c, t_m, n=1201, x_range_a=3.0):
     """Maximum surface σ_x (tension near the trailing edge x ≈ −a) and its x; returns (σ_x_max_Pa, x_m).
 
-    A grid on [−2a, 2a] (containing x = ±a, where the homogeneous field has its cusp), refined once
-    around the maximum.
+    A grid on [−x_range_a·a, x_range_a·a] (n odd: it contains x = ±a, where the homogeneous field has
+    its cusp), refined once around the maximum.  Without friction the (small) tension of a stiff layer
+    lies outside the contact and may sit at the window's edge: widen ``x_range_a`` then.
     """
-    x = np.linspace(-2 * a_m, 2 * a_m, n)
+    x = np.linspace(-x_range_a * a_m, x_range_a * a_m, n)
     sx = layered_stress_grid(x, [0.0], a_m, p0_Pa, mu, E_s, nu_s, E_c, nu_c, t_m).sigma_x_Pa[0]
     i = int(np.argmax(sx))
     dx = x[1] - x[0]
