@@ -193,8 +193,7 @@ def test_interface_continuity_and_strain_compatibility(mat):
     assert np.allclose(sz, above.sigma_z_Pa[0]) and np.allclose(txz, above.tau_xz_Pa[0])
 
 
-@pytest.mark.parametrize("depth", [0.5, 1.5])
-def test_equilibrium_resultants(depth):
+def test_equilibrium_resultants():
     """∫σ_z dx = −P = −πp0a/2 and ∫τ_xz dx = −μP at any depth (layer: 0.5 a, substrate: 1.5 a; t = a).
 
     Trapezoid on x ∈ [−60a, 60a] (within 5e-4 p0a) plus the tails: the closed-form part integrated to 1e5 a; the layer's
@@ -202,13 +201,19 @@ def test_equilibrium_resultants(depth):
     (normal-load kernel O(k²), shear-load kernel O(k|k|)): tail ≈ L (Δf(L) + Δf(−L))/(power − 1)."""
     mu, P, L = 0.2, np.pi / 2, 60.0
     x = np.linspace(-L, L, 3001)
-    g = layered_stress_grid(x, [depth], 1.0, 1.0, mu, *STIFF, 1.0)
+    depths = (0.5, 1.5)
+    grid = layered_stress_grid(x, depths, 1.0, 1.0, mu, *STIFF, 1.0)
+    for i, depth in enumerate(depths):
+        _check_resultants(x, xt := np.geomspace(L, 1e5, 4001), L, depth, mu, P,
+                          grid.sigma_z_Pa[i], grid.tau_xz_Pa[i])
+
+
+def _check_resultants(x, xt, L, depth, mu, P, sigma_z, tau_xz):
     h = mcewen_stress(x, depth, 1.0, 1.0, mu)
-    xt = np.geomspace(L, 1e5, 4001)
     ht, hmt = mcewen_stress(xt, depth, 1.0, 1.0, mu), mcewen_stress(-xt, depth, 1.0, 1.0, mu)
     for f, fh, tail, power, target in (
-        (g.sigma_z_Pa[0], h.sigma_z_Pa, ht.sigma_z_Pa + hmt.sigma_z_Pa, 3, -P),
-        (g.tau_xz_Pa[0], h.tau_xz_Pa, ht.tau_xz_Pa + hmt.tau_xz_Pa, 2, -mu * P),
+        (sigma_z, h.sigma_z_Pa, ht.sigma_z_Pa + hmt.sigma_z_Pa, 3, -P),
+        (tau_xz, h.tau_xz_Pa, ht.tau_xz_Pa + hmt.tau_xz_Pa, 2, -mu * P),
     ):
         d = f - fh  # the layer's correction decays like 1/x^power: ∫_L^∞ = L d(L)/(power − 1)
         total = np.trapezoid(f, x) + L * (d[0] + d[-1]) / (power - 1) + np.trapezoid(tail, xt)
@@ -236,8 +241,8 @@ def test_helpers_and_stiff_coating_trends():
     mu = 0.1
     s_id, x_id = surface_tensile_max(1.0, 1.0, mu, E, 0.3, E, 0.3, 0.5)
     assert s_id == pytest.approx(2 * mu, abs=1e-6) and x_id == pytest.approx(-1.0, abs=0.01)
-    s_stiff, x_stiff = surface_tensile_max(1.0, 1.0, mu, *STIFF, 0.05)
-    s_soft, _ = surface_tensile_max(1.0, 1.0, mu, *SOFT, 0.05)
+    s_stiff, x_stiff = surface_tensile_max(1.0, 1.0, mu, *STIFF, 0.05, n=601, x_range_a=1.5)
+    s_soft, _ = surface_tensile_max(1.0, 1.0, mu, *SOFT, 0.05, n=601, x_range_a=1.5)
     assert s_stiff > 1.15 * s_id and s_soft < 0.85 * s_id and x_stiff == pytest.approx(-1.0, abs=0.01)
     pk = peak_von_mises(1.0, 1.0, mu, *STIFF, 0.5)
     v, xv, zv = pk["layer"]

@@ -22,7 +22,7 @@ edge of the contact when the counterface slides in +x over the body).
     closed form (1): the remaining kernel ΔH decays at least like e^{−kt} (the wave reflected at
     the interface), so the k-integral is truncated at s_max = 45 a/t and integrated with 8-point
     Gauss–Legendre panels (geometric panels at small s where ΔH varies on the scale a/t, then
-    panels of width h ≤ min(1, 2.5 a/max|x|) resolving cos(kx)).  Accuracy (tests): refinement
+    panels of width h ≤ min(1, 4 a/max|x|) resolving cos(kx)).  Accuracy (tests): refinement
     changes the field by < 1e-7 p0; the unsubtracted transform of the homogeneous kernels
     reproduces the closed form to < 1e-6 p0.
 
@@ -185,7 +185,7 @@ def _panels(lam, xi_max, refine=1):
         edges.append(e)
         e *= 1.5 ** (1.0 / refine)
     edges.append(geo_top)
-    h = min(1.0, 2.5 / max(xi_max, 1.0)) / refine
+    h = min(1.0, 4.0 / max(xi_max, 1.0)) / refine
     n_uni = max(int(np.ceil((s_max - geo_top) / h)), 0)
     edges = np.concatenate([edges, np.linspace(geo_top, s_max, n_uni + 1)[1:]])
     # no panel longer than h (the geometric ones near s = 1 would not resolve cos(s ξ) for large ξ)
