@@ -269,3 +269,16 @@ def test_speed_100x100():
     t0 = time.perf_counter()
     layered_stress_grid(x, z, 1.0, 1.0, 0.05, *STIFF, 0.2)
     assert time.perf_counter() - t0 < 1.0
+
+
+@pytest.mark.parametrize("mat,lam", [(STIFF, 0.3), (SOFT, 1.5)])
+def test_layered_surface_tractions(mat, lam):
+    """Coated surface: σ_z = −p, τ_xz = −μp under the contact and 0 outside (the boundary rows of the 6×6
+    system), to 1e-6 p0, while σ_x differs from the homogeneous −p − 2μp0x/a."""
+    mu = 0.2
+    x = np.linspace(-2.5, 2.5, 101)
+    p = np.sqrt(np.clip(1 - x**2, 0, None))
+    g = layered_stress_grid(x, [0.0], 1.0, 1.0, mu, *mat, lam)
+    assert np.max(np.abs(g.sigma_z_Pa[0] + p)) < 1e-6
+    assert np.max(np.abs(g.tau_xz_Pa[0] + mu * p)) < 1e-6
+    assert np.max(np.abs(g.sigma_x_Pa[0] - mcewen_stress(x, 0.0, 1.0, 1.0, mu).sigma_x_Pa)) > 0.05
