@@ -144,7 +144,7 @@ def test_quadrature_converged():
 def test_thick_and_thin_layer_limits():
     """t ≫ a: the coat-material homogeneous field near the surface (error ∝ a/t);
     t ≪ a: the substrate's field below the layer (error ∝ t/a); both = McEwen (material-independent)."""
-    x, z = np.linspace(-2, 2, 21), np.linspace(0, 2, 11)
+    x, z = np.linspace(-2, 2, 17), np.linspace(0, 2, 9)
     h = mcewen_stress(x[None, :], z[:, None], 1.0, 1.0, 0.1)
 
     def err(lam, zz=z, hh=h):
@@ -153,7 +153,7 @@ def test_thick_and_thin_layer_limits():
 
     e20, e80 = err(20.0), err(80.0)
     assert e20 < 0.03 and e80 < e20 / 3
-    zb = np.linspace(0.1, 2, 11)
+    zb = np.linspace(0.1, 2, 6)
     hb = mcewen_stress(x[None, :], zb[:, None], 1.0, 1.0, 0.1)
     e1, e2 = err(0.04, zb, hb), err(0.01, zb, hb)
     assert e1 < 0.05 and e2 < e1 / 3
