@@ -282,3 +282,21 @@ def test_layered_surface_tractions(mat, lam):
     assert np.max(np.abs(g.sigma_z_Pa[0] + p)) < 1e-6
     assert np.max(np.abs(g.tau_xz_Pa[0] + mu * p)) < 1e-6
     assert np.max(np.abs(g.sigma_x_Pa[0] - mcewen_stress(x, 0.0, 1.0, 1.0, mu).sigma_x_Pa)) > 0.05
+
+
+@pytest.mark.parametrize("mat", [STIFF, SOFT])
+def test_same_system_as_coating_module(mat):
+    """The normal-load coefficients give the surface compliance ratio R(kt) of
+    coating.layered_surface_ratio (its own 6×6 solve, used by the stiffness model) to 1e-9
+    (2e-10 at kt = 0.02, where that solve loses digits; ~1e-15 above kt = 1)."""
+    from coatgear.stiffness.coating import _airy_rows, layered_surface_ratio
+    from coatgear.stiffness.contact_stress import _layer_coefficients
+
+    Es, ns, Ec, nc = mat
+    tau = np.geomspace(0.02, 30.0, 40)
+    c = _layer_coefficients(tau, *mat)[:, :, 0]
+    Ecp, ncp = Ec / (1 - nc**2), nc / (1 - nc)
+    uza = _airy_rows(-1.0, ncp, Ecp, np.zeros_like(tau))[3]
+    uzc = _airy_rows(+1.0, ncp, Ecp, -tau)[3]
+    R = (np.sum(uza * c[:, 0:2], -1) + np.sum(uzc * c[:, 2:4], -1)) * Es / (1 - ns**2) / 2.0
+    assert np.allclose(R, layered_surface_ratio(tau, *mat), rtol=1e-9, atol=0)
