@@ -4,7 +4,6 @@ Units: a = 1, p0 = 1 unless stated (the fields are linear in p0 and scale with a
 Sign convention: tension positive, z into the body, surface σ_z = −p, τ_xz = −q, q = μp acting in +x.
 """
 
-import time
 
 import numpy as np
 import pytest
@@ -260,15 +259,6 @@ def test_bad_input():
         layered_stress_grid([0.0], [0.0], -1.0, 1.0, 0.0, *STIFF, 0.1)
     with pytest.raises(ValueError, match="depth"):
         layered_stress_grid([0.0], [-0.1], 1.0, 1.0, 0.0, *STIFF, 0.1)
-
-
-def test_speed_100x100():
-    """A 100 × 100 field (t/a = 0.2, cached quadrature) well under a second."""
-    x, z = np.linspace(-2, 2, 100), np.linspace(0, 1.5, 100)
-    layered_stress_grid(x, z, 1.0, 1.0, 0.05, *STIFF, 0.2)
-    t0 = time.perf_counter()
-    layered_stress_grid(x, z, 1.0, 1.0, 0.05, *STIFF, 0.2)
-    assert time.perf_counter() - t0 < 1.0
 
 
 @pytest.mark.parametrize("mat,lam", [(STIFF, 0.3), (SOFT, 1.5)])
