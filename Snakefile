@@ -13,6 +13,7 @@
 #   sweeps/{sweep}/{branches,bifurcations}.parquet  continuation sweeps (method: continuation), labelled
 #   report.html, claims.parquet                   claims vs computed values, figures, provenance
 #   ltca/{case}.parquet, ltca/harris_map.parquet  loaded tooth contact (named target `ltca`, not in `all`)
+#   stresses/{case}.parquet                       coating stresses per mesh position (named target `coating_stresses`, not in `all`)
 #   logs/{rule}/...                               one log per job
 import os
 import sys
@@ -64,6 +65,8 @@ include: "workflow/rules/fe_common.smk"
 include: "workflow/rules/fe.smk"
 include: "workflow/rules/ltca_common.smk"
 include: "workflow/rules/ltca.smk"
+include: "workflow/rules/stresses_common.smk"
+include: "workflow/rules/stresses.smk"
 include: "workflow/rules/report_common.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/integrity.smk"

@@ -372,3 +372,26 @@ LTCA_FIGURES = (
                "Harris map: peak-to-peak loaded static TE and mean secant stiffness against torque for several amounts "
                "of long tip relief, per case (built-in LTCA, docs/modifications.md)", _harris_map),
 )
+
+
+@dataclass(frozen=True)
+class StressFigure:
+    """A figure of the named target ``snakemake -j2 coating_stresses``: ``draw(stress_table, stem)``
+    (every case's stress table, concatenated, with columns ``case`` and ``label``)."""
+
+    stem: str
+    title: str
+    draw: Callable[[pd.DataFrame, str], list]
+
+
+def _stresses_by_case(table, stem):
+    from .stresses import stresses_by_case_figure
+
+    return stresses_by_case_figure(table, stem)
+
+
+STRESS_FIGURES = (
+    StressFigure("stresses_by_case",
+                 "Coating stresses along the path of contact: peak interface shear and peak layer von Mises against "
+                 "the pinion roll angle, static and dynamic load, per case (docs/stresses.md)", _stresses_by_case),
+)
