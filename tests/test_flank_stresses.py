@@ -1,0 +1,114 @@
+"""Coating stresses per mesh position (issue #20 phase 2): flank_stresses and the coating_stresses stage."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from coatgear import io
+from coatgear.stiffness import flank_stresses as fs
+from coatgear.stiffness.contact_stress import mcewen_stress
+
+E, NU, MU = 210e9, 0.3, 0.067
+STEEL_BODY = (E, NU, E, NU, 0.0)
+
+
+def test_layer_with_the_substrate_modulus_is_mcewen():
+    """E_c = E_s: the layered peaks (max over layer and substrate) are the homogeneous McEwen peaks."""
+    hom = fs.normalized_peaks(None, MU, E, NU, E, NU)
+    lay = fs.normalized_peaks(0.6, MU, E, NU, E, NU)
+    assert max(lay["vm_layer"], lay["vm_sub"]) == pytest.approx(hom["vm_sub"], rel=2e-3)
+    assert lay["surf_sx"] == pytest.approx(hom["surf_sx"], rel=1e-3)
+    assert hom["surf_sx"] == pytest.approx(2 * MU, rel=1e-3) and hom["surf_x"] == pytest.approx(-1.0, abs=0.01)
+    # the interface stresses of the identity layer are McEwen's at z = t
+    x = np.linspace(-3, 3, 601)
+    m = mcewen_stress(x, 0.6, 1.0, 1.0, MU, NU)
+    assert lay["if_shear"] == pytest.approx(np.abs(m.tau_xz_Pa).max(), rel=1e-4)
+    assert lay["if_sz_compression"] == pytest.approx(-m.sigma_z_Pa.min(), rel=1e-4)
+
+
+def test_pitch_point_half_width_and_p0_are_hertz(paper_geometry):
+    g = paper_geometry
+    rho_p, rho_g = g.s_pitch_m, g.loa_length_m - g.s_pitch_m
+    assert rho_p == pytest.approx(g.base_radius_pinion_m * np.tan(np.arccos(g.base_radius_pinion_m / g.working_pitch_radius_pinion_m)))
+    F, L = 1774.0, g.spec.face_width_m
+    out, _ = fs.flank_peaks_table(g, (STEEL_BODY, STEEL_BODY), MU, L, [g.s_pitch_m], [F], [rho_p], [rho_g])
+    R = rho_p * rho_g / (rho_p + rho_g)
+    Estar = 1.0 / (2 * (1 - NU**2) / E)
+    a = np.sqrt(4 * (F / L) * R / (np.pi * Estar))  # Johnson Eq. 4.43
+    assert out["pinion"]["half_width_m"][0] == pytest.approx(a, rel=1e-6)
+    assert out["pinion"]["p0_Pa"][0] == pytest.approx(2 * F / (np.pi * a * L), rel=1e-6)
+    assert 85e-6 < a < 95e-6  # docs/stresses.md: a = 90.6 µm, p0 = 623 MPa
+    assert out["pinion"]["friction_coefficient_signed"][0] == 0.0  # pure rolling at the pitch point
+
+
+def test_uncoated_von_mises_doubles_with_four_times_the_load(paper_geometry):
+    g = paper_geometry
+    s = np.array([0.012, 0.02])
+    rp, rg = s, g.loa_length_m - s
+    one, _ = fs.flank_peaks_table(g, (STEEL_BODY, STEEL_BODY), MU, g.spec.face_width_m, s, [1000.0, 1000.0], rp, rg)
+    four, _ = fs.flank_peaks_table(g, (STEEL_BODY, STEEL_BODY), MU, g.spec.face_width_m, s, [4000.0, 4000.0], rp, rg)
+    for gear in ("pinion", "gear"):
+        assert four[gear]["von_mises_substrate_max_Pa"] == pytest.approx(2 * one[gear]["von_mises_substrate_max_Pa"], rel=1e-9)
+        assert four[gear]["von_mises_substrate_depth_m"] == pytest.approx(2 * one[gear]["von_mises_substrate_depth_m"], rel=1e-9)
+        assert four[gear]["surface_tension_max_Pa"] == pytest.approx(2 * one[gear]["surface_tension_max_Pa"], rel=1e-9)
+
+
+def test_surface_tensile_edge_flips_at_the_pitch_point(paper_geometry):
+    g = paper_geometry
+    s = g.s_pitch_m + np.array([-3e-3, 3e-3])
+    out, _ = fs.flank_peaks_table(g, (STEEL_BODY, STEEL_BODY), MU, g.spec.face_width_m, s, [1500.0, 1500.0], s,
+                                  g.loa_length_m - s)
+    # pinion: traction along the rolling direction before the pitch point (the gear's surface is faster)
+    assert list(np.sign(out["pinion"]["friction_coefficient_signed"])) == [1.0, -1.0]
+    assert out["pinion"]["surface_tension_x_over_a"] == pytest.approx([-1.0, 1.0], abs=0.01)
+    assert out["gear"]["surface_tension_x_over_a"] == pytest.approx([1.0, -1.0], abs=0.01)
+
+
+def test_interpolated_peaks_match_a_direct_evaluation():
+    body = (E, NU, 420e9, NU, 55e-6)
+    tab = fs._PeakTable(body, MU, 0.55, 0.65, 3)
+    direct = fs.normalized_peaks(0.6, MU, E, NU, 420e9, NU)
+    got = tab(np.array([0.6]))
+    for k in ("vm_layer", "vm_sub", "if_shear", "surf_sx"):
+        assert got[k][0] == pytest.approx(direct[k], rel=0.01), k
+
+
+def test_dynamic_force_is_the_max_per_phase():
+    phase = np.arange(10) / 10
+    steady = pd.DataFrame({"mesh_phase": np.tile(phase, 3), "W_N": np.concatenate([np.full(10, 1.0), np.full(10, 3.0), np.full(10, 2.0)])})
+    W, method = fs.dynamic_force_by_phase(steady, phase, 1.0)
+    assert np.all(W == 3.0) and "steady" in method
+    W, method = fs.dynamic_force_by_phase(None, phase, 2.0, 1.5)
+    assert np.all(W == 3.0) and "dynamic factor" in method
+
+
+DOCUMENTED = ["mesh_phase", "pair", "gear", "s_m", "roll_angle_rad", "diameter_m", "load_share",
+              "normal_force_static_N", "normal_force_dynamic_N"] + [
+    f"{q}_{w}{u}" for w in ("static", "dynamic") for q, u in (
+        ("half_width", "_m"), ("p0", "_Pa"), ("von_mises_layer_max", "_Pa"), ("von_mises_layer_depth", "_m"),
+        ("von_mises_substrate_max", "_Pa"), ("von_mises_substrate_depth", "_m"), ("interface_shear_max", "_Pa"),
+        ("interface_sigma_z_tension_max", "_Pa"), ("interface_sigma_z_compression_max", "_Pa"),
+        ("surface_tension_max", "_Pa"), ("surface_tension_x", "_over_a"), ("friction_coefficient", "_signed"))]
+
+
+def test_stage_writes_the_documented_table(tmp_path):
+    from coatgear.config import load_config, plan_cases
+    from coatgear.config.codehash import PACKAGE_DIR
+    from coatgear.stages import stresses as stage
+
+    plans = plan_cases(load_config(PACKAGE_DIR.parents[1] / "config" / "config.yaml"))
+    p = plans["uncoated"]
+    spec = dict(stage.stress_case_spec("uncoated", p.stiffness_params, p.resolved["dynamics"]["friction_coefficient"]),
+                n_phase_stress=20)
+    W0 = spec["torque_pinion_Nm"] / 0.0338289  # about the nominal force; only the ratio below matters
+    phase = np.arange(360) / 360
+    steady = io.write_table(pd.DataFrame({"mesh_phase": phase, "W_N": np.full(360, 1.44 * W0)}), tmp_path / "steady.parquet", {})
+    df, meta = io.read_table(stage.run_case_stresses(spec, steady, tmp_path / "s.parquet"))
+    assert set(DOCUMENTED) <= set(df.columns)
+    assert set(df["gear"]) == {"pinion", "gear"} and meta["n_phase"] == 20
+    ratio = df["normal_force_dynamic_N"] / df["normal_force_static_N"]
+    assert ratio.to_numpy() == pytest.approx(np.full(len(df), 1.44 * W0 / meta["normal_force_N"]), rel=1e-12)
+    assert (df["von_mises_substrate_max_dynamic_Pa"] / df["von_mises_substrate_max_static_Pa"]).to_numpy() == \
+        pytest.approx(np.sqrt(ratio.to_numpy()), rel=1e-9)
+    assert df["von_mises_layer_max_static_Pa"].isna().all()  # uncoated: no layer
+    assert meta["summary"]["pinion"]["von_mises_substrate_max_static_Pa"] > 0
