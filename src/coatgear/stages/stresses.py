@@ -17,8 +17,9 @@ from .. import io
 from ._spec import as_params
 from .job import logger
 
-#: phases of the LTCA grid evaluated (the grid of ``stiffness.n_phase`` is subsampled to about this many)
-STRESS_N_PHASE = 40
+#: phases of the LTCA grid evaluated (the grid of ``stiffness.n_phase`` is subsampled to about this many;
+#: 360 = the whole default grid: the normalised-peak tables make a row cheap, ≈ 1–2 s per coated case)
+STRESS_N_PHASE = 360
 
 STRESS_UNITS = {"mesh_phase": "1", "pair": "1 (offset from pair 0: -1, 0, 1)", "gear": "pinion | gear",
                 "s_m": "m (LOA position from N_p)", "roll_angle_rad": "rad (of the flank's own involute)",

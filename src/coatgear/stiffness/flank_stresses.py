@@ -16,8 +16,7 @@ Friction direction.  x is the rolling direction of both surfaces (the direction 
 surface material moves through the contact; the same for both flanks).  The surface speeds are
 v_p = ω_p ρ_p and v_g = ω_g ρ_g, ω_p r_bp = ω_g r_bg.  Friction on a flank acts along the
 counterface's velocity relative to it: on the pinion μ_p = μ sign(v_g − v_p) = μ sign(s_pitch − s),
-on the gear μ_g = −μ_p (Coulomb, μ = ``dynamics.friction_coefficient``; as in the dynamic model's
-friction term).  With traction μ p in +x the surface tension sits at x = −a (contact_stress), so
+on the gear μ_g = −μ_p (Coulomb, μ = ``dynamics.friction_coefficient``).  With traction μ p in +x the surface tension sits at x = −a (contact_stress), so
 the pinion's tensile edge is the inlet edge (x = −a) before the pitch point (its dedendum,
 negative sliding) and the outlet edge (x = +a) after it; the gear's the opposite.  At the pitch
 point μ = 0.
@@ -26,7 +25,7 @@ Normalised peaks.  For a Hertz load the field divided by p0 depends only on t/a,
 materials (and mirroring x swaps the sign of μ, leaving every peak value unchanged).  So each
 flank's peaks are computed directly at ``n_lambda`` values of t/a spanning the case's range and
 interpolated (linearly in log t/a; values and depths / a) — this keeps a case at a few seconds
-(a direct evaluation costs ≈ 0.5 s per pair, flank and load).  Uncoated flank: the homogeneous
+whatever the number of phases (a direct evaluation costs ≈ 0.1–0.5 s per pair, flank and load).  Uncoated flank: the homogeneous
 McEwen field (Johnson Eqs. 7.18–7.20), whose normalised peaks are constants; its "layer" and
 "interface" columns are NaN and the substrate columns hold the body's peaks.
 
