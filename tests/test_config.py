@@ -83,9 +83,9 @@ def _hashes_after_editing(tmp_path, monkeypatch, relative: str | None) -> dict:
 
 @pytest.mark.parametrize("relative, expected", [
     ("report/claims.py", {"report"}),
-    ("figures/paper.py", {"figures", "continuation_figures", "fe_validation_figures", "ltca_figures", "stresses_figures"}),  # the catalogue imports it
+    ("figures/paper.py", {"figures", "continuation_figures", "fe_validation_figures", "ltca_figures"}),  # the catalogue imports it
     ("dynamics/kernel.py", {"dynamics", "analysis", "sweep", "continuation"}),  # analysis re-runs at rtol/10
-    ("stiffness/coating.py", {"stiffness", "sweep", "continuation", "fe_validation", "ltca", "stresses"}),
+    ("stiffness/coating.py", {"stiffness", "sweep", "continuation", "fe_validation", "ltca"}),
     ("analysis/spectrum.py", {"analysis", "sweep"}),
     ("_version.py", set(STAGE_MODULES)),  # the version is written into every table
     ("__init__.py", set()),  # the front door shapes no bytes

@@ -112,3 +112,22 @@ def test_stage_writes_the_documented_table(tmp_path):
         pytest.approx(np.sqrt(ratio.to_numpy()), rel=1e-9)
     assert df["von_mises_layer_max_static_Pa"].isna().all()  # uncoated: no layer
     assert meta["summary"]["pinion"]["von_mises_substrate_max_static_Pa"] > 0
+
+
+def test_figure_draws_from_the_stage_tables(tmp_path, paper_geometry):
+    from coatgear.stages.stresses_figures import run_stress_figures
+    from coatgear.stiffness.materials import Material
+
+    table, meta = fs.case_flank_stresses(paper_geometry, Material(E, NU), None, 60.0, MU, n_phase=24)
+    path = io.write_table(table, tmp_path / "u.parquet", meta)
+    out = run_stress_figures({"uncoated": ["uncoated", str(path)]}, tmp_path)
+    assert {p.suffix for p in out} == {".png", ".svg"} and all(p.stat().st_size > 0 for p in out)
+
+
+def test_the_target_leaves_the_all_stages_code_hashes_alone():
+    """The stress stages are registered by the rule file, not in codehash.py (which the sweep stage hashes)."""
+    from coatgear.config import codehash
+
+    src = codehash.module_file("coatgear.config.codehash").read_text()
+    assert "stresses" not in src
+    assert "STRESS" not in codehash.module_file("coatgear.figures.catalog").read_text()

@@ -2,8 +2,14 @@
 # `snakemake -j2 coating_stresses`, not part of `all`. Its specs; the rules are in stresses.smk.
 # One table per case (layered Hertz stresses per mesh phase, loaded pair and flank, static and
 # under the dynamic load of the case's steady response) and the figure of all cases.
+from coatgear.config.codehash import STAGE_MODULES
 from coatgear.stages.stresses import stress_case_spec
-from coatgear.figures.catalog import STRESS_FIGURES
+from coatgear.figures.stresses import STRESS_FIGURES
+
+# The code hashes of this target's two stages. They are registered here, not in codehash.py: the sweep
+# stage hashes codehash.py's source, so an entry there would rekey `all`'s sweeps.
+STAGE_MODULES.setdefault("stresses", "coatgear.stages.stresses")
+STAGE_MODULES.setdefault("stresses_figures", "coatgear.stages.stresses_figures")
 
 STRESS_SPECS = {
     n: {**stress_case_spec(n, p.stiffness_params, p.resolved["dynamics"]["friction_coefficient"]), "label": p.label}

@@ -36,8 +36,6 @@ STAGE_MODULES = {
     "fe_validation_figures": "coatgear.stages.fe_validation_figures",
     "ltca": "coatgear.stages.ltca",
     "ltca_figures": "coatgear.stages.ltca_figures",
-    "stresses": "coatgear.stages.stresses",
-    "stresses_figures": "coatgear.stages.stresses_figures",
 }
 
 

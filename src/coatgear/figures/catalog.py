@@ -310,10 +310,15 @@ CONTINUATION_FIGURES = (
 )
 
 
+#: a swept parameter in the words of a caption (plain text: the report typesets f_m as f<sub>m</sub>)
+CAPTION_PARAMETERS = {"mesh_frequency_Hz": "mesh frequency f_m (Hz)", "torque_pinion_Nm": "pinion torque T_p (N m)",
+                      "coating_E_GPa": "coating modulus E_c (GPa)", "coating_thickness_um": "coating thickness (µm)"}
+
+
 def sweep_figures(name: str, spec: Mapping) -> list[tuple[SweepFigure | ContinuationFigure, str, str]]:
     """(figure, file stem, title) of every figure a sweep has (a continuation sweep's from CONTINUATION_FIGURES)."""
-    x = spec["parameter"].replace("_", " ")
-    y = (spec.get("parameter_y") or "").replace("_", " ")
+    x = CAPTION_PARAMETERS.get(spec["parameter"], spec["parameter"])
+    y = CAPTION_PARAMETERS.get(spec.get("parameter_y") or "", spec.get("parameter_y") or "")
     rows = CONTINUATION_FIGURES if spec.get("method") == "continuation" else SWEEP_FIGURES
     return [(f, f"sweep_{name}_{f.kind}", f.title.format(name=name, x=x, y=y))
             for f in rows if f.applies(spec)]
@@ -371,27 +376,4 @@ LTCA_FIGURES = (
     LTCAFigure("ltca_harris_map",
                "Harris map: peak-to-peak loaded static TE and mean secant stiffness against torque for several amounts "
                "of long tip relief, per case (built-in LTCA, docs/modifications.md)", _harris_map),
-)
-
-
-@dataclass(frozen=True)
-class StressFigure:
-    """A figure of the named target ``snakemake -j2 coating_stresses``: ``draw(stress_table, stem)``
-    (every case's stress table, concatenated, with columns ``case`` and ``label``)."""
-
-    stem: str
-    title: str
-    draw: Callable[[pd.DataFrame, str], list]
-
-
-def _stresses_by_case(table, stem):
-    from .stresses import stresses_by_case_figure
-
-    return stresses_by_case_figure(table, stem)
-
-
-STRESS_FIGURES = (
-    StressFigure("stresses_by_case",
-                 "Coating stresses along the path of contact: peak interface shear and peak layer von Mises against "
-                 "the pinion roll angle, static and dynamic load, per case (docs/stresses.md)", _stresses_by_case),
 )

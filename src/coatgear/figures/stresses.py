@@ -4,11 +4,17 @@ Pinion flank, against its roll angle; solid: dynamic load, dashed: static load; 
 Each loaded tooth pair is its own line (two pairs share the load in double contact).  The uncoated
 case has no layer: panel (b) shows its body's peak von Mises as the reference.  No physics here:
 the tables come from :func:`coatgear.stages.stresses.run_case_stresses`.
+
+The catalogue of this target's figures, :data:`STRESS_FIGURES`, is kept here and not in
+:mod:`.catalog`: the `all` target's figure and sweep stages hash the catalogue's source, so an
+entry there would rekey them (and `all`'s outputs must not change for a named target).
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 import pandas as pd
@@ -53,3 +59,20 @@ def stresses_by_case_figure(table: pd.DataFrame, stem) -> list[Path]:
         legend_below(fig, axes[0, 1], ncols=2)
 
     return render(draw, DOUBLE_COLUMN_IN, 0.5 * DOUBLE_COLUMN_IN + 0.6, stem, 1, 2)
+
+
+@dataclass(frozen=True)
+class StressFigure:
+    """A figure of the named target ``snakemake -j2 coating_stresses``: ``draw(stress_table, stem)``
+    (every case's stress table, concatenated, with columns ``case`` and ``label``)."""
+
+    stem: str
+    title: str
+    draw: Callable[[pd.DataFrame, str], list]
+
+
+STRESS_FIGURES = (
+    StressFigure("stresses_by_case",
+                 "Coating stresses along the path of contact: peak interface shear and peak layer von Mises against "
+                 "the pinion roll angle, static and dynamic load, per case (docs/stresses.md)", stresses_by_case_figure),
+)

@@ -12,8 +12,8 @@ from .job import logger
 
 
 def run_stress_figures(tables: str | dict, out_dir: str | Path) -> list[Path]:
-    """Every figure of :data:`coatgear.figures.catalog.STRESS_FIGURES`; ``tables``: {case: (label, path)}."""
-    from ..figures.catalog import STRESS_FIGURES
+    """Every figure of :data:`coatgear.figures.stresses.STRESS_FIGURES`; ``tables``: {case: (label, path)}."""
+    from ..figures.stresses import STRESS_FIGURES
 
     tables = json.loads(tables) if isinstance(tables, str) else tables
     parts = []
