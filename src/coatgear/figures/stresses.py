@@ -14,15 +14,17 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
-import numpy as np
-import pandas as pd
-
-from .style import COLORS, DOUBLE_COLUMN_IN, case_label, legend_below, panel_letter, render, require
+if TYPE_CHECKING:  # the Snakefile reads STRESS_FIGURES at plan time: no pandas or matplotlib there
+    import pandas as pd
 
 
 def stresses_by_case_figure(table: pd.DataFrame, stem) -> list[Path]:
+    import numpy as np
+
+    from .style import COLORS, DOUBLE_COLUMN_IN, case_label, legend_below, panel_letter, render, require
+
     require(table, ["case", "label", "gear", "pair", "roll_angle_rad", "interface_shear_max_static_Pa",
                     "interface_shear_max_dynamic_Pa", "von_mises_layer_max_static_Pa", "von_mises_layer_max_dynamic_Pa",
                     "von_mises_substrate_max_static_Pa", "von_mises_substrate_max_dynamic_Pa"], "stress table")
