@@ -426,3 +426,30 @@ def test_summary_tick_labels_show_what_differs_between_the_cases():
     assert short_case_labels(["uncoated", "uncoated, 3000 rpm"]) == ["uncoated", "3000 rpm"]
     assert short_case_labels(["E_c = 420 GPa, h = 55 µm", "E_c = 420 GPa, h = 20 µm"]) == ["h = 55 µm", "h = 20 µm"]
     assert short_case_labels(["E_c = 420 GPa, h = 55 µm, T_p = 100 N m", "uncoated"])[0] == "420 GPa, h …"
+
+
+def test_a_claim_judged_differently_under_the_fe_stiffness_reads_model_dependent(summary, stiff_summary):
+    """Each claim under both stiffness models (claims.merge_model_verdicts): a flipped verdict reads
+    'model-dependent' with both values; an agreeing one keeps its verdict and quotes the FE value."""
+    builtin = report.paper_claims(summary, stiff_summary, "uncoated")
+    s = summary.copy()
+    s["W_N_p2p"] = s["W_N_p2p"].to_numpy()[::-1]  # under 'FE' the force amplitude rises with E_c
+    s["delta_m_mean"] = s["delta_m_mean"] * 1.01  # and a value changes that keeps its verdict
+    fe = report.paper_claims(s, stiff_summary, "uncoated")
+    merged = report.merge_model_verdicts(builtin, fe)
+    row = merged[merged["claim"].str.startswith("Mesh-force amplitude")].iloc[0]
+    assert _verdict(builtin, "Mesh-force amplitude") == "reproduced"
+    assert row["verdict"] == "model-dependent" and row["verdict"] in report.VERDICTS
+    assert row["verdicts"] == "built-in: reproduced; FE: not reproduced"
+    assert "built-in: " in row["computed_value"] and "FE: " in row["computed_value"]
+    fe_value = fe[fe["claim"].str.startswith("Mesh-force amplitude")]["computed_value"].iloc[0]
+    assert fe_value in row["computed_value"]
+    same = merged[merged["claim"].str.startswith("The DTE curve")].iloc[0]
+    assert same["verdict"] == _verdict(builtin, "The DTE curve") == _verdict(fe, "The DTE curve")
+    assert "same verdict" in same["explanation"]
+    assert (merged["verdict"] == "model-dependent").sum() == 1
+    html = render_report(merged, [], {"config": {}})
+    assert "model-dependent</span>: 1" in html and "FE: not reproduced" in html
+    assert "model-dependent</span>" not in render_report(builtin, [], {"config": {}})
+    with pytest.raises(ValueError, match="same claims"):
+        report.merge_model_verdicts(builtin, fe.iloc[::-1])

@@ -13,8 +13,8 @@ def inputs_of_analysis(wildcards):
 
 
 def store_path(case, what):
-    """Keyed store file behind results/cases/{case}/{what}.parquet."""
-    p = CASES[case]
+    """Keyed store file behind results/cases/{case}/{what}.parquet (or of an FE twin, fe_common.smk)."""
+    p = CASES[case] if case in CASES else PLAN.fe_twins[case]
     if what == "stiffness":
         return f"results/store/stiffness/{p.stiffness_key}.parquet"
     if what in DYNAMICS_PRODUCTS:
@@ -31,7 +31,7 @@ def case_files():
     return [f"results/cases/{c}/{w}.parquet" for c in CASES for w in CASE_FILES]
 
 
-def case_summary_inputs():
+def case_summary_inputs(cases=None):
     return {
         name: {
             "label": p.label,
@@ -43,7 +43,7 @@ def case_summary_inputs():
             "stiffness": store_path(name, "stiffness"),
             "keys": {"stiffness": p.stiffness_key, "dynamics": p.dynamics_key, "analysis": p.analysis_key},
         }
-        for name, p in CASES.items()
+        for name, p in (CASES if cases is None else cases).items()
     }
 
 

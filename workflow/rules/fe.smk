@@ -51,6 +51,31 @@ rule fe_validation_gather:
         "../scripts/fe_validation_gather.py"
 
 
+rule fe_twin_summary:
+    # The coating series on FE stiffness (stages/fe_twins.py): the report judges each claim under both models.
+    input:
+        metrics=[store_path(t, "metrics") for t in FE_TWINS],
+        stiffness=[store_path(t, "stiffness") for t in FE_TWINS],
+    output:
+        "results/fe_validation/summary.parquet",
+    log:
+        "results/logs/fe_validation/twins.log",
+    conda:
+        "../envs/compute.yaml"
+    threads: 1
+    resources:
+        mem_mb=lambda wc: 1000 + 4 * max(response_mb(p.dynamics_key) for p in FE_TWINS.values()),
+        disk_mb=lambda wc: 100 + 2 * max(response_mb(p.dynamics_key) for p in FE_TWINS.values()),
+        runtime=15,
+    params:
+        code=source_hash("fe_twins"),
+        cases=canonical(fe_twin_inputs()),
+    message:
+        "FE validation: the coating series on FE stiffness, {} cases".format(len(FE_TWINS))
+    script:
+        "../scripts/fe_twin_summary.py"
+
+
 rule fe_validation_figures:
     input:
         **FE_GATHERED,

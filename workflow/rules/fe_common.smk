@@ -5,18 +5,21 @@
 # then a gather job and the figure. The report shows the validation only with these files as its
 # inputs (see fe_report_inputs), so it can never show FE numbers of other code or config.
 from coatgear.config.keys import stage_key
+from coatgear.config.plan import check_fe_twins
 from coatgear.stages.fe_validation import check_fe_validation, fe_validation_parts
 from coatgear.figures.catalog import FE_VALIDATION_FIGURES
 
 FE_SECTION = PLAN.config["fe_validation"]
 FE_PARTS = {stage_key("fe_validation", p): p for p in fe_validation_parts(FE_SECTION, PLAN.reference.resolved)}
 FE_REQUESTED = "fe_validation" in (getattr(getattr(workflow, "dag_settings", None), "targets", None) or ())
+FE_TWINS = PLAN.fe_twins  # the coating series on FE stiffness: the report's verdicts under both models
 if FE_REQUESTED or FE_SECTION["report"]:  # plan-time check, only when the FE validation is planned to run
-    _fe_problems = check_fe_validation(list(FE_PARTS.values()))
+    _fe_problems = check_fe_validation(list(FE_PARTS.values())) + check_fe_twins(FE_TWINS)
     if _fe_problems:
         sys.stderr.write("coatgear: invalid configuration:\n  " + "\n  ".join(_fe_problems) + "\n")
         sys.exit(1)
 FE_GATHERED = {w: f"results/fe_validation/{w}.parquet" for w in ("comparison", "tvms", "builtin_curves")}
+FE_TWIN_SUMMARY = "results/fe_validation/summary.parquet" if FE_TWINS else None
 FE_FIGURES = [f"results/figures/{f.stem}.{ext}" for f in FE_VALIDATION_FIGURES for ext in FIGURE_FORMATS]
 
 
@@ -25,17 +28,37 @@ def fe_part_file(key, what):
 
 
 def fe_validation_outputs():
-    return list(FE_GATHERED.values()) + FE_FIGURES
+    return list(FE_GATHERED.values()) + FE_FIGURES + ([FE_TWIN_SUMMARY] if FE_TWINS else [])
+
+
+def fe_twin_inputs():
+    """The summary stage's entries of the FE twins, with each twin's dynamics and analysis spec (for
+    the rerun on the refined FE table, stages/fe_twins.py)."""
+    return {
+        name: {**entry, "dynamics_spec": PLAN.dynamics[p.dynamics_key], "analysis_spec": PLAN.analysis[p.analysis_key]}
+        for (name, entry), p in zip(case_summary_inputs(FE_TWINS).items(), FE_TWINS.values())
+    }
+
+
+def fe_twin_report_reference():
+    """The FE twins' reference case and coating series, in the report's ``reference`` form."""
+    from coatgear.config.plan import FE_TWIN_SUFFIX, coating_series
+
+    name = PLAN.reference.name + FE_TWIN_SUFFIX
+    return {"name": name, "series": coating_series(FE_TWINS, name)}
 
 
 def fe_report_inputs():
     """The FE tables and figure the report shows: when configured (fe_validation.report), when the
     target fe_validation is requested, or when every part of the current key already exists (built
     by an earlier `snakemake -j2 fe_validation`); else nothing."""
-    have = all(os.path.exists(fe_part_file(k, "stats")) for k in FE_PARTS)
+    have = all(os.path.exists(fe_part_file(k, "stats")) for k in FE_PARTS) and all(
+        os.path.exists(store_path(t, "metrics")) for t in FE_TWINS
+    )
     if not (FE_SECTION["report"] or FE_REQUESTED or have):
         return {}
     return {
         "fe_comparison": FE_GATHERED["comparison"],
         "fe_figures": [f"results/figures/{f.stem}.png" for f in FE_VALIDATION_FIGURES],
+        **({"fe_summary": FE_TWIN_SUMMARY} if FE_TWINS else {}),
     }

@@ -52,6 +52,7 @@ rule report:
         sweep_points={name: f"results/sweeps/{name}/points.parquet" for name in sorted(SWEEPS.specs)},
         sweep_references={name: sweep_figure_context(name)["reference"] for name in sorted(SWEEPS.specs)},
         reference=canonical(reference_inputs()),
+        fe_reference=canonical(fe_twin_report_reference() if FE_TWINS else None),
         friction=canonical(friction_report_inputs()),
         stresses=canonical(
             {

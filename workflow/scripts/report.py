@@ -11,5 +11,6 @@ script_job(sm.log[0], "coatgear.stages.report:run_report", sm.input.summary, [tu
            dict(sm.params.sweep_points), sm.params.reference, sm.params.provenance, sm.output.html,
            sm.output.claims, title="report",
            fe_comparison=getattr(sm.input, "fe_comparison", None), fe_figures=fe_figures,
+           fe_summary=getattr(sm.input, "fe_summary", None), fe_reference=sm.params.fe_reference,
            sweep_references=dict(sm.params.sweep_references), stresses=sm.params.stresses,
            friction=sm.params.friction)

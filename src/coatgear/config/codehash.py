@@ -34,6 +34,7 @@ STAGE_MODULES = {
     "report": "coatgear.stages.report",
     "fe_validation": "coatgear.stages.fe_validation",
     "fe_validation_figures": "coatgear.stages.fe_validation_figures",
+    "fe_twins": "coatgear.stages.fe_twins",
     "ltca": "coatgear.stages.ltca",
     "ltca_figures": "coatgear.stages.ltca_figures",
     "stresses": "coatgear.stages.stresses",

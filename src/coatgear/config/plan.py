@@ -662,6 +662,7 @@ class WorkflowPlan:
     analysis: dict = field(default_factory=dict)
     names_by_key: dict = field(default_factory=dict)  # stage key -> "case, case"
     warnings: tuple = ()  # plausible but unusual values, one line each
+    fe_twins: dict = field(default_factory=dict)  # twin name -> CasePlan: the coating series on FE stiffness
 
     @property
     def reference(self) -> CasePlan:
@@ -704,6 +705,47 @@ def coating_series(cases: dict, reference: str) -> dict:
     return {"cases": [members[e] for e in order], "E_c_GPa": order, "left_out": left_out}
 
 
+#: Suffix of an FE twin's name: the case with ``stiffness.model: fe`` (:func:`plan_fe_twins`).
+FE_TWIN_SUFFIX = "@fe"
+
+
+def plan_fe_twins(cfg: dict, cases: dict, reference: str, base_dir: Path = Path(".")) -> dict[str, CasePlan]:
+    """The coating series again with the FE stiffness model: one twin per member, ``<name>@fe``.
+
+    Computed only by ``snakemake -j2 fe_validation``, so that the report can judge every claim under
+    both stiffness models (report/claims.py :func:`~coatgear.report.claims.merge_model_verdicts`).
+    A twin is its case with ``stiffness.model: fe`` and nothing else changed; an empty dict when the
+    series already uses the FE model (its claims are then FE claims) or has fewer than two members.
+    Its FE mesh is checked when the FE validation is planned to run (``check_fe_twins``), not here:
+    a plain ``all`` never builds it.
+    """
+    series = coating_series(cases, reference)["cases"]
+    if len(series) < 2 or any(cases[n].resolved["stiffness"]["model"] == "fe" for n in series):
+        return {}
+    twins = {}
+    for name in series:
+        twin = f"{name}{FE_TWIN_SUFFIX}"
+        entry = deep_merge(cfg["cases"][name], {"stiffness": {"model": "fe"},
+                                                 "label": f"{cases[name].label}, FE stiffness"})
+        twins[twin] = plan_case(twin, {**cfg, "cases": {**cfg["cases"], twin: entry}}, base_dir)
+    return twins
+
+
+def check_fe_twins(twins: dict[str, CasePlan]) -> list[str]:
+    """Plan-time problems of the FE twins' FE tables (layer against the mesh, element budget, the
+    refined mesh of the uncertainty estimate), one line each, named by the case the twin copies."""
+    from ..geometry import mesh_geometry
+    from .stiffness_models import check_fe_case
+
+    problems = []
+    for name, p in twins.items():
+        geom = mesh_geometry(gear_pair_spec(p.resolved["gear_pair"]))
+        problem = check_fe_case(p.stiffness_params, geom, case=name.removesuffix(FE_TWIN_SUFFIX))
+        if problem:
+            problems.append(f"fe_validation (the FE twin of case {name.removesuffix(FE_TWIN_SUFFIX)!r}): {problem}")
+    return problems
+
+
 def plan_workflow(cfg: dict, base_dir: Path = Path(".")) -> WorkflowPlan:
     """The whole plan of a validated configuration (ConfigError lists every problem)."""
     from .limits import check_job_count
@@ -720,15 +762,18 @@ def plan_workflow(cfg: dict, base_dir: Path = Path(".")) -> WorkflowPlan:
         problems += check_job_count(cfg, cases, sweeps)
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
+    twins = plan_fe_twins(cfg, cases, cfg["reference_case"], base_dir)
+    every = {**cases, **twins}  # a twin's keyed jobs run only when the FE validation asks for them
     names: dict[str, list[str]] = {}
-    for name, p in cases.items():
+    for name, p in every.items():
         for key in (p.stiffness_key, p.dynamics_key, p.analysis_key):
             names.setdefault(key, []).append(name)
     return WorkflowPlan(
         config=cfg, cases=cases, sweeps=sweeps,
-        stiffness={p.stiffness_key: p.stiffness_params for p in cases.values()},
-        dynamics={p.dynamics_key: p.dynamics_params for p in cases.values()},
-        analysis={p.analysis_key: p.analysis_params for p in cases.values()},
+        stiffness={p.stiffness_key: p.stiffness_params for p in every.values()},
+        dynamics={p.dynamics_key: p.dynamics_params for p in every.values()},
+        analysis={p.analysis_key: p.analysis_params for p in every.values()},
         names_by_key={k: ", ".join(v) for k, v in names.items()},
         warnings=tuple(warnings),
+        fe_twins=twins,
     )

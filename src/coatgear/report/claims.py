@@ -31,6 +31,13 @@ A claim whose inputs are absent, or with fewer than two moduli, is 'not applicab
 the reason. A NaN where a number is needed is an error (:class:`ClaimInputError`), never a
 verdict.
 
+Under both stiffness models
+---------------------------
+Where the FE validation has run the coating series again on FE stiffness (its *FE twins*),
+:func:`merge_model_verdicts` sets each claim's verdict under the built-in model beside its
+verdict under FE: a claim whose verdicts differ reads 'model-dependent', with both values and
+both resolutions; one whose verdicts agree keeps it and says so with the FE value.
+
 Resolution
 ----------
 A trend step counts only if it exceeds :data:`RESOLUTION_FACTOR` times the sum of the two
@@ -50,7 +57,8 @@ from ..numbers import (format_percent, format_row, format_significant, format_un
                        unit_text)
 
 
-VERDICTS = ("reproduced", "partly", "not reproduced", "not resolved", "not applicable")
+VERDICTS = ("reproduced", "partly", "not reproduced", "not resolved", "not applicable", "model-dependent")
+MODEL_DEPENDENT = "model-dependent"  # judged under both stiffness models with different verdicts
 CLAIM_COLUMNS = ("claim", "paper_value", "computed_value", "resolution", "verdict", "explanation", "cases")
 RESOLUTION_FACTOR = 3.0  # a difference counts only above 3x the combined numerical uncertainty
 
@@ -541,6 +549,37 @@ def paper_claims(summary: pd.DataFrame, stiffness_summary: pd.DataFrame, referen
             else reference_case
         rows.append({"claim": title, "paper_value": paper_value, **result, "cases": used})
     return pd.DataFrame(rows, columns=list(CLAIM_COLUMNS))
+
+
+def merge_model_verdicts(builtin: pd.DataFrame, fe: pd.DataFrame, models: tuple[str, str] = ("built-in", "FE")
+                         ) -> pd.DataFrame:
+    """Each claim judged under two stiffness models: ``builtin`` and ``fe`` are :func:`paper_claims`
+    tables of the same claims (the cases and their FE twins). A claim whose verdicts differ gets
+    the verdict 'model-dependent', and its computed value, resolution and explanation give each
+    model's in turn; one whose verdicts agree keeps the first table's row, its explanation ending
+    with the second model's value. A ``verdicts`` column reads "built-in: …; FE: …" in every row.
+    """
+    if list(builtin["claim"]) != list(fe["claim"]):
+        raise ValueError("the two claims tables do not hold the same claims in the same order")
+    a, b = models
+    rows = []
+    for (_, r1), (_, r2) in zip(builtin.iterrows(), fe.iterrows()):
+        row = r1.to_dict()
+        row["verdicts"] = f"{a}: {r1['verdict']}; {b}: {r2['verdict']}"
+        if r1["verdict"] == r2["verdict"]:
+            if r2["computed_value"] != r1["computed_value"]:
+                row["explanation"] = f"{r1['explanation']} The {b} stiffness gives the same verdict: {r2['computed_value']}."
+        else:
+            row.update(
+                verdict=MODEL_DEPENDENT,
+                computed_value=f"{a}: {r1['computed_value']}. {b}: {r2['computed_value']}",
+                resolution=" | ".join(f"{m}: {r['resolution']}" for m, r in ((a, r1), (b, r2)) if r["resolution"]),
+                explanation=(f"The verdict depends on the stiffness model: {r1['verdict']} with the {a} stiffness, "
+                             f"{r2['verdict']} with the {b} stiffness. {a}: {r1['explanation']} {b}: {r2['explanation']}"),
+            )
+        row["cases"] = f"{r1['cases']}; {r2['cases']}"
+        rows.append(row)
+    return pd.DataFrame(rows, columns=list(CLAIM_COLUMNS) + ["verdicts"])
 
 
 #: Summary columns (as the summary stage writes them) -> stiffness_summary columns.

@@ -65,7 +65,8 @@ th,td{border:1px solid #ccc;padding:.3em .5em;vertical-align:top;text-align:left
 th{background:#f2f2f2}
 .verdict{font-weight:bold;white-space:nowrap}
 .reproduced{background:#d9f2d9}.partly{background:#fff0c2}.not-reproduced{background:#f8d0d0}
-.not-resolved{background:#e3ecf7}.not-applicable{background:#e6e6e6}
+.not-resolved{background:#e3ecf7}.not-applicable{background:#e6e6e6}.model-dependent{background:#ecdcf5}
+.by-model{display:block;font-weight:normal;font-size:.85em;white-space:normal}
 .resolution{font-size:.9em;color:#333}
 figure{margin:1.5em 0}figure img{max-width:100%;height:auto;border:1px solid #eee}
 figcaption{font-size:.9em;color:#333}
@@ -231,9 +232,12 @@ def _claims_html(claims: pd.DataFrame) -> str:
     rows = []
     for r in claims.itertuples(index=False):
         cls = str(r.verdict).replace(" ", "-")
+        # judged under both stiffness models (claims.merge_model_verdicts): each model's verdict below
+        by_model = "".join(f'<span class="by-model">{_e(v)}</span>' for v in str(r.verdicts).split("; ")) \
+            if isinstance(getattr(r, "verdicts", None), str) else ""
         rows.append(f'<tr><td>{_t(r.claim)}</td><td>{_t(r.paper_value)}</td><td>{_t(r.computed_value)}</td>'
                     f'<td class="resolution">{_t(r.resolution)}</td>'
-                    f'<td class="verdict {_e(cls)}">{_e(r.verdict)}</td><td>{_t(r.explanation)}</td>'
+                    f'<td class="verdict {_e(cls)}">{_e(r.verdict)}{by_model}</td><td>{_t(r.explanation)}</td>'
                     f'<td>{_e(r.cases)}</td></tr>')
     return f'<table class="claims"><thead><tr>{head}</tr></thead><tbody>\n' + "\n".join(rows) + "\n</tbody></table>"
 
@@ -241,7 +245,7 @@ def _claims_html(claims: pd.DataFrame) -> str:
 def _verdict_counts_html(claims: pd.DataFrame) -> str:
     counts = claims["verdict"].value_counts()
     items = "".join(f'<li><span class="verdict {v.replace(" ", "-")}">{_e(v)}</span>: {int(counts.get(v, 0))}</li>'
-                    for v in VERDICTS)
+                    for v in VERDICTS if v != "model-dependent" or "verdicts" in claims.columns)
     return f"<ul>{items}</ul>"
 
 

@@ -54,7 +54,8 @@ def run_report(summary_path: str | Path, figures: Sequence[tuple[str, str]], swe
                reference: str | Mapping, provenance: str | Mapping, html_path: str | Path,
                claims_path: str | Path, fe_comparison: str | Path | None = None,
                fe_figures: Sequence[tuple[str, str]] = (), sweep_references: Mapping[str, str] | None = None,
-               stresses: str | Mapping | None = None, friction: str | Mapping | None = None) -> Path:
+               stresses: str | Mapping | None = None, friction: str | Mapping | None = None,
+               fe_summary: str | Path | None = None, fe_reference: str | Mapping | None = None) -> Path:
     """Judge the paper's claims on the summary; write them (Parquet) and the report (HTML).
 
     ``figures``: (PNG path, title) in the order shown; ``sweep_points``: sweep name ->
@@ -70,7 +71,11 @@ def run_report(summary_path: str | Path, figures: Sequence[tuple[str, str]], swe
     the case its other cases' changes are summarised against (its uncoated case), if any. ``friction``: sweep
     name -> its ``points`` table, ``reference`` and ``coated`` case, each case's μ (``case_mu``) and its
     ``figures`` ((PNG path, title)), for the section "Modulus or friction" (report/friction.py); only the
-    friction sweeps that have been computed (job inputs), or empty.
+    friction sweeps that have been computed (job inputs), or empty. ``fe_summary``: the FE twins'
+    summary (the coating series on FE stiffness, stages/fe_twins.py) and ``fe_reference`` its
+    reference case ``name`` and ``series``, or None: with them every claim is judged under both
+    stiffness models (:func:`coatgear.report.claims.merge_model_verdicts`) and the FE section
+    compares the coating's effect under the two (:mod:`coatgear.report.models`).
     """
     from ..report.claims import claims_from_summary
     from ..report.html import provenance_info, render_report
@@ -81,6 +86,14 @@ def run_report(summary_path: str | Path, figures: Sequence[tuple[str, str]], swe
     summary, _ = io.read_table(summary_path)
     claims = claims_from_summary(summary, ref["name"], ref["series"], ref["support_stiffness_N_per_m"],
                                  ref["friction_coefficient"])
+    fe_twins = None
+    if fe_summary is not None:
+        from ..report.claims import merge_model_verdicts
+
+        fe_ref = as_params(fe_reference)
+        fe_twins = io.read_table(fe_summary)[0]
+        claims = merge_model_verdicts(claims, claims_from_summary(
+            fe_twins, fe_ref["name"], fe_ref["series"], ref["support_stiffness_N_per_m"], ref["friction_coefficient"]))
     io.write_table(claims, claims_path, {"stage": "report", "reference_case": ref["name"]})
     counts = claims["verdict"].value_counts().sort_index()
     logger.info("  verdicts: " + ", ".join(f"{v} {n}" for v, n in counts.items()))
@@ -99,6 +112,12 @@ def run_report(summary_path: str | Path, figures: Sequence[tuple[str, str]], swe
 
         fe_pngs = [(title, Path(png).read_bytes()) for png, title in fe_figures]
         fe_section = fe_validation_html(io.read_table(fe_comparison)[0], fe_pngs)
+        if fe_twins is not None:
+            from ..report.models import model_effects, model_effects_html
+
+            effects = model_effects(summary, ref["series"]["cases"], ref["name"], fe_twins,
+                                    fe_ref["series"]["cases"], fe_ref["name"])
+            fe_section += "\n" + model_effects_html(effects)
     stress_section = None
     if stresses:
         from ..report.stresses import stresses_html
