@@ -8,13 +8,13 @@ docs/stresses.md: x along the surface, z the depth, tension positive).
 
 Method (why each choice, briefly):
 
-* **Mesh** (gmsh, through :mod:`.mesh`'s quiet session): a rectangle |x| ≤ W, 0 ≤ z ≤ D (W = D = 60a by
+* **Mesh** (gmsh, through :mod:`.mesh`'s quiet session): a rectangle |x| ≤ W, 0 ≤ z ≤ D (W = D = 480a by
   default) with the interface z = t as a mesh line, so every triangle lies in one material and the
   stress is evaluated on each side in its own material.  gmsh rather than skfem's uniform refinement:
   its background size fields grade the mesh from a fraction of min(a, t) in a box around the contact
-  (|x| ≤ 2.5a, z ≤ t + 1.2a), and from a/200 at the contact edges x = ±a (where p has its square-root
-  edge), linearly (growth 0.25) to W/6 at the far boundary; uniform refinement would need ~10⁷
-  elements for the same resolution.  Nodes sit at x = ±a, so no element straddles the load's edge.
+  (:func:`mesh_layered_halfplane`), and from 10⁻⁴ of that at the contact edges x = ±a (where p has its
+  square-root edge), linearly (growth 0.25) to W/6 at the far boundary; uniform refinement could not
+  reach these sizes at all.  Nodes sit at x = ±a, so no element straddles the load's edge.
   The mesh is made in units of a and scaled afterwards (gmsh's absolute tolerances).
 * **Elements**: P2 triangles (scikit-fem), plane strain, per-material Lamé constants (:mod:`.assemble`).
 * **Load**: the surface tractions (q, p) integrated on the boundary facets (:func:`.assemble.facet_traction_operator`,
@@ -22,10 +22,11 @@ Method (why each choice, briefly):
 * **Far boundary**: the bottom and the sides are given the displacement of Flamant's point force
   (P, Q) = (π a p0/2, μ π a p0/2) on a homogeneous substrate half-plane (Johnson 1985 §2.2, derived in
   :func:`flamant_displacement`).  A clamped bottom would leave an error of the order of the Flamant
-  displacement itself, i.e. a stress error ~ P/W (≈ 1 % of p0 at W = 60a); with the Flamant field the
-  truncation error is that of the neglected far-field terms, the load's quadrupole (a/W)² and the
-  layer's correction (∝ t/r² in stress), ~ 1e-4 p0 near the contact at W = 60a (measured by
-  :func:`truncation_check`: docs/stresses.md).
+  displacement itself: a stress error falling only like 1/W (E_c/E_s = 3, t/a = 2: the surface tension
+  0.073 p0 at W = 60a and 0.055 p0 at 240a against the analytic 0.048 p0).  With the Flamant field the
+  truncation error is that of the neglected far-field terms, the load's quadrupole (a/W)² and the layer's
+  correction (∝ t/r² in stress; Burmister's layer acts as a stiffened surface): there 0.0458 p0 at 60a,
+  0.04766 p0 at 480a (:data:`DOMAIN_A`, :func:`truncation_check`, docs/stresses.md).
 * **Stress recovery**: the P2 displacement has a piecewise-linear gradient, so the stress of each
   triangle is the linear interpolant of its values at its three vertices (evaluated exactly there).  A
   peak is taken over mesh vertices, each vertex's stress averaged over the triangles of *one* material
@@ -93,8 +94,20 @@ def flamant_displacement(x_m, z_m, P_N_per_m, Q_N_per_m, E_Pa, nu):
 
 # --------------------------------------------------------------------------- mesh
 
+#: half-width and depth of the domain (units of a).  With the Flamant far field the truncation error falls
+#: like ≈ W^-1.8: the most sensitive peak (the surface tension of E_c/E_s = 3, t/a = 2, at x ≈ −5a) moves
+#: by 1.4e-3, 3.9e-4, 1.1e-4 p0 from W = 60a to 120a, 240a, 480a (:func:`truncation_check`,
+#: docs/stresses.md); the graded mesh makes the size nearly free (the same cost within 10 %)
+DOMAIN_A = 480.0
 #: contact-box size over contact-edge size
 EDGE_RATIO = 1.0e4
+#: half-width of the contact box (units of a): the surface and interface peaks are searched on |x| ≤ 3a
+X_BOX = 3.25
+#: half-width (units of a) of the surface window of the surface-tension peak, and of the zone meshed at 2h
+#: along the surface for it: a stiff, thick layer's largest tension lies outside the pipeline's ±3a
+#: (E_c/E_s = 3, t/a = 2: at x ≈ −5.1a; docs/stresses.md)
+SURFACE_WINDOW_A = 6.0
+X_SURFACE = SURFACE_WINDOW_A + 0.5
 
 
 def _sizes(t_over_a, size_scale, edge_ratio):
@@ -104,14 +117,16 @@ def _sizes(t_over_a, size_scale, edge_ratio):
     return h_c, h_c / edge_ratio
 
 
-def mesh_layered_halfplane(t_over_a: float | None, size_scale: float = 1.0, width_a: float = 60.0,
-                           depth_a: float = 60.0, growth: float = 0.25, edge_ratio: float = EDGE_RATIO) -> TriMesh:
+def mesh_layered_halfplane(t_over_a: float | None, size_scale: float = 1.0, width_a: float = DOMAIN_A,
+                           depth_a: float = DOMAIN_A, growth: float = 0.25, edge_ratio: float = EDGE_RATIO) -> TriMesh:
     """gmsh mesh of |x| ≤ W, 0 ≤ z ≤ D in units of a (x = ξ, z = ζ), layer 0 ≤ z ≤ t (None: homogeneous).
 
-    Sizes (units of a) at ``size_scale`` = 1: h = min(1/20, (t/a)/4) in the box |x| ≤ 2.5, z ≤ t/a + 1.2;
-    h/10 within 2h of the contact edges (±1, 0); h/2 + growth·d along the layer outside the box, so the
-    strip stays several elements long per t; growing linearly (``growth``) to W/6.  ``size_scale`` = ½ is
-    the 2× refinement.
+    Sizes (units of a) at ``size_scale`` = 1: h = min(1/20, (t/a)/4) in the box |x| ≤ 3.25, z ≤ t/a + 1.2;
+    2h in |x| ≤ 6.5, z ≤ t/a + 1 (the surface window); h/``edge_ratio`` (h/10⁴) within 2h/``edge_ratio``
+    of the contact edges (±1, 0), where p has its square-root edge and σ_x its cusp (the surface tension
+    of a homogeneous body converges like √h there: 9 % low at h/10, 1 % at h/10³, 0.3 % at h/10⁴);
+    in the layer strip outside these boxes (t/a)/2, growing along it up to 10 t/a (the stress there is
+    small and smooth); every size growing linearly with the distance (``growth``) up to W/6.  ``size_scale`` = ½ is the 2× refinement.
     """
     lam = None if t_over_a is None else float(t_over_a)
     if lam is not None and not (lam > 0 and np.isfinite(lam)):
@@ -145,10 +160,15 @@ def mesh_layered_halfplane(t_over_a: float | None, size_scale: float = 1.0, widt
             geo.synchronize()
             f = gmsh.model.mesh.field
             box = f.add("Box")
-            for k, v in (("VIn", h_c), ("VOut", h_far), ("XMin", -2.5), ("XMax", 2.5), ("YMin", -1.0),
+            for k, v in (("VIn", h_c), ("VOut", h_far), ("XMin", -X_BOX), ("XMax", X_BOX), ("YMin", -1.0),
                          ("YMax", z_box), ("ZMin", -1.0), ("ZMax", 1.0), ("Thickness", (h_far - h_c) / growth)):
                 f.setNumber(box, k, v)
-            fields = [box]
+            # the surface out to the wider surface window (a stiff, thick layer's tension lies beyond 3a)
+            box2 = f.add("Box")
+            for k, v in (("VIn", 2 * h_c), ("VOut", h_far), ("XMin", -X_SURFACE), ("XMax", X_SURFACE), ("YMin", -1.0),
+                         ("YMax", z_box - 0.2), ("ZMin", -1.0), ("ZMax", 1.0), ("Thickness", (h_far - 2 * h_c) / growth)):
+                f.setNumber(box2, k, v)
+            fields = [box, box2]
             d = f.add("Distance")
             f.setNumbers(d, "PointsList", edge_pts)
             th = f.add("Threshold")
@@ -157,17 +177,15 @@ def mesh_layered_halfplane(t_over_a: float | None, size_scale: float = 1.0, widt
                 f.setNumber(th, k, v)
             fields.append(th)
             if interface:
-                # the strip away from the contact: elements ~ t/2 along it (a thin strip of long triangles
-                # would carry the layer's membrane force badly), growing away from it
+                # the strip outside the boxes: ~t/2 next to them, then longer along x (up to 10 t: the stress
+                # there is small and smooth, but a strip of needle triangles would misrepresent its membrane
+                # stiffness), and growing with the depth below it like the other fields
                 h_l = 0.5 * lam * size_scale
-                dl = f.add("Distance")
-                f.setNumbers(dl, "CurvesList", interface + top_lines)
-                f.setNumber(dl, "Sampling", int(4 * 2 * W / h_l) + 10)
-                tl = f.add("Threshold")
-                for k, v in (("InField", dl), ("SizeMin", h_l), ("SizeMax", h_far), ("DistMin", lam),
-                             ("DistMax", lam + (h_far - h_l) / growth)):
-                    f.setNumber(tl, k, v)
-                fields.append(tl)
+                cap = max(10.0 * lam * size_scale, h_l)
+                me = f.add("MathEval")
+                f.setString(me, "F", f"Min(Max({h_l!r} + {growth!r}*(Fabs(x) - {X_SURFACE!r}), {h_l!r}), {cap!r})"
+                                     f" + {growth!r}*Max(y - {lam!r}, 0)")
+                fields.append(me)
             fmin = f.add("Min")
             f.setNumbers(fmin, "FieldsList", fields)
             f.setAsBackgroundMesh(fmin)
@@ -220,7 +238,7 @@ class LayeredFESolution:
 
 def solve_layered_halfplane(a_m: float, p0_Pa: float, mu: float, E_s_Pa: float, nu_s: float, E_c_Pa: float | None = None,
                             nu_c: float | None = None, t_m: float | None = None, size_scale: float = 1.0,
-                            width_a: float = 60.0, depth_a: float = 60.0, far_field: str = "flamant",
+                            width_a: float = DOMAIN_A, depth_a: float = DOMAIN_A, far_field: str = "flamant",
                             edge_ratio: float = EDGE_RATIO) -> LayeredFESolution:
     """P2 plane-strain FE solution of the coated (``t_m`` None: homogeneous) half-plane under the Hertz load.
 
@@ -341,7 +359,8 @@ def fe_peaks(sol: LayeredFESolution) -> dict:
       sign); ``interface_shear_layer``/``_substrate`` are the one-sided values;
     * ``layer_von_mises``: max von Mises over the layer's vertices (0 ≤ z ≤ t), |x| ≤ 2a (the window of
       :func:`~coatgear.stiffness.contact_stress.peak_von_mises`), layer-side values at the interface;
-    * ``surface_tension``: max σ_x on z = 0, |x| ≤ 3a (the window of ``surface_tensile_max``).
+    * ``surface_tension``: max σ_x on z = 0, |x| ≤ 6a (:data:`SURFACE_WINDOW_A`; ``surface_tensile_max``
+      and the pipeline search ±3a, which misses the tension of a stiff, thick layer).
 
     A homogeneous solution (t None) gives ``surface_tension`` and, as ``von_mises``/``max_shear``, the
     peaks over the whole body within |x| ≤ 2a, z ≤ 3a.
@@ -349,7 +368,7 @@ def fe_peaks(sol: LayeredFESolution) -> dict:
     a, t = sol.a_m, sol.t_m
     out = {}
     top = LAYER if t is not None else SUBSTRATE
-    out["surface_tension"] = fe_peak(sol, "sigma_x_Pa", [top], (-3.0, 3.0), (0.0, 0.0))
+    out["surface_tension"] = fe_peak(sol, "sigma_x_Pa", [top], (-SURFACE_WINDOW_A, SURFACE_WINDOW_A), (0.0, 0.0))
     if t is None:
         out["von_mises"] = fe_peak(sol, "von_mises_Pa", [SUBSTRATE], (-2.0, 2.0), (0.0, 3 * a))
         out["max_shear"] = fe_peak(sol, "max_shear_Pa", [SUBSTRATE], (-2.0, 2.0), (0.0, 3 * a))
@@ -374,7 +393,8 @@ def fe_peaks(sol: LayeredFESolution) -> dict:
 def analytic_peaks(a_m, p0_Pa, mu, E_s_Pa, nu_s, E_c_Pa, nu_c, t_m, refine=1) -> dict:
     """The same peaks from the Fourier solution (:mod:`coatgear.stiffness.contact_stress`), searched finely:
     interface |τ_xz| on 2401 points of [−3a, 3a] refined once around its maximum; layer von Mises by
-    ``peak_von_mises`` (81 × 41 then 41 × 41 points); surface σ_x by ``surface_tensile_max``.
+    ``peak_von_mises`` (81 × 41 then 41 × 41 points); surface σ_x by ``surface_tensile_max`` on |x| ≤ 6a
+    (spacing a/200, refined once).
     ``refine`` doubles (…) the quadrature nodes of the interface line (a check of the transform)."""
     args = (a_m, p0_Pa, mu, E_s_Pa, nu_s, E_c_Pa, nu_c, t_m)
     x = np.linspace(-3 * a_m, 3 * a_m, 2401)
@@ -385,20 +405,21 @@ def analytic_peaks(a_m, p0_Pa, mu, E_s_Pa, nu_s, E_c_Pa, nu_c, t_m, refine=1) ->
     j = int(np.argmax(np.abs(txzf)))
     shear = (float(abs(txzf[j])), float(xf[j]), float(t_m))
     vm = peak_von_mises(*args)["layer"]
-    st = surface_tensile_max(*args)
+    st = surface_tensile_max(*args, n=int(400 * SURFACE_WINDOW_A) + 1, x_range_a=SURFACE_WINDOW_A)
     return {"interface_shear": shear, "layer_von_mises": vm, "surface_tension": (st[0], st[1], 0.0)}
 
 
 def compare_layered(E_ratio: float, t_over_a: float, mu: float, E_s_Pa: float = 210e9, nu_s: float = 0.3,
-                    nu_c: float = 0.3, size_scale: float = 1.0, refine: bool = True, width_a: float = 60.0) -> dict:
+                    nu_c: float = 0.3, size_scale: float = 1.0, refine: bool = True, width_a: float = DOMAIN_A) -> dict:
     """Analytic (Fourier transform) against FE for E_c/E_s = ``E_ratio``, t/a, μ; values in units of p0.
 
     Returns {quantity: {"analytic", "fe", "fe_uncertainty", "difference_pct", "x_over_a_analytic",
     "x_over_a_fe", "z_over_a_fe"}} for the quantities of :data:`PEAK_QUANTITIES`, plus "fe_dofs", "wall_s",
-    "cpu_s".  "fe" is the solution at ``size_scale``; with ``refine`` a second solution at half the element
-    sizes gives "fe_uncertainty" = |f_h − f_h/2| (the FE's own discretisation uncertainty; "fe" stays the
-    coarser value, so the uncertainty is an estimate of its error, not of a better one) and "fe_refined".
-    The difference is 100 (FE − analytic)/analytic.  Units: a = 100 µm, p0 = 1 GPa (the field scales
+    "cpu_s".  Without ``refine``, "fe" is the solution at ``size_scale`` (h).  With ``refine``, a second
+    solution at half the element sizes (h/2, about three times the unknowns) is "fe", the first is
+    "fe_coarse", and "fe_uncertainty" = |f_h − f_h/2| is the FE's own discretisation uncertainty (an upper
+    estimate of f_h/2's error where the error falls at least linearly with h).  The difference is
+    100 (FE − analytic)/analytic.  Units: a = 100 µm, p0 = 1 GPa (the field scales
     with both: only the ratios enter).
     """
     a, p0 = 1e-4, 1e9
@@ -414,12 +435,12 @@ def compare_layered(E_ratio: float, t_over_a: float, mu: float, E_s_Pa: float = 
     pk = [fe_peaks(s) for s in sols]
     out = {}
     for q in PEAK_QUANTITIES:
-        fe = pk[0][q][0] / p0
-        row = {"analytic": an[q][0] / p0, "fe": fe, "x_over_a_analytic": an[q][1] / a, "x_over_a_fe": pk[0][q][1] / a,
-               "z_over_a_fe": pk[0][q][2] / a}
+        fe = pk[-1][q][0] / p0
+        row = {"analytic": an[q][0] / p0, "fe": fe, "x_over_a_analytic": an[q][1] / a,
+               "x_over_a_fe": pk[-1][q][1] / a, "z_over_a_fe": pk[-1][q][2] / a}
         if refine:
-            row["fe_refined"] = pk[1][q][0] / p0
-            row["fe_uncertainty"] = abs(fe - row["fe_refined"])
+            row["fe_coarse"] = pk[0][q][0] / p0
+            row["fe_uncertainty"] = abs(row["fe_coarse"] - fe)
         row["difference_pct"] = 100.0 * (fe - row["analytic"]) / row["analytic"]
         out[q] = row
     for side in ("layer", "substrate"):
@@ -427,4 +448,18 @@ def compare_layered(E_ratio: float, t_over_a: float, mu: float, E_s_Pa: float = 
     out["fe_dofs"] = [s.n_dofs for s in sols]
     out["wall_s"] = time.perf_counter() - w0
     out["cpu_s"] = time.process_time() - c0
+    return out
+
+
+def truncation_check(E_ratio: float, t_over_a: float, mu: float, widths_a=(40.0, 80.0), far_field: str = "flamant",
+                     E_s_Pa: float = 210e9, nu_s: float = 0.3, nu_c: float = 0.3, size_scale: float = 1.0) -> dict:
+    """The FE peaks (units of p0) on square domains of the given half-widths (= depths), same element sizes
+    near the contact: the change between them measures the truncation of the far boundary.
+    Returns {width_a: {quantity: value}}."""
+    a, p0 = 1e-4, 1e9
+    out = {}
+    for w in widths_a:
+        s = solve_layered_halfplane(a, p0, mu, E_s_Pa, nu_s, E_ratio * E_s_Pa, nu_c, t_over_a * a,
+                                    size_scale=size_scale, width_a=w, depth_a=w, far_field=far_field)
+        out[float(w)] = {q: v[0] / p0 for q, v in fe_peaks(s).items() if q in PEAK_QUANTITIES}
     return out
