@@ -53,7 +53,8 @@ def main() -> None:
         cells = []
         for q in PEAK_QUANTITIES:
             v = r[q]
-            cells.append(f"{v['analytic']:.4f} / {v['fe']:.4f} ± {v['fe_uncertainty']:.4f} ({v['difference_pct']:+.2f} %)")
+            cells.append(f"{v['analytic']:.4f} / {v['fe']:.4f} ± {v['fe_uncertainty']:.4f} "
+                         f"({v['difference_pct']:+.2f} %)")
             worst = max(worst, abs(v["difference_pct"]))
         print(f"| {e:g} | {t:g} | " + " | ".join(cells) + f" | {r['fe_dofs'][0]:,} / {r['fe_dofs'][1]:,} |", flush=True)
         timing.append((e, t, r["wall_s"], r["cpu_s"]))

@@ -34,7 +34,8 @@ def test_flamant_displacement_differentiates_to_the_flamant_stress():
         exx, ezz, gxz = dx[0], dz[1], dz[0] + dx[1]
         fe = np.array([lam * (exx + ezz) + 2 * mu * exx, lam * (exx + ezz) + 2 * mu * ezz, mu * gxz])
         r4 = (x * x + z * z) ** 2
-        ref = -(2 / np.pi) * np.array([P * x * x * z + Q * x**3, P * z**3 + Q * x * z * z, P * x * z * z + Q * x * x * z]) / r4
+        ref = -(2 / np.pi) * np.array([P * x * x * z + Q * x**3, P * z**3 + Q * x * z * z,
+                                       P * x * z * z + Q * x * x * z]) / r4
         np.testing.assert_allclose(fe, ref, rtol=1e-6)
     # the surface settlement of Johnson Eq. 2.19b: u_z = −2(1−ν²)P/(πE) ln|x| + C
     xs = np.array([0.5, 2.0])

@@ -45,9 +45,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..contact_stress import derived_stresses, interface_stresses, layered_stress_grid, mcewen_stress
+from ..contact_stress import derived_stresses, interface_stresses
 from ..contact_stress import peak_von_mises, surface_tensile_max
-from .assemble import lame_parameters
+from .assemble import ElasticBody, facet_traction_operator, lame_parameters
 from .mesh import LAYER, SUBSTRATE, TriMesh, _extract, _set_mesh_options, quiet_gmsh
 from .settings import FEModelError
 
@@ -126,7 +126,8 @@ def mesh_layered_halfplane(t_over_a: float | None, size_scale: float = 1.0, widt
     of the contact edges (±1, 0), where p has its square-root edge and σ_x its cusp (the surface tension
     of a homogeneous body converges like √h there: 9 % low at h/10, 1 % at h/10³, 0.3 % at h/10⁴);
     in the layer strip outside these boxes (t/a)/2, growing along it up to 10 t/a (the stress there is
-    small and smooth); every size growing linearly with the distance (``growth``) up to W/6.  ``size_scale`` = ½ is the 2× refinement.
+    small and smooth); every size growing linearly with the distance (``growth``) up to W/6.
+    ``size_scale`` = ½ is the 2× refinement.
     """
     lam = None if t_over_a is None else float(t_over_a)
     if lam is not None and not (lam > 0 and np.isfinite(lam)):
@@ -165,8 +166,9 @@ def mesh_layered_halfplane(t_over_a: float | None, size_scale: float = 1.0, widt
                 f.setNumber(box, k, v)
             # the surface out to the wider surface window (a stiff, thick layer's tension lies beyond 3a)
             box2 = f.add("Box")
-            for k, v in (("VIn", 2 * h_c), ("VOut", h_far), ("XMin", -X_SURFACE), ("XMax", X_SURFACE), ("YMin", -1.0),
-                         ("YMax", z_box - 0.2), ("ZMin", -1.0), ("ZMax", 1.0), ("Thickness", (h_far - 2 * h_c) / growth)):
+            for k, v in (("VIn", 2 * h_c), ("VOut", h_far), ("XMin", -X_SURFACE), ("XMax", X_SURFACE),
+                         ("YMin", -1.0), ("YMax", z_box - 0.2), ("ZMin", -1.0), ("ZMax", 1.0),
+                         ("Thickness", (h_far - 2 * h_c) / growth)):
                 f.setNumber(box2, k, v)
             fields = [box, box2]
             d = f.add("Distance")
@@ -236,10 +238,10 @@ class LayeredFESolution:
             return acc / cnt, cnt
 
 
-def solve_layered_halfplane(a_m: float, p0_Pa: float, mu: float, E_s_Pa: float, nu_s: float, E_c_Pa: float | None = None,
-                            nu_c: float | None = None, t_m: float | None = None, size_scale: float = 1.0,
-                            width_a: float = DOMAIN_A, depth_a: float = DOMAIN_A, far_field: str = "flamant",
-                            edge_ratio: float = EDGE_RATIO) -> LayeredFESolution:
+def solve_layered_halfplane(a_m: float, p0_Pa: float, mu: float, E_s_Pa: float, nu_s: float,
+                            E_c_Pa: float | None = None, nu_c: float | None = None, t_m: float | None = None,
+                            size_scale: float = 1.0, width_a: float = DOMAIN_A, depth_a: float = DOMAIN_A,
+                            far_field: str = "flamant", edge_ratio: float = EDGE_RATIO) -> LayeredFESolution:
     """P2 plane-strain FE solution of the coated (``t_m`` None: homogeneous) half-plane under the Hertz load.
 
     ``far_field``: "flamant" (the bottom and sides take Flamant's displacement, module docstring) or
@@ -251,6 +253,8 @@ def solve_layered_halfplane(a_m: float, p0_Pa: float, mu: float, E_s_Pa: float, 
 
     if not (np.isfinite(a_m) and a_m > 0):
         raise FEModelError(f"contact half-width must be positive, got {a_m!r}")
+    if far_field not in ("flamant", "clamped"):
+        raise ValueError(f"far_field must be 'flamant' or 'clamped', got {far_field!r}")
     w0, c0 = time.perf_counter(), time.process_time()
     lam = None if t_m is None else float(t_m / a_m)
     tm = mesh_layered_halfplane(lam, size_scale, width_a, depth_a, edge_ratio=edge_ratio)
@@ -267,9 +271,8 @@ def solve_layered_halfplane(a_m: float, p0_Pa: float, mu: float, E_s_Pa: float, 
         sub = Basis(mesh, elem, intorder=2, elements=np.flatnonzero(tm.material == mat_id))
         Ki = asm(linear_elasticity(lame, shear), sub)
         K = Ki if K is None else K + Ki
-    # surface load: traction (q, p) on the facets of z = 0 under the contact
-    from .assemble import ElasticBody, facet_traction_operator
-
+    # surface load: traction (q, p) on the facets of z = 0 under the contact (the operator needs only the
+    # mesh and basis of an ElasticBody)
     body = ElasticBody(mesh, basis, np.arange(K.shape[0]), None, int(K.shape[0]), int(tm.n_elements))
     bf = mesh.boundary_facets()
     fp = mesh.p[:, mesh.facets[:, bf]]
@@ -292,8 +295,6 @@ def solve_layered_halfplane(a_m: float, p0_Pa: float, mu: float, E_s_Pa: float, 
         xy = basis.doflocs[:, far]
         ux, uz = flamant_displacement(xy[0], xy[1], P, mu * P, E_s_Pa, nu_s)
         u[far] = np.where(comp[far] == 0, ux, uz)
-    elif far_field != "clamped":
-        raise ValueError(f"far_field must be 'flamant' or 'clamped', got {far_field!r}")
     free = np.setdiff1d(np.arange(K.shape[0]), far)
     K = K.tocsr()
     rhs = F[free] - K[free][:, far] @ u[far]
