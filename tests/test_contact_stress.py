@@ -290,3 +290,16 @@ def test_same_system_as_coating_module(mat):
     uzc = _airy_rows(+1.0, ncp, Ecp, -tau)[3]
     R = (np.sum(uza * c[:, 0:2], -1) + np.sum(uzc * c[:, 2:4], -1)) * Es / (1 - ns**2) / 2.0
     assert np.allclose(R, layered_surface_ratio(tau, *mat), rtol=1e-9, atol=0)
+
+
+def test_the_surface_tension_of_a_stiff_thick_layer_beyond_the_contact_is_found():
+    """E_c/E_s = 3, t/a = 2, μ = 0.1: the largest surface σ_x is 0.0477 p0 at x ≈ −5.06a (FE of the coated
+    half-plane, docs/stresses.md, *Against FE*); a fixed ±3a window returned a compression (−0.0005 p0)."""
+    from coatgear.stiffness.flank_stresses import normalized_peaks
+
+    s, x = surface_tensile_max(1.0, 1.0, 0.1, 210e9, 0.3, 630e9, 0.3, 2.0)
+    assert s == pytest.approx(0.0477, abs=3e-4) and x == pytest.approx(-5.06, abs=0.05)
+    narrow, _ = surface_tensile_max(1.0, 1.0, 0.1, 210e9, 0.3, 630e9, 0.3, 2.0, x_range_a=3.0)
+    assert narrow < 0.0  # the old window's edge value: what the wider window fixes
+    peaks = normalized_peaks(2.0, 0.1, 210e9, 0.3, 630e9, 0.3)
+    assert peaks["surf_sx"] == pytest.approx(s, rel=2e-3) and peaks["surf_x"] == pytest.approx(x, abs=0.05)

@@ -49,6 +49,8 @@ __all__ = [
     "layered_stress_grid",
     "interface_stresses",
     "surface_tensile_max",
+    "surface_window_a",
+    "surface_line",
     "peak_von_mises",
     "peak_max_shear",
     "hertz_line_contact",
@@ -309,17 +311,41 @@ def interface_stresses(x_m, a_m, p0_Pa, mu, E_s, nu_s, E_c, nu_c, t_m, refine=1)
     return g.sigma_z_Pa[0], g.tau_xz_Pa[0]
 
 
-def surface_tensile_max(a_m, p0_Pa, mu, E_s, nu_s, E_c, nu_c, t_m, n=1201, x_range_a=3.0):
-    """Maximum surface σ_x (tension near the trailing edge x ≈ −a) and its x; returns (σ_x_max_Pa, x_m).
+def surface_window_a(t_over_a: float) -> float:
+    """Half-width, in units of a, of the surface window where the largest σ_x is sought: 3 + 3 t/a.
 
-    A grid on [−x_range_a·a, x_range_a·a] (n odd: it contains x = ±a, where the homogeneous field has
-    its cusp), refined once around the maximum.  Without friction the (small) tension of a stiff layer
-    lies outside the contact and may sit at the window's edge: widen ``x_range_a`` then.
+    A stiff, thick layer bends: its largest surface tension lies outside the contact, farther out the
+    thicker the layer (E_c/E_s = 3, t/a = 2: at −5.1a; E_c/E_s = 2, μ = 0.05, t/a = 2.2–3: at −5.3a to
+    −7.1a; found against an FE solution, docs/stresses.md), so a fixed ±3a window missed it.
     """
-    x = np.linspace(-x_range_a * a_m, x_range_a * a_m, n)
+    return 3.0 + 3.0 * float(t_over_a)
+
+
+def surface_line(x_range_a: float, n_inner: int = 241, outer_step_a: float = 0.05):
+    """Surface points in units of a: ``n_inner`` even points on [−3, 3] (odd: x = ±1, the Hertz edges,
+    are on it) and steps of ``outer_step_a`` beyond, out to ±``x_range_a``; sorted."""
+    inner = np.linspace(-3.0, 3.0, n_inner)
+    if x_range_a <= 3.0:
+        return inner
+    n_out = int(np.ceil((x_range_a - 3.0) / outer_step_a))
+    outer = np.linspace(3.0, x_range_a, n_out + 1)[1:]
+    return np.concatenate([-outer[::-1], inner, outer])
+
+
+def surface_tensile_max(a_m, p0_Pa, mu, E_s, nu_s, E_c, nu_c, t_m, n=1201, x_range_a=None):
+    """Maximum surface σ_x (tension near the trailing edge x ≈ −a, or beyond the contact over a stiff,
+    thick layer) and its x; returns (σ_x_max_Pa, x_m).
+
+    ``n`` odd points on [−3a, 3a] (they contain x = ±a, where the homogeneous field has its cusp) and
+    steps of a/20 beyond, out to ±``x_range_a``·a (default :func:`surface_window_a`), refined once
+    around the maximum.
+    """
+    if x_range_a is None:
+        x_range_a = surface_window_a(t_m / a_m)
+    x = a_m * surface_line(x_range_a, n)
     sx = layered_stress_grid(x, [0.0], a_m, p0_Pa, mu, E_s, nu_s, E_c, nu_c, t_m).sigma_x_Pa[0]
     i = int(np.argmax(sx))
-    dx = x[1] - x[0]
+    dx = max(np.diff(x[max(i - 1, 0):i + 2]))
     xf = np.linspace(x[i] - dx, x[i] + dx, 201)
     sxf = layered_stress_grid(xf, [0.0], a_m, p0_Pa, mu, E_s, nu_s, E_c, nu_c, t_m).sigma_x_Pa[0]
     j = int(np.argmax(sxf))

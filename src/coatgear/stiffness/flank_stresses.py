@@ -40,7 +40,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .contact_stress import interface_stresses, layered_stress_grid, mcewen_stress
+from .contact_stress import interface_stresses, layered_stress_grid, mcewen_stress, surface_line, surface_window_a
 
 __all__ = ["normalized_peaks", "flank_peaks_table", "case_flank_stresses", "sweep_flank_peaks", "dynamic_force_by_phase",
            "stress_field", "worst_row", "safety_factors", "summarize", "PEAK_KEYS"]
@@ -102,11 +102,12 @@ def normalized_peaks(lam, mu, E_s, nu_s, E_c, nu_c, interface_only=False):
         v2 = layered_stress_grid(x2, z2, *args).von_mises_Pa
         jz, _ = np.unravel_index(np.argmax(v2), v2.shape)
         found.append((float(v2.max()), float(z2[jz])))
-    xs = np.linspace(-3.0, 3.0, N_LINE)
+    # the surface out to surface_window_a(t/a): a stiff, thick layer's tension lies beyond the contact
+    xs = surface_line(surface_window_a(lam), N_LINE)
     line = layered_stress_grid(xs, [0.0, lam], *args)
     sx, sz, txz = line.sigma_x_Pa[0], line.sigma_z_Pa[1], line.tau_xz_Pa[1]
     i = int(np.argmax(sx))
-    dxs = xs[1] - xs[0]
+    dxs = max(np.diff(xs[max(i - 1, 0):i + 2]))
     xf = np.linspace(xs[i] - dxs, xs[i] + dxs, 41)
     sxf = layered_stress_grid(xf, [0.0], *args).sigma_x_Pa[0]
     j = int(np.argmax(sxf))
