@@ -66,7 +66,7 @@ def minimal_dp5(p, curve, y0, n_periods, out_counters):
         mid = 0.5 * (prev + bps[ib])
         nper = period if mid >= 0.0 else period - 1.0
         in1, lam0, lam1 = K.branch_at(p, mid - np.floor(mid))
-        K.rhs(t, y, p, curve, None, nper, in1, lam0, lam1, mode, work, k, 0)
+        K.rhs(t, y, p, curve, None, None, nper, in1, lam0, lam1, mode, work, k, 0)
         n_rhs += 1
         while True:
             hit = False
@@ -74,7 +74,7 @@ def minimal_dp5(p, curve, y0, n_periods, out_counters):
             if t + h >= t_bp - 1e-14 * t_mesh:
                 h = t_bp - t
                 hit = True
-            err = dp_step(w_stage, None, t, y, h, k, p, curve, None, nper, in1, lam0, lam1, mode, n, k, y_new, ytmp,
+            err = dp_step(w_stage, None, t, y, h, k, p, curve, None, None, nper, in1, lam0, lam1, mode, n, k, y_new, ytmp,
                           work, bvec, bvec)
             n_rhs += 6
             if err > 1.0:
@@ -93,7 +93,7 @@ def minimal_dp5(p, curve, y0, n_periods, out_counters):
             t = t_new
             if mode_new != mode:
                 mode = mode_new
-                K.rhs(t, y, p, curve, None, nper, in1, lam0, lam1, mode, work, k, 0)
+                K.rhs(t, y, p, curve, None, None, nper, in1, lam0, lam1, mode, work, k, 0)
                 n_rhs += 1
             else:
                 for i in range(n):

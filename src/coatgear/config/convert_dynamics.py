@@ -16,10 +16,15 @@ def dynamics_params(operating: dict, dyn: dict, gear_pair: dict | None = None):
 
     mesh_model = dyn.get("mesh_model", "paper")
     extra = {}
+    if dyn.get("friction") is not None:  # a lubricated model, as the planner resolved it (convert_friction)
+        from .convert_friction import friction_settings
+
+        extra = {"friction": friction_settings(dyn, coated=True),
+                 "contact_modulus_Pa": dyn["friction"]["contact_modulus_GPa"] * 1e9}
     if mesh_model == "per_pair":
         from .convert_modifications import pair_modifications
 
-        extra = {"mesh_model": mesh_model, "per_pair_sine_ste": bool(dyn.get("per_pair_sine_ste", False)),
+        extra = {**extra, "mesh_model": mesh_model, "per_pair_sine_ste": bool(dyn.get("per_pair_sine_ste", False)),
                  "modifications": pair_modifications(gear_pair or {})}
     return DynamicsParams(**extra,
         mass_pinion_kg=dyn["mass_pinion_kg"], mass_gear_kg=dyn["mass_gear_kg"],

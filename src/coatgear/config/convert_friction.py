@@ -1,10 +1,12 @@
-"""The ``dynamics.friction`` section: its plan-time checks and its conversion to SI.
+"""The ``dynamics.friction`` section: its plan-time checks, its resolution and its conversion to SI.
 
-Kept apart from :mod:`.convert_dynamics` on purpose: no stage imports this module yet, so
-adding it rekeys no stage (the dynamics kernel does not evaluate the lubricated models yet,
-issue #21). :func:`friction_problems` is what the planner refuses; :func:`is_default_physics`
-says when a written friction block is today's constant μ, which the planner then drops from
-the case so that writing ``friction: {model: constant}`` shares the results of not writing it.
+:func:`friction_problems` is what the planner refuses; :func:`resolve_friction` turns a case's
+checked block into what the dynamics stage needs, or nothing: a block that computes today's
+constant μ is dropped (writing ``friction: {model: constant}`` shares the results of not
+writing it), a constant model with a coating factor on a coated pair becomes that pair's
+``friction_coefficient``, and a lubricated model gets the coating factor that applies (none
+on an uncoated pair) and the flanks' contact modulus E* from the substrate. The stage then
+converts it with :func:`friction_settings` (mPa s → Pa s, µm → m, once).
 """
 
 from __future__ import annotations
@@ -35,12 +37,13 @@ def is_default_physics(friction: dict | None, coated: bool) -> bool:
     return friction.get("model") == "constant" and (not coated or coating_factor(friction) == 1.0)
 
 
-def friction_problems(where: str, friction: dict | None, coated: bool, mu0: float) -> list[str]:
+def friction_problems(where: str, friction: dict | None, coated: bool, mu0: float,
+                      mesh_model: str = "paper") -> list[str]:
     """Plan-time problems of a case's validated ``dynamics.friction`` (*where*: its config path).
 
-    A parameter the selected model needs and does not have is named by its path; then, in this
-    version, anything but today's constant μ is refused, saying so, rather than silently computed
-    with the constant μ the kernel still uses.
+    A parameter the selected model needs and does not have is named by its path (the schema has
+    already refused non-positive or out-of-range values, naming theirs); a lubricated model with
+    the per-pair mesh model is refused: its kernel keeps the constant μ.
     """
     if friction is None:
         return []
@@ -50,22 +53,43 @@ def friction_problems(where: str, friction: dict | None, coated: bool, mu0: floa
     missing = [key for key in NEEDS[model] if _get(friction, key) is None]
     if missing:
         return [f"{where}.{key}: model {model} needs it (docs/friction.md)" for key in missing]
-    if model != "constant":
-        return [f"{where}.model={model}: the lubricated friction models are not in the dynamics yet (issue #21); "
-                f"the kernel still uses the constant dynamics.friction_coefficient={mu0:g}. Remove dynamics.friction "
-                f"or set model: constant (docs/friction.md gives mu along the path for each model)"]
-    if coated and coating_factor(friction) != 1.0:
-        return [f"{where}.coating_factor={coating_factor(friction):g}: the coating friction factor is not in the "
-                f"dynamics yet (issue #21); the kernel still uses dynamics.friction_coefficient={mu0:g} for every "
-                f"pair. Set a lower dynamics.friction_coefficient for the coated case instead, or remove the factor"]
+    if model != "constant" and mesh_model != "paper":
+        return [f"{where}.model={model}: the lubricated friction models are in the paper mesh model's kernel only; "
+                f"dynamics.mesh_model={mesh_model} keeps the constant dynamics.friction_coefficient={mu0:g}. Use "
+                f"mesh_model: paper, or model: constant (docs/friction.md)"]
     return []
+
+
+def resolve_friction(dyn: dict, coated: bool, substrate: dict) -> None:
+    """In place: a case's checked ``dynamics`` section as the dynamics stage takes it (module docstring).
+
+    A lubricated block gets ``contact_modulus_GPa`` = E*/(2(1 − ν²)) of two substrate flanks (the
+    regressions' Hertz pressure uses the steel's, docs/friction.md) and keeps ``coating_factor``
+    only where it applies.
+    """
+    friction = dyn.get("friction")
+    if friction is None:
+        return
+    factor = coating_factor(friction) if coated else 1.0
+    if friction["model"] == "constant":
+        del dyn["friction"]
+        if factor != 1.0:  # a constant μ for every pair: the same physics as that friction_coefficient
+            dyn["friction_coefficient"] = dyn["friction_coefficient"] * factor
+        return
+    friction = dict(friction)
+    friction.pop("coating_factor", None)
+    if factor != 1.0:
+        friction["coating_factor"] = factor
+    friction["contact_modulus_GPa"] = substrate["E_GPa"] / (2.0 * (1.0 - substrate["poisson"] ** 2))
+    dyn["friction"] = friction
 
 
 def friction_settings(dyn: dict, coated: bool):
     """``dynamics`` section → :class:`coatgear.dynamics.friction.FrictionSettings` (mPa s → Pa s, µm → m).
 
     No ``friction`` block is the constant model with ``friction_coefficient``; the coating factor
-    applies to a coated pair only.
+    applies to a coated pair only (a block from :func:`resolve_friction` has it only where it applies:
+    pass coated=True).
     """
     from ..dynamics.friction import FrictionSettings
 

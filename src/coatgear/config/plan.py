@@ -28,7 +28,7 @@ from pathlib import Path
 from ..io import canonical_json, file_sha256
 from .continuation import check_compare_with, continuation_defaults, plan_continuation
 from .convert import balanced_torque_gear_Nm, gear_pair_spec
-from .convert_friction import friction_problems, is_default_physics
+from .convert_friction import friction_problems, resolve_friction
 from .convert_operating import resolve_operating, speed_keys_problem
 from .keys import dynamics_params_of, is_uncoated, stage_key, stiffness_params_of
 from .schema import BASE_SECTIONS, ConfigError, deep_merge, file_kind, load_schema
@@ -125,19 +125,20 @@ def _check_torque(name: str, resolved: dict, override: dict) -> None:
 
 
 def _check_friction(name: str, resolved: dict, override: dict) -> None:
-    """The friction model's plan-time checks (:func:`.convert_friction.friction_problems`); a block that
-    computes today's constant μ is dropped from the case, so writing it shares the results of not writing it."""
+    """The friction model's plan-time checks (:func:`.convert_friction.friction_problems`), then the block as the
+    dynamics stage takes it (:func:`.convert_friction.resolve_friction`): one that computes today's constant μ is
+    dropped from the case, so writing it shares the results of not writing it."""
     friction = resolved["dynamics"].get("friction")
     if friction is None:
         return
     coated = not is_uncoated(resolved)
     own = "friction" in (override.get("dynamics") or {})
     where = f"cases.{name}.dynamics.friction" if own else "dynamics.friction"
-    problems = friction_problems(where, friction, coated, resolved["dynamics"]["friction_coefficient"])
+    problems = friction_problems(where, friction, coated, resolved["dynamics"]["friction_coefficient"],
+                                 resolved["dynamics"].get("mesh_model", "paper"))
     if problems:
         raise ConfigError("\n  ".join(problems))
-    if is_default_physics(friction, coated):
-        del resolved["dynamics"]["friction"]
+    resolve_friction(resolved["dynamics"], coated, resolved["substrate"])
 
 
 def plan_case(name: str, cfg: dict, base_dir: Path = Path(".")) -> CasePlan:

@@ -37,7 +37,7 @@ from .kernel import (
     step_extrema, step_stats,
 )
 from . import pair_kernel as pk
-from .params import MODEL_PAPER, N_PARAMS, N_STATE, P_B, P_DMAX, P_H0, P_MODEL, P_PHI0, P_TMESH
+from .params import MODEL_PAPER, N_PARAMS, N_PARAMS_FRICTION, N_STATE, P_B, P_DMAX, P_H0, P_MODEL, P_PHI0, P_TMESH
 from . import variational as var
 
 # counters written by drive
@@ -47,7 +47,7 @@ SWITCH_NONE, SWITCH_EVENT, SWITCH_KINK = 0, 1, 2
 
 
 @njit(cache=True, error_model="numpy")
-def dp_step(w_stage, var_args, t, Y, h, f0, p, curve, pp, nper, in1, lam0, lam1, mode, n_aug, k_st, Y_new, Ytmp, work,
+def dp_step(w_stage, var_args, t, Y, h, f0, p, curve, pp, fr, nper, in1, lam0, lam1, mode, n_aug, k_st, Y_new, Ytmp, work,
             bvec, gvec):
     """One Dormand–Prince step of size h from (t, Y) with f0 = f(t, Y); returns the scaled error norm.
 
@@ -70,10 +70,10 @@ def dp_step(w_stage, var_args, t, Y, h, f0, p, curve, pp, nper, in1, lam0, lam1,
                 acc += DP_A[s, j] * k_st[j, i]
             Ytmp[i] = Y[i] + h * acc
         if w_stage is not None:
-            rhs(t + DP_C[s] * h, Ytmp, p, curve, pp, nper, in1, lam0, lam1, mode, work, k_st, s)
+            rhs(t + DP_C[s] * h, Ytmp, p, curve, pp, fr, nper, in1, lam0, lam1, mode, work, k_st, s)
             w_stage[s] = work[4] + work[5]
         if var_args is not None:
-            var.rhs_aug(t + DP_C[s] * h, Ytmp, p, curve, pp, nper, in1, lam0, lam1, mode, n_aug, var_args[0], work,
+            var.rhs_aug(t + DP_C[s] * h, Ytmp, p, curve, pp, fr, nper, in1, lam0, lam1, mode, n_aug, var_args[0], work,
                         bvec, gvec, k_st, s)
     for i in range(n_aug):
         Y_new[i] = Ytmp[i]
@@ -87,17 +87,17 @@ def dp_step(w_stage, var_args, t, Y, h, f0, p, curve, pp, nper, in1, lam0, lam1,
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _rhs_start(plain, orb, t, Y, p, curve, pp, nper, in1, lam0, lam1, mode, n_aug, work, bvec, gvec, f0):
+def _rhs_start(plain, orb, t, Y, p, curve, pp, fr, nper, in1, lam0, lam1, mode, n_aug, work, bvec, gvec, f0):
     """f0 = f(t, Y) at the start of a step after a breakpoint, an event or a kink."""
     if plain is not None:
-        rhs_call(t, Y, p, curve, pp, nper, in1, lam0, lam1, mode, work, f0, 0)
+        rhs_call(t, Y, p, curve, pp, fr, nper, in1, lam0, lam1, mode, work, f0, 0)
     if orb is not None:
         # row as an int64, not the literal 0: a literal would compile rhs_aug a second time
-        var.rhs_aug(t, Y, p, curve, pp, nper, in1, lam0, lam1, mode, n_aug, orb[0], work, bvec, gvec, f0, np.int64(0))
+        var.rhs_aug(t, Y, p, curve, pp, fr, nper, in1, lam0, lam1, mode, n_aug, orb[0], work, bvec, gvec, f0, np.int64(0))
 
 
 @njit(cache=True, error_model="numpy")
-def _locate_switch(Y, h, k_st, t, p, curve, pp, nper, in1, lam0, lam1, mode, flags0, theta_hi, yout, work):
+def _locate_switch(Y, h, k_st, t, p, curve, pp, fr, nper, in1, lam0, lam1, mode, flags0, theta_hi, yout, work):
     """Bisection on the dense output for the first switch in [0, θ_hi] of an accepted step.
 
     A backlash event (``flags0`` None): the contact mode leaves ``mode`` (per-pair:
@@ -121,7 +121,7 @@ def _locate_switch(Y, h, k_st, t, p, curve, pp, nper, in1, lam0, lam1, mode, fla
                 mode_mid = mode_of(delta_of(t + mid * h, yout, p), b)
             same = mode_mid == mode
         if flags0 is not None:
-            same = var.clip_flags(t + mid * h, yout, p, curve, pp, nper, in1, lam0, lam1, mode, work) == flags0
+            same = var.clip_flags(t + mid * h, yout, p, curve, pp, fr, nper, in1, lam0, lam1, mode, work) == flags0
         if same:
             lo = mid
         else:
@@ -133,7 +133,7 @@ def _locate_switch(Y, h, k_st, t, p, curve, pp, nper, in1, lam0, lam1, mode, fla
 
 
 @njit(cache=True, error_model="numpy")
-def drive(p, curve, pp, Y0, n_aug, t_end, t_stop, max_steps, counters, plain, orb):
+def drive(p, curve, pp, fr, Y0, n_aug, t_end, t_stop, max_steps, counters, plain, orb):
     """Integrate from t = 0 while t < t_stop (steps are clipped to t_end); return a STATUS_* code.
 
     Exactly one of ``plain`` and ``orb`` is None: numba prunes the branches on
@@ -245,7 +245,7 @@ def drive(p, curve, pp, Y0, n_aug, t_end, t_stop, max_steps, counters, plain, or
             def_next = False
             need_f0 = True
         if need_f0:
-            _rhs_start(plain, orb, t, Y, p, curve, pp, nper, in1, lam0, lam1, mode, width, work, bvec, gvec, f0)
+            _rhs_start(plain, orb, t, Y, p, curve, pp, fr, nper, in1, lam0, lam1, mode, width, work, bvec, gvec, f0)
             w_stage[0] = work[4] + work[5]
             n_rhs += 1
             need_f0 = False
@@ -263,7 +263,7 @@ def drive(p, curve, pp, Y0, n_aug, t_end, t_stop, max_steps, counters, plain, or
         if t + h > t_end:
             h = t_end - t
             hit_bp = False
-        err = dp_step(step_w, step_var, t, Y, h, f0, p, curve, pp, nper, in1, lam0, lam1, mode, width, k_st, Y_new,
+        err = dp_step(step_w, step_var, t, Y, h, f0, p, curve, pp, fr, nper, in1, lam0, lam1, mode, width, k_st, Y_new,
                       Ytmp, work, bvec, gvec)
         n_rhs += 6
         if not np.isfinite(err):
@@ -303,24 +303,24 @@ def drive(p, curve, pp, Y0, n_aug, t_end, t_stop, max_steps, counters, plain, or
         theta = 1.0
         if new_mode != mode:
             switch = SWITCH_EVENT
-            theta, new_mode = _locate_switch(Y, h, k_st, t, p, curve, pp, nper, in1, lam0, lam1, mode, None, theta_hi,
+            theta, new_mode = _locate_switch(Y, h, k_st, t, p, curve, pp, fr, nper, in1, lam0, lam1, mode, None, theta_hi,
                                              yout, work)
         elif orb is not None:
             in_contact = mode != MODE_APART
             if pp is not None:
                 in_contact = (mode & pk.CONTACT_MASK) != 0
             if orb[2] and in_contact:
-                flags0 = var.clip_flags(t, Y, p, curve, pp, nper, in1, lam0, lam1, mode, work)
-                if var.clip_flags(t_new, Y_new, p, curve, pp, nper, in1, lam0, lam1, mode, work) != flags0:
+                flags0 = var.clip_flags(t, Y, p, curve, pp, fr, nper, in1, lam0, lam1, mode, work)
+                if var.clip_flags(t_new, Y_new, p, curve, pp, fr, nper, in1, lam0, lam1, mode, work) != flags0:
                     switch = SWITCH_KINK
-                    theta, _ = _locate_switch(Y, h, k_st, t, p, curve, pp, nper, in1, lam0, lam1, mode, flags0, 1.0,
+                    theta, _ = _locate_switch(Y, h, k_st, t, p, curve, pp, fr, nper, in1, lam0, lam1, mode, flags0, 1.0,
                                               yout, work)
         kink = False
         event = switch == SWITCH_EVENT
         if switch != SWITCH_NONE:
             h_used = max(theta * h, h_min)
             if h_used < h:
-                dp_step(step_w, step_var, t, Y, h_used, f0, p, curve, pp, nper, in1, lam0, lam1, mode, width, k_st,
+                dp_step(step_w, step_var, t, Y, h_used, f0, p, curve, pp, fr, nper, in1, lam0, lam1, mode, width, k_st,
                         Y_new, Ytmp, work, bvec, gvec)
                 n_rhs += 6
                 hit_bp = False
@@ -370,7 +370,7 @@ def drive(p, curve, pp, Y0, n_aug, t_end, t_stop, max_steps, counters, plain, or
         if orb is not None:
             if event:
                 if width > N_STATE and orb[3]:
-                    speed = var.apply_saltation(t_new, Y, p, curve, pp, nper, in1, lam0, lam1, mode, new_mode, width,
+                    speed = var.apply_saltation(t_new, Y, p, curve, pp, fr, nper, in1, lam0, lam1, mode, new_mode, width,
                                                 work, fa, fb)
                     n_rhs += 2
                 else:
@@ -428,6 +428,13 @@ def per_pair_arg(p: np.ndarray) -> np.ndarray | None:
     return p if p.shape[0] > N_PARAMS and p[P_MODEL] != MODEL_PAPER else None
 
 
+def friction_arg(p: np.ndarray) -> np.ndarray | None:
+    """The ``fr`` argument of the numba functions: the packed parameters themselves for a lubricated friction
+    model (the paper mesh model's slots P_FR_* follow its N_PARAMS), None for the constant μ (whose
+    specialisation then has none of the lubricated code: its compiled kernels are today's)."""
+    return p if p.shape[0] == N_PARAMS_FRICTION and p[P_MODEL] == MODEL_PAPER else None
+
+
 def integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, mode_out, counters,
                     stats_from, period_stats, section_out):
     """Integrate the 10 kernel states from t = 0 to t_end, writing n_out samples at k·dt_out.
@@ -445,7 +452,7 @@ def integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, m
     evaluations, events, last t reached, output samples written).
     """
     c = np.zeros(N_DRIVE_COUNTERS)
-    status = drive(p, curve, per_pair_arg(p), np.ascontiguousarray(y0, dtype=np.float64), N_STATE, float(t_end),
+    status = drive(p, curve, per_pair_arg(p), friction_arg(p), np.ascontiguousarray(y0, dtype=np.float64), N_STATE, float(t_end),
                    float(t_end), int(max_steps), c,
                    (float(dt_out), int(n_out), states_out, mode_out, int(stats_from), period_stats, section_out), None)
     counters[:6] = c[[D_ACCEPTED, D_REJECTED, D_RHS, D_EVENTS, D_T, D_N_OUT]]
@@ -493,7 +500,7 @@ def integrate_orbit(p, curve, y0, n_periods, n_aug, sens, var_err, locate_kinks,
     t_end = n_periods * float(p[P_TMESH])
     c = np.zeros(N_DRIVE_COUNTERS)
     # Python scalars of fixed types: one specialisation of drive serves every call
-    status = drive(p, curve, per_pair_arg(p), Y, int(n_aug), t_end, t_end * (1.0 - 1e-15), int(max_steps), c, None,
+    status = drive(p, curve, per_pair_arg(p), friction_arg(p), Y, int(n_aug), t_end, t_end * (1.0 - 1e-15), int(max_steps), c, None,
                    (sens, bool(var_err), bool(locate_kinks), bool(saltation), bool(detect_dips), rec_t, rec_h, rec_y,
                     rec_k, rec_disc, Y_end))
     counters[:var.N_COUNTERS] = c[:var.N_COUNTERS]

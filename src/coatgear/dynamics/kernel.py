@@ -44,13 +44,14 @@ from .lanes import (
     add_rows4, dense_coefficients_intrinsic, dense_sample_intrinsic, lane, lanes4, search_bits4, signal_terms_intrinsic,
     store4_2d,
 )
+from . import friction as fric
 from . import pair_kernel as pk
 from .params import (
     P_AT, P_B, P_CB, P_CM, P_CT, P_DMAX, P_EA, P_H0, P_KB, P_LOA,
     P_MU, P_PB, P_PHE, P_PHI0, P_RTOL, P_SEND, P_SPITCH,
     P_SSTART, P_TMESH, P_WE, P_ATOL_X, P_ATOL_V, N_STATE,
     P_INV_MP, P_INV_MG, P_INV_DS, P_RBP_IP, P_RBG_IG, P_ZORIGIN, P_ZCELLS,
-    ZONE_DOUBLE, ZONE_SINGLE, ZONE_LEAVING, PP_BP, PP_NBP,
+    ZONE_DOUBLE, ZONE_SINGLE, ZONE_LEAVING, PP_BP, PP_NBP, P_FR_OMEGA_P, P_FR_OMEGA_G, P_FR_INV_B, P_FR_C,
 )
 
 # Dormand & Prince (1980) RK5(4)7M tableau, as in Hairer, Nørsett & Wanner, Table II.5.2.
@@ -84,6 +85,10 @@ ERROR_EXPONENT = -1.0 / 5.0
 STATUS_OK, STATUS_NAN, STATUS_DELTA, STATUS_UNDERFLOW, STATUS_MAX_STEPS = 0, 1, 2, 3, 4
 
 N_WORK = 18  # entries mesh_state fills (the paper model 11, the per-pair model 18: pair_kernel.W_*)
+# the paper model with a lubricated friction model fills 7 more (mesh_state): per pair j = 0, 1
+W_DFDN0, W_DFDN1 = 11, 12  # ∂F_j/∂N_j = −(μ_s + w ∂μ_s/∂w): the variational equations' coefficient
+W_MU0, W_MU1 = 13, 14  # μ_s of each pair (signed as V_s; 0 out of contact)
+W_DFDT0, W_DFDT1 = 15, 16  # T_m ∂F_j/∂T_m at fixed τ and state, through V_s, V_e ∝ 1/T_m (parameter column)
 
 # Contact modes of the backlash dead zone, Eq. (7).
 MODE_DRIVE, MODE_APART, MODE_BACK = 1, 0, -1
@@ -159,8 +164,35 @@ def dead_zone(delta_m, b_m, mode):
     return 0.0
 
 
+@njit(cache=True, error_model="numpy")
+def lubricated_friction(fr, n_N, s_m):
+    """One pair's friction from a lubricated model at LOA position s: (F_j, ∂F_j/∂N_j, μ_s, T_m ∂F_j/∂T_m).
+
+    F_j = −μ_s N_j is the friction force on the pinion along x (docs/model.md §2), μ_s =
+    :func:`.friction.pair_mu_derivatives` (Benedict & Kelley 1961; Xu et al. 2007, J. Mech. Des.
+    129:58–68; the coating factor packed in) of the pair's load per unit width w = N_j/b and of
+    its kinematics at s from the *nominal* rotation, as λ_j: ρ_p = s, ρ_g = N_pN_g − s,
+    V_s = ω_p ρ_p − ω_g ρ_g, V_e = (ω_p ρ_p + ω_g ρ_g)/2, R = ρ_p ρ_g/N_pN_g. sgn(μ_s) = sgn(V_s) =
+    −λ_j within a step, so F_j has the constant model's direction and its power −μ_s N_j V_s ≤ 0;
+    μ_s is continuous through the pitch point (both models vanish there). The state enters only
+    through N_j: ∂F_j/∂N_j = −(μ_s + w ∂μ_s/∂w). V_s, V_e ∝ ω_p ∝ 1/T_m, so at fixed τ
+    T_m ∂F_j/∂T_m = N_j (V_s ∂μ_s/∂V_s + V_e ∂μ_s/∂V_e) (the mesh-period column of the continuation).
+    """
+    if not n_N > 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    loa = fr[P_LOA]
+    rho_g = loa - s_m
+    u_p = fr[P_FR_OMEGA_P] * s_m
+    u_g = fr[P_FR_OMEGA_G] * rho_g
+    v_s = u_p - u_g
+    v_e = 0.5 * (u_p + u_g)
+    w = n_N * fr[P_FR_INV_B]
+    mu, d_w, d_vs, d_ve = fric.pair_mu_derivatives(fr[P_FR_C:], w, v_s, v_e, s_m * rho_g / loa)
+    return -mu * n_N, -(mu + w * d_w), mu, n_N * (v_s * d_vs + v_e * d_ve)
+
+
 @njit(cache=True, error_model="numpy", inline="always")
-def mesh_state(t, y, p, curve, pp, phase, in1, lam0, lam1, mode, out):
+def mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, out):
     """Mesh quantities at time t: fills out[0:11] (the per-pair model out[0:N_WORK]).
 
     out = (δ, δ̇, f(δ), e, W0, W1, F_friction, k_mesh, friction term of ü,
@@ -169,7 +201,10 @@ def mesh_state(t, y, p, curve, pp, phase, in1, lam0, lam1, mode, out):
     W_j = k_j f(δ) + (k_j/k_m) c_m δ̇ (Eq. 5, total damping c_m of Eq. 6 shared by
     stiffness, acting only in contact). With ``pp`` (the per-pair model's packed
     parameters, None for the paper's: numba compiles each model on its own) this is
-    :func:`.pair_kernel.mesh_state`, for which ``mode`` encodes every pair.
+    :func:`.pair_kernel.mesh_state`, for which ``mode`` encodes every pair. With ``fr`` (the packed
+    parameters of a lubricated friction model, slots P_FR_*; None for the constant μ, whose
+    specialisation then has none of its code) μ_j is evaluated per pair (:func:`lubricated_friction`)
+    and out[11:17] get its slots W_DFDN*, W_MU*, W_DFDT*.
     """
     if pp is not None:
         pk.mesh_state_inline(t, y, pp, curve, phase, mode, out)
@@ -192,13 +227,17 @@ def mesh_state(t, y, p, curve, pp, phase, in1, lam0, lam1, mode, out):
     # Coulomb friction acts on the compressive normal force N_j ≥ 0: W_j in drive
     # contact, −W_j on the back flanks, none under the damping-induced tension just
     # before separation. With F_j = μ λ_j N_j its power is −μ N_j |v_j| ≤ 0 always.
-    mu_n0 = p[P_MU] * max(mode * w0, 0.0)
-    mu_n1 = p[P_MU] * max(mode * w1, 0.0)
-    friction = lam0 * mu_n0 + lam1 * mu_n1
+    if fr is None:
+        f0 = lam0 * (p[P_MU] * max(mode * w0, 0.0))
+        f1 = lam1 * (p[P_MU] * max(mode * w1, 0.0))
+    else:  # μ_j of each pair from its load and nominal kinematics (pair 1 carries nothing out of contact)
+        f0, out[W_DFDN0], out[W_MU0], out[W_DFDT0] = lubricated_friction(fr, max(mode * w0, 0.0), s0)
+        f1, out[W_DFDN1], out[W_MU1], out[W_DFDT1] = lubricated_friction(fr, max(mode * w1, 0.0), s1)
+    friction = f0 + f1
     # Friction moments in each gear's sense of rotation: arms s_j on the pinion,
     # N_pN_g − s_j on the gear (docs/model.md, Eq. M5).
-    moment_p = lam0 * mu_n0 * s0 + lam1 * mu_n1 * s1
-    moment_g = -(lam0 * mu_n0 * (p[P_LOA] - s0) + lam1 * mu_n1 * (p[P_LOA] - s1))
+    moment_p = f0 * s0 + f1 * s1
+    moment_g = -(f0 * (p[P_LOA] - s0) + f1 * (p[P_LOA] - s1))
     out[0] = delta
     out[1] = delta_dot
     out[2] = f
@@ -213,13 +252,13 @@ def mesh_state(t, y, p, curve, pp, phase, in1, lam0, lam1, mode, out):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def rhs(t, y, p, curve, pp, period_index, in1, lam0, lam1, mode, work, dydt, row):
+def rhs(t, y, p, curve, pp, fr, period_index, in1, lam0, lam1, mode, work, dydt, row):
     """dy/dt of the 10-state model (docs/model.md, Eqs. M1–M5) into dydt[row].
 
     y = (x_p, y_p, x_g, y_g, v, ẋ_p, ẏ_p, ẋ_g, ẏ_g, v̇), v = u − e(t).
     """
     phase = p[P_PHI0] + t / p[P_TMESH] - period_index
-    mesh_state(t, y, p, curve, pp, phase, in1, lam0, lam1, mode, work)
+    mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, work)
     w_total = work[4] + work[5]
     friction = work[6]
     kb, cb = p[P_KB], p[P_CB]
@@ -234,9 +273,9 @@ def rhs(t, y, p, curve, pp, period_index, in1, lam0, lam1, mode, work, dydt, row
 
 
 @njit(cache=True, error_model="numpy")
-def rhs_call(t, y, p, curve, pp, period_index, in1, lam0, lam1, mode, work, dydt, row):
+def rhs_call(t, y, p, curve, pp, fr, period_index, in1, lam0, lam1, mode, work, dydt, row):
     """:func:`rhs` as a call, not inlined: for the drivers' once-per-breakpoint f0 (compile time)."""
-    rhs(t, y, p, curve, pp, period_index, in1, lam0, lam1, mode, work, dydt, row)
+    rhs(t, y, p, curve, pp, fr, period_index, in1, lam0, lam1, mode, work, dydt, row)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -756,7 +795,7 @@ def breakpoint_phases(p, pp):
 
 
 @njit(cache=True, error_model="numpy")
-def mesh_outputs(p, curve, pp, t_out, phase_out, states, modes, derived):
+def mesh_outputs(p, curve, pp, fr, t_out, phase_out, states, modes, derived):
     """Mesh quantities at the output samples (one row each, N_WORK columns as mesh_state).
 
     ``states`` are physical (u, u̇) rows, as :func:`from_kernel_state` leaves them.
@@ -775,7 +814,7 @@ def mesh_outputs(p, curve, pp, t_out, phase_out, states, modes, derived):
         mode = np.int64(modes[k])
         if pp is not None:  # the samples carry each pair's contact bits; the interval follows from the phase
             mode = pk.sample_mode(pp, curve, mode, ph, t_out[k], y_kernel)
-        mesh_state(t_out[k], y_kernel, p, curve, pp, ph, in1, lam0, lam1, mode, work)
+        mesh_state(t_out[k], y_kernel, p, curve, pp, fr, ph, in1, lam0, lam1, mode, work)
         for j in range(N_WORK):
             derived[k, j] = work[j]
 

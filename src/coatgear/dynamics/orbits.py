@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import driver, kernel, pair_kernel as pk, variational as var
-from .params import P_ATOL_V, P_ATOL_X, P_AT, P_B, P_RTOL, P_TMESH, P_WE, N_STATE
+from .params import P_ATOL_V, P_ATOL_X, P_AT, P_B, P_FR_OMEGA_G, P_FR_OMEGA_P, P_RTOL, P_TMESH, P_WE, N_STATE
 
 SENS_NONE = np.zeros(3)
 
@@ -46,6 +46,9 @@ def with_mesh_frequency(p: np.ndarray, mesh_frequency_Hz: float) -> np.ndarray:
     q[P_TMESH] = 1.0 / mesh_frequency_Hz
     q[P_WE] = 2.0 * np.pi * mesh_frequency_Hz
     q[P_ATOL_V] = p[P_ATOL_V] * q[P_WE] / p[P_WE]
+    if driver.friction_arg(p) is not None:  # a lubricated model's nominal speeds ∝ f_m
+        q[P_FR_OMEGA_P] = p[P_FR_OMEGA_P] * q[P_WE] / p[P_WE]
+        q[P_FR_OMEGA_G] = p[P_FR_OMEGA_G] * q[P_WE] / p[P_WE]
     return q
 
 
@@ -307,11 +310,11 @@ def orbit_metrics(p: np.ndarray, curve: np.ndarray, y0: np.ndarray, n_periods: i
     out = {}
     # quadrature samples
     gt, gy, gw = (np.empty((n_rec, 3)), np.empty((n_rec, 3, 10)), np.empty((n_rec, 3, kernel.N_WORK)))
-    var.sample_records(p, curve, driver.per_pair_arg(p), rt, rh, ry, rk, rd, n_rec, GL_X, gt, gy, gw)
+    var.sample_records(p, curve, driver.per_pair_arg(p), driver.friction_arg(p), rt, rh, ry, rk, rd, n_rec, GL_X, gt, gy, gw)
     wq = rh[:, None] * GL_W[None, :] / span
     st, sy, sw = (np.empty((n_rec, SUB.size)), np.empty((n_rec, SUB.size, 10)),
                   np.empty((n_rec, SUB.size, kernel.N_WORK)))
-    var.sample_records(p, curve, driver.per_pair_arg(p), rt, rh, ry, rk, rd, n_rec, SUB, st, sy, sw)
+    var.sample_records(p, curve, driver.per_pair_arg(p), driver.friction_arg(p), rt, rh, ry, rk, rd, n_rec, SUB, st, sy, sw)
     delta_q = gw[:, :, 0]
     quantities = {"delta_m": (delta_q, sw[:, :, 0]), "f_delta_m": (gw[:, :, 2], sw[:, :, 2]),
                   "W_N": (gw[:, :, 4] + gw[:, :, 5], sw[:, :, 4] + sw[:, :, 5]),
@@ -380,7 +383,7 @@ def grazing_gap(p: np.ndarray, curve: np.ndarray, y0: np.ndarray, n_periods: int
     st, sy, sw = (np.empty((n_rec, SUB.size)), np.empty((n_rec, SUB.size, 10)),
                   np.empty((n_rec, SUB.size, kernel.N_WORK)))
     pp = driver.per_pair_arg(p)
-    var.sample_records(p, curve, pp, rt, rh, ry, rk, rd, n_rec, SUB, st, sy, sw)
+    var.sample_records(p, curve, pp, driver.friction_arg(p), rt, rh, ry, rk, rd, n_rec, SUB, st, sy, sw)
     if pp is not None:
         return _grazing_gap_per_pair(p, rd, st, sw)
     b = p[P_B]

@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 
 from ..geometry import MeshGeometry
+from . import friction as fric
 from ..tooth_modifications import SEPARATION_MAX_KINKS, PairModifications
 
 MESH_MODELS = ("paper", "per_pair")
@@ -43,10 +44,24 @@ class DynamicsParams:
     # per_pair only: add the paper's sine STE (ste_amplitude_m, ste_phase_rad) to every pair's separation
     per_pair_sine_ste: bool = False
     modifications: PairModifications = field(default_factory=PairModifications)  # per_pair only
+    # a lubricated friction model per pair (docs/friction.md); None: the constant μ = friction_coefficient
+    friction: fric.FrictionSettings | None = None
+    contact_modulus_Pa: float = 0.0  # E* of the flanks for the Hertz pressure of a lubricated model
 
     def __post_init__(self):
         if self.mesh_model not in MESH_MODELS:
             raise ValueError(f"mesh_model={self.mesh_model!r}: use one of {MESH_MODELS}")
+        if self.lubricated:
+            if self.mesh_model != "paper":
+                raise ValueError("a lubricated friction model needs mesh_model='paper' (docs/friction.md)")
+            if not self.contact_modulus_Pa > 0.0:
+                raise ValueError(f"contact_modulus_Pa={self.contact_modulus_Pa}: a lubricated friction model "
+                                 f"needs the flanks' E* > 0")
+
+    @property
+    def lubricated(self) -> bool:
+        """Whether μ_j is evaluated per pair in the kernel (a model other than ``constant``)."""
+        return self.friction is not None and self.friction.model != "constant"
 
     @property
     def sine_ste(self) -> bool:
@@ -58,6 +73,9 @@ class DynamicsParams:
         if self.mesh_model == "paper":  # the paper's runs keep the metadata they had
             for name in ("mesh_model", "per_pair_sine_ste", "modifications"):
                 d.pop(name)
+        if not self.lubricated:  # and so do the constant-μ runs
+            d.pop("friction")
+            d.pop("contact_modulus_Pa")
         return d
 
 
@@ -104,6 +122,12 @@ P_INV_MP, P_INV_MG, P_INV_DS, P_RBP_IP, P_RBG_IG = 30, 31, 32, 33, 34
 # stiffness zones (see pair_curve_from_table): LOA origin and number of cells of each
 P_ZORIGIN, P_ZCELLS = 35, 38  # three slots each
 N_PARAMS = 41
+# --- lubricated friction (paper mesh model only; docs/friction.md): slots after N_PARAMS --------------
+# nominal rotation speeds (the kinematics of every pair come from them, as λ_j does), 1/face width, then
+# the friction model packed by friction.pack (its slots F_* from P_FR_C)
+P_FR_OMEGA_P, P_FR_OMEGA_G, P_FR_INV_B = 41, 42, 43
+P_FR_C = 44
+N_PARAMS_FRICTION = P_FR_C + fric.N_FRICTION
 ZONE_DOUBLE, ZONE_SINGLE, ZONE_LEAVING = 0, 1, 2
 MODEL_PAPER, MODEL_PER_PAIR = 0.0, 1.0
 
@@ -286,4 +310,12 @@ def pack(geom: MeshGeometry, params: DynamicsParams, solver: SolverSettings, tab
         if not params.sine_ste:
             p[P_EA] = 0.0  # the excitation is the geometry's
         return pack_per_pair(p, curve, geom, params.modifications, n_phase)
+    if params.lubricated:
+        q = np.zeros(N_PARAMS_FRICTION)
+        q[:N_PARAMS] = p
+        q[P_FR_OMEGA_P] = params.speed_pinion_rad_per_s
+        q[P_FR_OMEGA_G] = params.speed_pinion_rad_per_s * rbp / rbg
+        q[P_FR_INV_B] = 1.0 / geom.spec.face_width_m
+        q[P_FR_C:] = fric.pack(params.friction, params.contact_modulus_Pa)
+        return q, curve
     return p, curve

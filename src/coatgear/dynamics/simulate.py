@@ -266,7 +266,7 @@ def response_frame(p, curve, states, modes, samples_per_period) -> pd.DataFrame:
     phase = (idx % samples_per_period) / samples_per_period
     derived = np.empty((n_out, kernel.N_WORK))
     pp = driver.per_pair_arg(p)
-    kernel.mesh_outputs(p, curve, pp, t, phase, states, modes, derived)
+    kernel.mesh_outputs(p, curve, pp, driver.friction_arg(p), t, phase, states, modes, derived)
     s1 = p[kernel.P_SSTART] + (phase + 1.0) * p[kernel.P_PB]
     cols = {"t_s": t, "mesh_phase": phase}
     cols.update({name: states[:, i] for i, name in enumerate(STATE_NAMES)})
@@ -286,6 +286,8 @@ def response_frame(p, curve, states, modes, samples_per_period) -> pd.DataFrame:
         "n_pairs": np.where(s1 < p[kernel.P_SEND], 2, 1).astype(np.int8),
         "contact_state": contact,
     })
+    if driver.friction_arg(p) is not None:  # a lubricated model: each pair's μ_s (signed as V_s; 0 out of contact)
+        cols.update({"mu_pair0": derived[:, kernel.W_MU0], "mu_pair1": derived[:, kernel.W_MU1]})
     if per_pair:
         side = lambda b: np.where(b == pk.BITS_DRIVE, 1, np.where(b == pk.BITS_BACK, -1, 0)).astype(np.int8)
         c_a, c_b = side(bits & 3), side((bits >> 2) & 3)

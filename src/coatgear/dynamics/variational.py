@@ -69,7 +69,9 @@ import numpy as np
 from numba import njit
 
 from . import pair_kernel as pk
-from .kernel import DP_E, MODE_APART, N_WORK, dense_eval, mesh_state, rhs, stiffness_at
+from .kernel import (
+    DP_E, MODE_APART, N_WORK, W_DFDN0, W_DFDN1, W_DFDT0, W_DFDT1, dense_eval, mesh_state, rhs, stiffness_at,
+)
 from .params import (
     P_ATOL_V, P_ATOL_X, P_CM, P_CT, P_INV_MG, P_INV_MP, P_KB, P_CB, P_LOA, P_MU, P_PB, P_PHI0, P_RBG_IG,
     P_RBP_IP, P_RTOL, P_SSTART, P_TMESH, ZONE_DOUBLE, ZONE_LEAVING, ZONE_SINGLE,
@@ -87,7 +89,7 @@ STATUS_RECORD_FULL = 5  # the dense-output record overflowed (orbit metrics inco
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _w_coefficients(t, y, p, curve, pp, nper, in1, lam0, lam1, mode, work, bvec, gvec):
+def _w_coefficients(t, y, p, curve, pp, fr, nper, in1, lam0, lam1, mode, work, bvec, gvec):
     """b (coefficient of W in ÿ₅…ÿ₉) and g = ∂W/∂y at (t, y); mesh_state already in ``work``.
 
     Returns nothing; bvec[5:10] and gvec[0:10] are filled.
@@ -113,13 +115,22 @@ def _w_coefficients(t, y, p, curve, pp, nper, in1, lam0, lam1, mode, work, bvec,
     s1 = s0 + p[P_PB]
     k0 = stiffness_at(curve, p, ZONE_DOUBLE if in1 > 0.0 else ZONE_SINGLE, s0)
     k1 = stiffness_at(curve, p, ZONE_LEAVING, s1) * in1
-    # ∂(μ N_j)/∂W on the active side of the clip N_j = max(mode·W_j, 0), W_j = W k_j/k_m
-    a0 = p[P_MU] * mode * (k0 / km) if mode * work[4] > 0.0 else 0.0
-    a1 = p[P_MU] * mode * (k1 / km) if mode * work[5] > 0.0 else 0.0
-    fc = lam0 * a0 + lam1 * a1
     loa = p[P_LOA]
-    mc = (lam0 * a0 * (p[P_RBP_IP] * s0 + p[P_RBG_IG] * (loa - s0))
-          + lam1 * a1 * (p[P_RBP_IP] * s1 + p[P_RBG_IG] * (loa - s1)))
+    if fr is None:
+        # ∂(μ N_j)/∂W on the active side of the clip N_j = max(mode·W_j, 0), W_j = W k_j/k_m
+        a0 = p[P_MU] * mode * (k0 / km) if mode * work[4] > 0.0 else 0.0
+        a1 = p[P_MU] * mode * (k1 / km) if mode * work[5] > 0.0 else 0.0
+        fc = lam0 * a0 + lam1 * a1
+        mc = (lam0 * a0 * (p[P_RBP_IP] * s0 + p[P_RBG_IG] * (loa - s0))
+              + lam1 * a1 * (p[P_RBP_IP] * s1 + p[P_RBG_IG] * (loa - s1)))
+    else:
+        # lubricated: F_j = −μ_s(N_j/b) N_j depends on the state through N_j alone (nominal kinematics),
+        # ∂F_j/∂W = (∂F_j/∂N_j)(∂N_j/∂W), ∂F_j/∂N_j = −(μ_s + w ∂μ_s/∂w) from mesh_state
+        a0 = work[W_DFDN0] * mode * (k0 / km) if mode * work[4] > 0.0 else 0.0
+        a1 = work[W_DFDN1] * mode * (k1 / km) if mode * work[5] > 0.0 else 0.0
+        fc = a0 + a1
+        mc = (a0 * (p[P_RBP_IP] * s0 + p[P_RBG_IG] * (loa - s0))
+              + a1 * (p[P_RBP_IP] * s1 + p[P_RBG_IG] * (loa - s1)))
     bvec[5] = fc * p[P_INV_MP]
     bvec[6] = -p[P_INV_MP]
     bvec[7] = -fc * p[P_INV_MG]
@@ -128,30 +139,30 @@ def _w_coefficients(t, y, p, curve, pp, nper, in1, lam0, lam1, mode, work, bvec,
 
 
 @njit(cache=True, error_model="numpy")
-def clip_flags(t, y, p, curve, pp, nper, in1, lam0, lam1, mode, work):
+def clip_flags(t, y, p, curve, pp, fr, nper, in1, lam0, lam1, mode, work):
     """Bit j set while pair j's Coulomb clip is active (mode·W_j > 0): the friction kink."""
     if pp is not None:
         return pk.clip_flags(t, y, pp, curve, nper, mode, work)
     phase = p[P_PHI0] + t / p[P_TMESH] - nper
-    mesh_state(t, y, p, curve, pp, phase, in1, lam0, lam1, mode, work)
+    mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, work)
     return (1 if mode * work[4] > 0.0 else 0) + (2 if mode * work[5] > 0.0 else 0)
 
 
 @njit(cache=True, error_model="numpy")
-def _state_rhs(t, Y, p, curve, pp, nper, in1, lam0, lam1, mode, work, out):
+def _state_rhs(t, Y, p, curve, pp, fr, nper, in1, lam0, lam1, mode, work, out):
     """:func:`.kernel.rhs` of the state into out[0] at an event. A call, not an inlined copy:
     every inlined copy of the right-hand side costs seconds of JIT (the helpers below
     are called for the same reason; they run at events and kinks only)."""
-    rhs(t, Y, p, curve, pp, nper, in1, lam0, lam1, mode, work, out, 0)
+    rhs(t, Y, p, curve, pp, fr, nper, in1, lam0, lam1, mode, work, out, 0)
 
 
 @njit(cache=True, error_model="numpy")
-def rhs_aug(t, Y, p, curve, pp, nper, in1, lam0, lam1, mode, n_aug, sens, work, bvec, gvec, dY, row):
+def rhs_aug(t, Y, p, curve, pp, fr, nper, in1, lam0, lam1, mode, n_aug, sens, work, bvec, gvec, dY, row):
     """dY/dt of the augmented state into dY[row, :n_aug] (n_aug = 10: state only)."""
-    rhs(t, Y, p, curve, pp, nper, in1, lam0, lam1, mode, work, dY, row)
+    rhs(t, Y, p, curve, pp, fr, nper, in1, lam0, lam1, mode, work, dY, row)
     if n_aug == N:
         return
-    _w_coefficients(t, Y, p, curve, pp, nper, in1, lam0, lam1, mode, work, bvec, gvec)
+    _w_coefficients(t, Y, p, curve, pp, fr, nper, in1, lam0, lam1, mode, work, bvec, gvec)
     kb, cb = p[P_KB], p[P_CB]
     inv_m0 = p[P_INV_MP]
     inv_m1 = p[P_INV_MG]
@@ -174,6 +185,18 @@ def rhs_aug(t, Y, p, curve, pp, nper, in1, lam0, lam1, mode, n_aug, sens, work, 
         for i in range(N):
             dY[row, I_SENS + i] += sens[0] * dY[row, i]
         dY[row, I_SENS + 9] += sens[1] * work[3] + sens[2]
+        if fr is not None and mode != MODE_APART:
+            # a lubricated μ follows V_s, V_e ∝ 1/T_m: ∂F_j/∂T_m = (T_m ∂F_j/∂T_m)/T_m at fixed τ and state, and
+            # a = sens[0] is 1/T_m for the mesh period (−T_m for the mesh frequency, −T_m² ∂/∂T_m); 0 for torque
+            q0, q1 = sens[0] * work[W_DFDT0], sens[0] * work[W_DFDT1]
+            phase = p[P_PHI0] + t / p[P_TMESH] - nper
+            s0 = p[P_SSTART] + phase * p[P_PB]
+            s1 = s0 + p[P_PB]
+            loa = p[P_LOA]
+            dY[row, I_SENS + 5] += (q0 + q1) * inv_m0
+            dY[row, I_SENS + 7] -= (q0 + q1) * inv_m1
+            dY[row, I_SENS + 9] += (q0 * (p[P_RBP_IP] * s0 + p[P_RBG_IG] * (loa - s0))
+                                    + q1 * (p[P_RBP_IP] * s1 + p[P_RBG_IG] * (loa - s1)))
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -216,14 +239,14 @@ def record_step(rec_t, rec_h, rec_y, rec_k, rec_disc, k, t, h, Y, k_st, nper, in
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def apply_saltation(t, Y, p, curve, pp, nper, in1, lam0, lam1, mode, new_mode, n_aug, work, fa, fb):
+def apply_saltation(t, Y, p, curve, pp, fr, nper, in1, lam0, lam1, mode, new_mode, n_aug, work, fa, fb):
     """Multiply Φ (and s) by the saltation matrix of a backlash event at (t, Y); returns δ̇ there.
 
     S = I + (f⁺ − f⁻) nᵀ/(nᵀ f⁻), n = ∂δ/∂y, nᵀ f⁻ = δ̇ (module docstring); per-pair the
     surface's dh/dt = δ̇ − σ ġ (:func:`.pair_kernel.switch_speed`), which is returned then.
     """
-    _state_rhs(t, Y, p, curve, pp, nper, in1, lam0, lam1, mode, work, fa)
-    _state_rhs(t, Y, p, curve, pp, nper, in1, lam0, lam1, new_mode, work, fb)
+    _state_rhs(t, Y, p, curve, pp, fr, nper, in1, lam0, lam1, mode, work, fa)
+    _state_rhs(t, Y, p, curve, pp, fr, nper, in1, lam0, lam1, new_mode, work, fb)
     speed = fa[0, 1] - fa[0, 3] + fa[0, 4]
     if pp is not None:
         speed = pk.switch_speed(pp, curve, t, Y, nper, mode, new_mode)
@@ -240,7 +263,7 @@ def apply_saltation(t, Y, p, curve, pp, nper, in1, lam0, lam1, mode, new_mode, n
 
 
 @njit(cache=True, error_model="numpy")
-def sample_records(p, curve, pp, rec_t, rec_h, rec_y, rec_k, rec_disc, n_rec, thetas, out_t, out_y, out_w):
+def sample_records(p, curve, pp, fr, rec_t, rec_h, rec_y, rec_k, rec_disc, n_rec, thetas, out_t, out_y, out_w):
     """Dense output at fractions ``thetas`` of every recorded step.
 
     out_t[k, m], out_y[k, m, :] the state, out_w[k, m, :] the mesh quantities of
@@ -256,7 +279,7 @@ def sample_records(p, curve, pp, rec_t, rec_h, rec_y, rec_k, rec_disc, n_rec, th
             dense_eval(rec_y[k], rec_h[k], rec_k[k], th, yo)
             tt = rec_t[k] + th * rec_h[k]
             phase = p[P_PHI0] + tt / p[P_TMESH] - nper
-            mesh_state(tt, yo, p, curve, pp, phase, in1, lam0, lam1, mode, work)
+            mesh_state(tt, yo, p, curve, pp, fr, phase, in1, lam0, lam1, mode, work)
             out_t[k, m] = tt
             for i in range(N):
                 out_y[k, m, i] = yo[i]
