@@ -191,6 +191,28 @@ def lubricated_friction(fr, n_N, s_m):
     return -mu * n_N, -(mu + w * d_w), mu, n_N * (v_s * d_vs + v_e * d_ve)
 
 
+@njit(cache=True, error_model="numpy")
+def lubricated_active(fr, n_N, s_m):
+    """Whether a pair's lubricated friction force is on the active side of its kink (the variational clip flags).
+
+    F_j(N_j) is continuous with a jump in ∂F_j/∂N_j where it switches on: at N_j = 0 and, for
+    Benedict–Kelley, where the logarithm's argument 29.66 w/(ν₀ √(V_s² + v²) V_r²) reaches 1 (the clip
+    max(0, ·) of :func:`.friction.benedict_kelley_derivatives`). The orbit integration locates both.
+    """
+    if not n_N > 0.0:
+        return False
+    c = P_FR_C
+    if int(fr[c + fric.F_MODEL]) != fric.MODEL_BENEDICT_KELLEY:
+        return True
+    u_p = fr[P_FR_OMEGA_P] * s_m
+    u_g = fr[P_FR_OMEGA_G] * (fr[P_LOA] - s_m)
+    v_s = u_p - u_g
+    v = fr[c + fric.F_BK_SCALE]
+    v_r = u_p + u_g
+    w = n_N * fr[P_FR_INV_B]
+    return fric.BK_CONSTANT_SI * w > fr[c + fric.F_VISCOSITY_PA_S] * np.sqrt(v_s * v_s + v * v) * v_r * v_r
+
+
 @njit(cache=True, error_model="numpy", inline="always")
 def mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, out):
     """Mesh quantities at time t: fills out[0:11] (the per-pair model out[0:N_WORK]).

@@ -70,7 +70,7 @@ from numba import njit
 
 from . import pair_kernel as pk
 from .kernel import (
-    DP_E, MODE_APART, N_WORK, W_DFDN0, W_DFDN1, W_DFDT0, W_DFDT1, dense_eval, mesh_state, rhs, stiffness_at,
+    DP_E, MODE_APART, N_WORK, W_DFDN0, W_DFDN1, W_DFDT0, W_DFDT1, dense_eval, lubricated_active, mesh_state, rhs, stiffness_at,
 )
 from .params import (
     P_ATOL_V, P_ATOL_X, P_CM, P_CT, P_INV_MG, P_INV_MP, P_KB, P_CB, P_LOA, P_MU, P_PB, P_PHI0, P_RBG_IG,
@@ -145,6 +145,10 @@ def clip_flags(t, y, p, curve, pp, fr, nper, in1, lam0, lam1, mode, work):
         return pk.clip_flags(t, y, pp, curve, nper, mode, work)
     phase = p[P_PHI0] + t / p[P_TMESH] - nper
     mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, work)
+    if fr is not None:  # a lubricated model's kinks (lubricated_active): N_j = 0, Benedict–Kelley's log clip
+        s0 = p[P_SSTART] + phase * p[P_PB]
+        return ((1 if lubricated_active(fr, max(mode * work[4], 0.0), s0) else 0)
+                + (2 if lubricated_active(fr, max(mode * work[5], 0.0), s0 + p[P_PB]) else 0))
     return (1 if mode * work[4] > 0.0 else 0) + (2 if mode * work[5] > 0.0 else 0)
 
 
