@@ -70,21 +70,37 @@ def test_bad_friction_input_is_one_line_naming_the_path(raw, friction, path, wor
 
 
 @pytest.mark.parametrize("model", ["benedict_kelley", "xu2007"])
-def test_a_lubricated_model_is_refused_until_the_kernel_has_it(raw, model):
-    found = problems(raw, lambda c: c["dynamics"].update(friction={**XU, "model": model}))
-    assert found == [found[0]] and found[0].startswith(f"dynamics.friction.model={model}:")
-    assert "not in the dynamics yet (issue #21)" in found[0]
-    # written by one case: named under the case
+def test_a_lubricated_model_is_planned_with_the_coating_factor_where_it_applies(raw, model):
+    c = copy.deepcopy(raw)
+    c["dynamics"]["friction"] = {**XU, "model": model, "coating_factor": 0.7}
+    plan = plan_workflow(validate_config(c))
+    estar = 210.0 / (2 * (1 - 0.3**2))  # GPa: two steel flanks (the substrate's)
+    for name, case in plan.cases.items():
+        friction = case.dynamics_params["dynamics"]["friction"]
+        assert friction["model"] == model and friction["contact_modulus_GPa"] == pytest.approx(estar, rel=1e-15)
+        # the factor only on the coated pairs: the uncoated case's block is the steel pair's
+        assert friction.get("coating_factor") == (None if name == "uncoated" else 0.7)
+    before = all_keys(plan_workflow(validate_config(copy.deepcopy(raw))))
+    assert all(all_keys(plan)[n][1] != before[n][1] for n in plan.cases)  # a new physics: new dynamics keys
+    assert all(all_keys(plan)[n][0] == before[n][0] for n in plan.cases)  # the same stiffness
+
+
+@pytest.mark.parametrize("model", ["benedict_kelley", "xu2007"])
+def test_a_lubricated_model_with_the_per_pair_mesh_model_is_refused(raw, model):
     found = problems(raw, lambda c: c["cases"]["stiff"].setdefault("dynamics", {}).update(
-        friction={**XU, "model": model}))
+        mesh_model="per_pair", friction={**XU, "model": model}))
     assert len(found) == 1 and found[0].startswith(f"cases.stiff.dynamics.friction.model={model}:")
+    assert "paper mesh model's kernel only" in found[0] and "mesh_model=per_pair" in found[0]
 
 
-def test_a_coating_factor_on_a_coated_case_is_refused_until_the_kernel_has_it(raw):
-    found = problems(raw, lambda c: c["cases"]["stiff"].setdefault("dynamics", {}).update(
-        friction={"model": "constant", "coating_factor": 0.7}))
-    assert len(found) == 1 and found[0].startswith("cases.stiff.dynamics.friction.coating_factor=0.7:")
-    assert "not in the dynamics yet (issue #21)" in found[0]
+def test_a_constant_model_with_a_coating_factor_is_that_friction_coefficient(raw):
+    c = copy.deepcopy(raw)
+    c["cases"]["stiff"].setdefault("dynamics", {}).update(friction={"model": "constant", "coating_factor": 0.5})
+    c["cases"]["stiff_half"] = {"label": "x", "coating": {"E_GPa": 420.0},
+                                "dynamics": {"friction_coefficient": 0.067 * 0.5}}
+    plan = plan_workflow(validate_config(c))
+    assert "friction" not in plan.cases["stiff"].dynamics_params["dynamics"]
+    assert plan.cases["stiff"].dynamics_key == plan.cases["stiff_half"].dynamics_key
 
 
 def test_conversion_to_si():
@@ -97,15 +113,18 @@ def test_conversion_to_si():
     assert (bare.model, bare.mu0, bare.coating_factor) == ("constant", 0.067, 1.0)
 
 
-def test_check_names_the_refusal_in_one_line(raw, tmp_path, capsys):
+def test_check_names_a_missing_lubricant_in_one_line(raw, tmp_path, capsys):
     import yaml
 
     from coatgear import cli
 
     c = copy.deepcopy(raw)
-    c["dynamics"]["friction"] = XU
+    c["dynamics"]["friction"] = {"model": "xu2007", "roughness_um": 0.3}
     path = tmp_path / "xu.yaml"
     path.write_text(yaml.safe_dump(c))
     assert cli.main(["check", str(path)]) == 2
     err = capsys.readouterr().err.splitlines()
-    assert len(err) == 1 and "dynamics.friction.model=xu2007" in err[0] and "issue #21" in err[0]
+    assert len(err) == 1 and "dynamics.friction.lubricant.viscosity_mPa_s: model xu2007 needs it" in err[0]
+    c["dynamics"]["friction"] = XU
+    path.write_text(yaml.safe_dump(c))
+    assert cli.main(["check", str(path)]) == 0

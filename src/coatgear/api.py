@@ -32,11 +32,15 @@ from typing import Any, Mapping
 # keyword of run_case / --flag of `coatgear run`  ->  unit that tags its value in a derived case's name
 # (soft@3000rpm,100Nm). No '=' in names: pyarrow and pandas read a directory named a=b as a partition column.
 OVERRIDE_TAGS = {"rpm": "rpm", "mesh_frequency_Hz": "Hz", "torque_Nm": "Nm", "coating_E_GPa": "GPa",
-                 "thickness_um": "um", "friction_coefficient": "mu"}
-_KEYWORD_OF_TAG = {tag: kw for kw, tag in OVERRIDE_TAGS.items()}
+                 "thickness_um": "um", "friction_coefficient": "mu", "friction_model": "",
+                 "viscosity_mPa_s": "mPas", "roughness_um": "umrough"}
+#: ``friction_model``'s tag is the model's name alone (``soft@xu2007``), not a number with a unit
+FRICTION_MODELS = ("constant", "benedict_kelley", "xu2007")
+_KEYWORD_OF_TAG = {tag: kw for kw, tag in OVERRIDE_TAGS.items() if kw != "friction_model"}
 _TAGGED = re.compile(r"^(-?[0-9]+(?:\.[0-9]*)?(?:e-?[0-9]+)?)([A-Za-z]+)$")
 _LABEL_UNITS = {"rpm": "{:g} rpm", "mesh_frequency_Hz": "f_m = {:g} Hz", "torque_Nm": "T_p = {:g} N m",
-                "coating_E_GPa": "E_c = {:g} GPa", "thickness_um": "h = {:g} µm", "friction_coefficient": "μ = {:g}"}
+                "coating_E_GPa": "E_c = {:g} GPa", "thickness_um": "h = {:g} µm", "friction_coefficient": "μ = {:g}",
+                "friction_model": "friction {}", "viscosity_mPa_s": "η₀ = {:g} mPa s", "roughness_um": "S = {:g} µm"}
 MAX_CASE_NAME = 64  # the schema's limit (case names become directory names)
 #: the config of ``None``: the schema's defaults (the paper's pair, Tables 1–3) with the paper's three
 #: coating cases of config/config.yaml (E_c = 105, 210 = E_s and 420 GPa) under the same names and
@@ -79,10 +83,14 @@ def parse_case_name(name: str) -> tuple[str, dict[str, float]]:
     base, _, tail = name.partition("@")
     overrides = {}
     for item in filter(None, tail.split(",")):
+        if item in FRICTION_MODELS:
+            overrides["friction_model"] = item
+            continue
         m = _TAGGED.match(item)
         if not m or m.group(2) not in _KEYWORD_OF_TAG:
             raise _config_error(f"case {name!r}: {item!r} is not <value><unit> with a unit of "
-                                f"{', '.join(OVERRIDE_TAGS.values())} (e.g. {base}@3000rpm,100Nm)")
+                                f"{', '.join(filter(None, OVERRIDE_TAGS.values()))}, or a friction model "
+                                f"({', '.join(FRICTION_MODELS)}) (e.g. {base}@3000rpm,100Nm)")
         overrides[_KEYWORD_OF_TAG[m.group(2)]] = float(m.group(1))
     return base, overrides
 
@@ -95,7 +103,10 @@ def derive_case(cfg: Mapping, case: str, **overrides) -> tuple[str, dict]:
     (replace the case's speed, in whatever unit it was given), ``torque_Nm`` (the pinion
     torque; the brake torque follows the torque balance T_p z_g/z_p), ``coating_E_GPa``,
     ``thickness_um``, ``friction_coefficient`` (the constant Coulomb μ, ``dynamics.friction_coefficient``,
-    tag ``mu``: ``soft@0.03mu``); and any config section (``solver={"span_mesh_periods": 100}``),
+    tag ``mu``: ``soft@0.03mu``), ``friction_model`` (``dynamics.friction.model``, tagged by its name:
+    ``soft@xu2007``), ``viscosity_mPa_s`` and ``roughness_um`` (``dynamics.friction.lubricant.viscosity_mPa_s``
+    and ``dynamics.friction.roughness_um``, tags ``mPas`` and ``umrough``; a lubricated model takes the ones
+    not given from the case's and the config's ``dynamics.friction``); and any config section (``solver={"span_mesh_periods": 100}``),
     deep-merged into the case. Without overrides the case is returned unchanged, under its
     own name, so a derived case with the same physics as a configured one shares its
     content keys and results.
@@ -140,10 +151,20 @@ def derive_case(cfg: Mapping, case: str, **overrides) -> tuple[str, dict]:
         if "friction_coefficient" in values:
             entry["dynamics"] = {**(entry.get("dynamics") or {}),
                                  "friction_coefficient": values["friction_coefficient"]}
+        if {"friction_model", "viscosity_mPa_s", "roughness_um"} & set(values):
+            # into the case's own friction block: the planner deep-merges it over the config's
+            friction = copy.deepcopy((entry.get("dynamics") or {}).get("friction") or {})
+            if "friction_model" in values:
+                friction["model"] = values["friction_model"]
+            if "viscosity_mPa_s" in values:
+                friction["lubricant"] = {**(friction.get("lubricant") or {}), "viscosity_mPa_s": values["viscosity_mPa_s"]}
+            if "roughness_um" in values:
+                friction["roughness_um"] = values["roughness_um"]
+            entry["dynamics"] = {**(entry.get("dynamics") or {}), "friction": friction}
     for section, value in sections.items():
         entry[section] = deep_merge(entry.get(section) or {}, value) if isinstance(value, Mapping) else value
     order = [k for k in OVERRIDE_TAGS if k in values]
-    tags = [f"{_format_value(values[k])}{OVERRIDE_TAGS[k]}" for k in order]
+    tags = [values[k] if k == "friction_model" else f"{_format_value(values[k])}{OVERRIDE_TAGS[k]}" for k in order]
     name = f"{base}@{','.join(tags)}" if tags else base
     if sections:  # section overrides have no tag: a short hash of them keeps twins apart
         from .io import canonical_json

@@ -169,13 +169,18 @@ def console_lines(lines):
 # --------------------------------------------------------------------------- run
 def _overrides(args) -> dict:
     return {"rpm": args.rpm, "mesh_frequency_Hz": args.mesh_frequency, "torque_Nm": args.torque,
-            "coating_E_GPa": args.coating_E, "thickness_um": args.thickness, "friction_coefficient": args.friction}
+            "coating_E_GPa": args.coating_E, "thickness_um": args.thickness, "friction_coefficient": args.friction,
+            "friction_model": args.friction_model, "viscosity_mPa_s": args.viscosity_mPa_s,
+            "roughness_um": args.roughness_um}
 
 
 #: The config key each option of `coatgear run` sets in the case it derives.
 OPTION_OF_KEY = {"coating.thickness_um": "--thickness", "coating.E_GPa": "--coating-E",
                  "operating.torque_pinion_Nm": "--torque", "operating.speed_pinion_rpm": "--rpm",
-                 "operating.mesh_frequency_Hz": "--mesh-frequency", "dynamics.friction_coefficient": "--friction"}
+                 "operating.mesh_frequency_Hz": "--mesh-frequency", "dynamics.friction_coefficient": "--friction",
+                 "dynamics.friction.model": "--friction-model",
+                 "dynamics.friction.lubricant.viscosity_mPa_s": "--viscosity-mPa-s",
+                 "dynamics.friction.roughness_um": "--roughness-um"}
 
 
 def _named_by_option(line: str, config: str, derived: dict) -> str:
@@ -527,8 +532,9 @@ def build_parser() -> argparse.ArgumentParser:
                     "torque balanced); its name works with `show` and as a CASE again. Figures and the report "
                     "are not redrawn (run `snakemake -j2 all` for them).",
         epilog="Derived names: <case>@<value><unit>,... with units rpm, Hz (mesh frequency), Nm (pinion torque), "
-               "GPa (coating modulus), um (coating thickness), mu (friction coefficient), in that order: "
-               "soft@3000rpm,100Nm, stiff@0.04mu.")
+               "GPa (coating modulus), um (coating thickness), mu (friction coefficient), then the friction model's "
+               "name, mPas (viscosity) and umrough (roughness), in that order: soft@3000rpm,100Nm, stiff@0.04mu, "
+               "stiff@xu2007,23.2mPas,0.4umrough.")
     run.add_argument("cases", nargs="*", metavar="CASE", help="configured or derived cases (default: every case)")
     speed = run.add_mutually_exclusive_group()
     speed.add_argument("--rpm", type=_positive, metavar="N", help="pinion speed, rev/min")
@@ -539,6 +545,15 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--friction", type=_finite, metavar="MU",
                      help="constant Coulomb friction coefficient mu of every tooth pair "
                           "(dynamics.friction_coefficient; 0: frictionless)")
+    run.add_argument("--friction-model", choices=("constant", "benedict_kelley", "xu2007"), metavar="MODEL",
+                     help="friction model of every tooth pair (dynamics.friction.model): constant, benedict_kelley "
+                          "(Benedict & Kelley 1961) or xu2007 (Xu et al. 2007); the lubricated ones take the "
+                          "lubricant and roughness from the case's dynamics.friction, or from the two options below")
+    run.add_argument("--viscosity-mPa-s", type=_positive, metavar="MPAS",
+                     help="lubricant dynamic viscosity at the operating temperature, mPa s "
+                          "(dynamics.friction.lubricant.viscosity_mPa_s)")
+    run.add_argument("--roughness-um", type=_positive, metavar="UM",
+                     help="flank surface roughness, um (dynamics.friction.roughness_um)")
     _workflow_options(run)
     run.set_defaults(func=cmd_run)
 

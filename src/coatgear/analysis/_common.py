@@ -13,7 +13,7 @@ RESPONSE_UNITS: dict[str, str] = {
     "x_p_dot_m_per_s": "m/s", "y_p_dot_m_per_s": "m/s", "x_g_dot_m_per_s": "m/s",
     "y_g_dot_m_per_s": "m/s", "u_dot_m_per_s": "m/s",
     "delta_m": "m", "delta_dot_m_per_s": "m/s", "f_delta_m": "m", "e_m": "m",
-    "W_N": "N", "W_pair0_N": "N", "W_pair1_N": "N", "F_fric_N": "N",
+    "W_N": "N", "W_pair0_N": "N", "W_pair1_N": "N", "F_fric_N": "N", "mu_pair0": "1", "mu_pair1": "1",
     "k_mesh_N_per_m": "N/m", "n_pairs": "1", "contact_state": "1",
     # the per-pair mesh model's (dynamics.simulate.PER_PAIR_UNITS)
     "W_pairm1_N": "N", "g_pair0_m": "m", "g_pair1_m": "m", "g_pairm1_m": "m", "contact_pair0": "1",
