@@ -109,16 +109,14 @@ def test_dlc_example_is_valid_and_not_in_the_shipped_config():
     assert "dlc" not in shipped["cases"] and "friction" not in shipped.get("dynamics", {})
 
 
-def test_dlc_example_runs_through_the_api():
-    """Both cases, a short span: the coated flank's lower μ lowers the friction power and x_p."""
+@pytest.mark.extended
+def test_dlc_example_runs_the_whole_case_through_the_api():
+    """api.run_case: stiffness, dynamics, the orbit with its uncertainty, analysis (about a minute on a cold cache)."""
     out = {}
     for case in ("steel", "dlc"):
         r = api.run_case(EXAMPLE, case, solver={"span_mesh_periods": 40, "samples_per_mesh_period": 64})
         assert r.meta["params"]["friction"]["model"] == "xu2007"
         out[case] = r
-    mu_steel = np.abs(out["steel"].response.mu_pair0.to_numpy())
-    mu_dlc = np.abs(out["dlc"].response.mu_pair0.to_numpy())
-    assert 0.01 < mu_steel.max() < 0.06 and mu_dlc.max() < 0.8 * mu_steel.max()
     p_steel = float(out["steel"].metrics.friction_power_W.iloc[0])
     p_dlc = float(out["dlc"].metrics.friction_power_W.iloc[0])
     assert 0.0 < p_dlc < 0.8 * p_steel

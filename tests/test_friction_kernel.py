@@ -8,6 +8,8 @@ docs/model.md (M1–M5), the flow's derivatives by central differences of plain 
 import numpy as np
 import pytest
 
+from coatgear import api
+from coatgear.config import codehash
 from coatgear.dynamics import DynamicsParams, SolverSettings, simulate
 from coatgear.dynamics import friction as fric
 from coatgear.dynamics import kernel as K
@@ -18,6 +20,8 @@ from coatgear.dynamics.driver import friction_arg
 from coatgear.dynamics.params import equivalent_torsional_mass_kg, pack
 from coatgear.dynamics.simulate import static_initial_state
 
+# here, not in test_friction_cli.py: the lubricated kernels compile once per test run, in this module's worker
+EXAMPLE = codehash.PACKAGE_DIR.parents[1] / "config" / "examples" / "dlc_friction.yaml"
 ESTAR_PA = fric.contact_modulus_Pa(210e9, 0.3, 210e9, 0.3)
 OIL = {"viscosity_Pa_s": 23.2e-3, "roughness_m": 0.4e-6}  # docs/friction.md: ISO VG 100 at 70 °C, ground flanks
 MODELS = {
@@ -261,3 +265,18 @@ def test_constant_model_packs_and_compiles_as_before(paper_geometry, smooth_tabl
                                                 smooth_table)[0])
     with pytest.raises(ValueError, match="mesh_model='paper'"):
         DynamicsParams(mesh_model="per_pair", friction=MODELS["xu2007"], contact_modulus_Pa=ESTAR_PA)
+
+
+def test_dlc_example_runs_through_the_api():
+    """Both cases planned and integrated as the dynamics stage does (api.simulate, 40 mesh periods): the coated
+    flank's lower μ lowers the friction power."""
+    out = {}
+    for case in ("steel", "dlc"):
+        r = api.simulate(EXAMPLE, case, solver={"span_mesh_periods": 40, "samples_per_mesh_period": 64})
+        assert r.meta["params"]["friction"]["model"] == "xu2007"
+        out[case] = r.response.iloc[-64 * 10:]  # the last ten periods
+    mu_steel = np.abs(out["steel"].mu_pair0.to_numpy())
+    mu_dlc = np.abs(out["dlc"].mu_pair0.to_numpy())
+    assert 0.01 < mu_steel.max() < 0.06 and mu_dlc.max() < 0.8 * mu_steel.max()
+    power = {c: -np.mean(r.M_fric_pinion_Nm.to_numpy()) for c, r in out.items()}  # ∝ P_f at the nominal ω_p
+    assert 0.0 < power["dlc"] < 0.8 * power["steel"]
