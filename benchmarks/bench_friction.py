@@ -6,15 +6,20 @@ constant, Benedict–Kelley and Xu (2007) models (coatgear.dynamics.friction), u
 DLC-coated (coating factor below), it prints μ (signed: positive past the pitch point, where
 the pinion flank is the faster) at positions along the line of action, with the kinematics
 and the Hertz pressure there; then the cost of one evaluation of each numba function (μ
-alone and μ with its derivatives), in ns, measured in a compiled loop over varying inputs.
-No figure: text only.
+alone and μ with its derivatives), in ns, measured in a compiled loop over varying inputs;
+then, in the same run, the cost of one case with each model in the kernel (``--case-repeats``,
+0 to skip): the case's simulation as its ``simulate`` job runs it (800 mesh periods, 256 samples
+per period, exact statistics of the last half) and its orbit as the analysis shoots it (Newton
+from the run's end state at rtol, rtol/10 and rtol/100, with the variational equations), wall
+and CPU seconds, best of the repeats, each model's ratio to the constant model's, and the load
+average before and after. No figure: text only.
 
 The lubricant's viscosity at 70 °C: 100 mm²/s at 40 °C and 11.2 mm²/s at 100 °C (ISO 3448
 VG 100; 11.2 is a typical value for a mineral gear oil of viscosity index about 97), joined
 by the Walther equation of ASTM D341, log log(ν + 0.7) = A − B log T: 27.3 mm²/s; density
 0.88 g/cm³ at 15 °C less 6.5e-4 per K: 0.849 g/cm³; so η = 23.2 mPa s.
 
-    python benchmarks/bench_friction.py [--points 13] [--evaluations 2000000]
+    python benchmarks/bench_friction.py [--points 13] [--evaluations 2000000] [--case-repeats 5]
 """
 
 from __future__ import annotations
@@ -92,6 +97,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--points", type=int, default=13)
     ap.add_argument("--evaluations", type=int, default=2_000_000)
+    ap.add_argument("--case-repeats", type=int, default=5, help="repeats of the per-case cost (0: skip it)")
     args = ap.parse_args()
     geom = mesh_geometry(GearPairSpec())
     omega, torque = 50.0 * math.pi, 60.0
@@ -136,6 +142,62 @@ def main() -> None:
         a = ns_per_evaluation(_loop_mu, c, inputs, args.evaluations) - empty
         b = ns_per_evaluation(_loop_derivatives, c, inputs, args.evaluations) - empty
         print(f"{model:>16} mu {a:6.2f}   mu + derivatives {b:6.2f}")
+    if args.case_repeats > 0:
+        case_cost(geom, eta, estar, args.case_repeats)
+
+
+def _best(n, fn):
+    """Best wall and best CPU seconds of n calls, each measured on its own."""
+    wall = cpu = math.inf
+    for _ in range(n):
+        w0, c0 = time.perf_counter(), time.process_time()
+        fn()
+        wall, cpu = min(wall, time.perf_counter() - w0), min(cpu, time.process_time() - c0)
+    return wall, cpu
+
+
+def case_cost(geom, eta, estar, repeats: int) -> None:
+    """Per-case wall and CPU seconds of the constant, Benedict–Kelley and Xu models in the kernel."""
+    from coatgear.dynamics import DynamicsParams, SolverSettings
+    from coatgear.dynamics import orbits as ob
+    from coatgear.dynamics.params import pack
+    from coatgear.dynamics.simulate import run
+    from coatgear.stiffness.builtin import BuiltinStiffnessSettings, Material, builtin_stiffness_table
+
+    table, _ = builtin_stiffness_table(geom, Material(210e9, 0.3), None, 60.0, BuiltinStiffnessSettings())
+    solver = SolverSettings(samples_per_mesh_period=256)  # the config's; the paper's 800 periods
+    models = {"constant": None}
+    for model in ("benedict_kelley", "xu2007"):
+        models[model] = F.FrictionSettings(model=model, viscosity_Pa_s=eta, roughness_m=ROUGHNESS_M)
+    rows = {}
+    load0 = os.getloadavg()
+    for name, settings in models.items():
+        params = DynamicsParams(friction=settings, contact_modulus_Pa=estar if settings else 0.0)
+        run(table, geom, params, SolverSettings(span_mesh_periods=4, samples_per_mesh_period=16))  # compile/load
+        res = run(table, geom, params, solver, stats_from_period=400)
+        y_end = np.asarray(res.meta["final_state"], dtype=float)
+
+        def shoot():
+            for rtol in (solver.rtol, solver.rtol / 10, solver.rtol / 100):
+                p, curve = pack(geom, params, SolverSettings(rtol=rtol, samples_per_mesh_period=256), table)
+                orb = ob.find_periodic_orbit(p, curve, ob.to_kernel(p, y_end), 1, tol=1e-8)
+                assert orb.converged, (name, rtol, orb.status)
+
+        shoot()  # compile/load the variational kernel
+        sim = _best(repeats, lambda: run(table, geom, params, solver, stats_from_period=400))
+        orbit = _best(repeats, shoot)
+        rows[name] = (sim, orbit, res.meta["stats"]["rhs_evaluations"])
+    load1 = os.getloadavg()
+    print(f"cost per case (paper pair, 800 mesh periods, 256 samples per period, rtol {solver.rtol:g}; best of "
+          f"{repeats}; {os.cpu_count()} cores, load average {load0[0]:.2f} before, {load1[0]:.2f} after):")
+    print(f"{'model':>16} {'simulate wall s':>16} {'CPU s':>8} {'RHS evals':>10} {'orbit wall s':>13} {'CPU s':>8}"
+          f" {'case wall s':>12} {'CPU s':>8} {'x constant (wall, CPU)':>24}")
+    base = rows["constant"]
+    for name, ((sw, sc), (ow, oc), n) in rows.items():
+        rw = (sw + ow) / (base[0][0] + base[1][0])
+        rc = (sc + oc) / (base[0][1] + base[1][1])
+        print(f"{name:>16} {sw:16.3f} {sc:8.3f} {n:10d} {ow:13.3f} {oc:8.3f} {sw + ow:12.3f} {sc + oc:8.3f}"
+              f" {rw:11.3f} {rc:11.3f}")
 
 
 if __name__ == "__main__":
