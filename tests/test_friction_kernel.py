@@ -280,3 +280,24 @@ def test_dlc_example_runs_through_the_api():
     assert 0.01 < mu_steel.max() < 0.06 and mu_dlc.max() < 0.8 * mu_steel.max()
     power = {c: -np.mean(r.M_fric_pinion_Nm.to_numpy()) for c, r in out.items()}  # ∝ P_f at the nominal ω_p
     assert 0.0 < power["dlc"] < 0.8 * power["steel"]
+
+
+def test_speed_continuation_with_a_lubricated_model_equals_direct_shooting(paper_geometry, smooth_table):
+    """Pseudo-arclength continuation in the mesh frequency (its column with μ's speed term): every checked point
+    is the orbit Newton shooting finds on a system packed afresh at that speed (ω_p, ω_g and μ's kinematics)."""
+    from coatgear.dynamics import continuation as co
+
+    params, p, curve, orb = _orbit(paper_geometry, smooth_table, "xu2007", "contact", rtol=1e-10)
+    par = co.mesh_frequency_parameter(p, curve, bounds_Hz=(1000.0, 1400.0))
+    df = co.continue_orbits(par, 1000.0, orb.y0, 1, settings=co.ContinuationSettings(step_max=0.2, locate=False,
+                                                                                     branch_switch=False))
+    pts = df[df.mu_abs_max.notna()]
+    assert pts.value.max() > 1350.0 and (pts.status == "converged").all()
+    sc = ob.state_scale(p)
+    for _, r in pts.iloc[[len(pts) // 2, -1]].iterrows():
+        y = np.array([r[f"y0_{i}"] for i in range(10)])
+        fresh = DynamicsParams(**{**params.__dict__, "speed_pinion_rad_per_s": 2 * np.pi * r.value / 16})
+        q, c = pack(paper_geometry, fresh, SolverSettings(rtol=1e-10), smooth_table)
+        assert np.allclose(q, ob.with_mesh_frequency(p, r.value), rtol=1e-14, atol=0.0)
+        direct = ob.find_periodic_orbit(q, c, y, 1, tol=1e-9)
+        assert direct.converged and np.max(np.abs(direct.y0 - y) / sc) < 1e-6

@@ -13,7 +13,8 @@ The mesh model is the paper's one contact mode for the mesh, or the per-pair mod
 state per pair (:mod:`.pair_kernel`), whose events, dips and interval changes at breakpoints are
 handled here too. The per-pair model's packed parameters travel as ``pp`` (None for the paper's:
 :func:`per_pair_arg`), so that numba prunes the per-pair branches from the paper model's
-specialisation, which compiles as fast as before.
+specialisation, which compiles as fast as before. A lubricated friction model's slots travel the
+same way as ``fr`` (None for the constant μ: :func:`friction_arg`, docs/friction.md "In the kernel").
 
 What differs between the two uses is passed as one of two tuples, ``plain``
 for the plain state (whose steps also record the mesh force of each stage, for the
@@ -452,8 +453,8 @@ def integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, m
     evaluations, events, last t reached, output samples written).
     """
     c = np.zeros(N_DRIVE_COUNTERS)
-    status = drive(p, curve, per_pair_arg(p), friction_arg(p), np.ascontiguousarray(y0, dtype=np.float64), N_STATE, float(t_end),
-                   float(t_end), int(max_steps), c,
+    status = drive(p, curve, per_pair_arg(p), friction_arg(p), np.ascontiguousarray(y0, dtype=np.float64), N_STATE,
+                   float(t_end), float(t_end), int(max_steps), c,
                    (float(dt_out), int(n_out), states_out, mode_out, int(stats_from), period_stats, section_out), None)
     counters[:6] = c[[D_ACCEPTED, D_REJECTED, D_RHS, D_EVENTS, D_T, D_N_OUT]]
     return status
@@ -500,7 +501,8 @@ def integrate_orbit(p, curve, y0, n_periods, n_aug, sens, var_err, locate_kinks,
     t_end = n_periods * float(p[P_TMESH])
     c = np.zeros(N_DRIVE_COUNTERS)
     # Python scalars of fixed types: one specialisation of drive serves every call
-    status = drive(p, curve, per_pair_arg(p), friction_arg(p), Y, int(n_aug), t_end, t_end * (1.0 - 1e-15), int(max_steps), c, None,
+    status = drive(p, curve, per_pair_arg(p), friction_arg(p), Y, int(n_aug), t_end, t_end * (1.0 - 1e-15),
+                   int(max_steps), c, None,
                    (sens, bool(var_err), bool(locate_kinks), bool(saltation), bool(detect_dips), rec_t, rec_h, rec_y,
                     rec_k, rec_disc, Y_end))
     counters[:var.N_COUNTERS] = c[:var.N_COUNTERS]

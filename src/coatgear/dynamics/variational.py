@@ -70,7 +70,8 @@ from numba import njit
 
 from . import pair_kernel as pk
 from .kernel import (
-    DP_E, MODE_APART, N_WORK, W_DFDN0, W_DFDN1, W_DFDT0, W_DFDT1, dense_eval, lubricated_active, mesh_state, rhs, stiffness_at,
+    DP_E, MODE_APART, N_WORK, W_DFDN0, W_DFDN1, W_DFDT0, W_DFDT1, dense_eval, lubricated_active, mesh_state, rhs,
+    stiffness_at,
 )
 from .params import (
     P_ATOL_V, P_ATOL_X, P_CM, P_CT, P_INV_MG, P_INV_MP, P_KB, P_CB, P_LOA, P_MU, P_PB, P_PHI0, P_RBG_IG,
