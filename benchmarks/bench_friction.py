@@ -98,6 +98,7 @@ def main() -> None:
     ap.add_argument("--points", type=int, default=13)
     ap.add_argument("--evaluations", type=int, default=2_000_000)
     ap.add_argument("--case-repeats", type=int, default=5, help="repeats of the per-case cost (0: skip it)")
+    ap.add_argument("--kernel-only", action="store_true", help="per case: the kernel's simulation and orbit only")
     args = ap.parse_args()
     geom = mesh_geometry(GearPairSpec())
     omega, torque = 50.0 * math.pi, 60.0
@@ -143,7 +144,7 @@ def main() -> None:
         b = ns_per_evaluation(_loop_derivatives, c, inputs, args.evaluations) - empty
         print(f"{model:>16} mu {a:6.2f}   mu + derivatives {b:6.2f}")
     if args.case_repeats > 0:
-        case_cost(geom, eta, estar, args.case_repeats)
+        case_cost(geom, eta, estar, args.case_repeats, not args.kernel_only)
 
 
 def _best(n, fn):
@@ -156,7 +157,7 @@ def _best(n, fn):
     return wall, cpu
 
 
-def case_cost(geom, eta, estar, repeats: int) -> None:
+def case_cost(geom, eta, estar, repeats: int, whole_case: bool = True) -> None:
     """Per-case wall and CPU seconds of the constant, Benedict–Kelley and Xu models in the kernel."""
     from coatgear.dynamics import DynamicsParams, SolverSettings
     from coatgear.dynamics import orbits as ob
@@ -187,6 +188,18 @@ def case_cost(geom, eta, estar, repeats: int) -> None:
         sim = _best(repeats, lambda: run(table, geom, params, solver, stats_from_period=400))
         orbit = _best(repeats, shoot)
         rows[name] = (sim, orbit, res.meta["stats"]["rhs_evaluations"])
+    whole = {}
+    if whole_case:  # the whole case in-process as `coatgear run` computes it: stiffness, simulation, orbit, analysis
+        from coatgear import api
+
+        base = {"dynamics": {"friction": {"model": "constant", "lubricant": {"viscosity_mPa_s": eta * 1e3},
+                                          "roughness_um": ROUGHNESS_M * 1e6}},
+                "solver": {"samples_per_mesh_period": 256},
+                "cases": {"uncoated": {"label": "uncoated", "coating": {"E_GPa": 210.0}}}}
+        for name in models:
+            cfg = {**base, "dynamics": {"friction": {**base["dynamics"]["friction"], "model": name}}}
+            api.run_case(cfg, "uncoated")  # compile/load
+            whole[name] = _best(max(2, repeats // 2), lambda: api.run_case(cfg, "uncoated"))
     load1 = os.getloadavg()
     print(f"cost per case (paper pair, 800 mesh periods, 256 samples per period, rtol {solver.rtol:g}; best of "
           f"{repeats}; {os.cpu_count()} cores, load average {load0[0]:.2f} before, {load1[0]:.2f} after):")
@@ -198,6 +211,12 @@ def case_cost(geom, eta, estar, repeats: int) -> None:
         rc = (sc + oc) / (base[0][1] + base[1][1])
         print(f"{name:>16} {sw:16.3f} {sc:8.3f} {n:10d} {ow:13.3f} {oc:8.3f} {sw + ow:12.3f} {sc + oc:8.3f}"
               f" {rw:11.3f} {rc:11.3f}")
+    if whole:
+        print(f"the whole case through api.run_case (stiffness, simulation, orbit at three tolerances, analysis, "
+              f"tables; best of {max(2, repeats // 2)}):")
+        for name, (w, c) in whole.items():
+            print(f"{name:>16} wall {w:7.3f} s  CPU {c:7.3f} s  x constant {w / whole['constant'][0]:6.3f} (wall), "
+                  f"{c / whole['constant'][1]:6.3f} (CPU)")
 
 
 if __name__ == "__main__":

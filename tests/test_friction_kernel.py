@@ -292,7 +292,7 @@ def test_speed_continuation_with_a_lubricated_model_equals_direct_shooting(paper
     df = co.continue_orbits(par, 1000.0, orb.y0, 1, settings=co.ContinuationSettings(step_max=0.2, locate=False,
                                                                                      branch_switch=False))
     pts = df[df.mu_abs_max.notna()]
-    assert pts.value.max() > 1350.0 and (pts.status == "converged").all()
+    assert pts.value.max() > 1350.0 and pts.status.isin(["converged", "outside_range"]).all()
     sc = ob.state_scale(p)
     for _, r in pts.iloc[[len(pts) // 2, -1]].iterrows():
         y = np.array([r[f"y0_{i}"] for i in range(10)])

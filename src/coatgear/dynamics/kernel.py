@@ -164,30 +164,43 @@ def dead_zone(delta_m, b_m, mode):
     return 0.0
 
 
-@njit(cache=True, error_model="numpy")
-def lubricated_friction(fr, n_N, s_m):
+# The lubricated models inlined into the lubricated specialisation's right-hand side: a call inside the
+# stages' loop would keep numba from pruning the step's reference counts (module docstring). The constant
+# model's specialisation prunes the branch that holds them.
+_xu2007_inline = njit(cache=True, error_model="numpy", inline="always")(fric.xu2007_from_constants.py_func)
+_benedict_kelley_inline = njit(cache=True, error_model="numpy", inline="always")(
+    fric.benedict_kelley_derivatives.py_func)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def lubricated_friction(model, factor, c0, c1, c2, omega_p, omega_g, inv_b, loa, n_N, s_m):
     """One pair's friction from a lubricated model at LOA position s: (F_j, ∂F_j/∂N_j, μ_s, T_m ∂F_j/∂T_m).
 
-    F_j = −μ_s N_j is the friction force on the pinion along x (docs/model.md §2), μ_s =
-    :func:`.friction.pair_mu_derivatives` (Benedict & Kelley 1961; Xu et al. 2007, J. Mech. Des.
-    129:58–68; the coating factor packed in) of the pair's load per unit width w = N_j/b and of
-    its kinematics at s from the *nominal* rotation, as λ_j: ρ_p = s, ρ_g = N_pN_g − s,
+    F_j = −μ_s N_j is the friction force on the pinion along x (docs/model.md §2), μ_s the model's
+    (:func:`.friction.pair_mu_derivatives`: Benedict & Kelley 1961; Xu et al. 2007, J. Mech. Des.
+    129:58–68) times the coating factor, of the pair's load per unit width w = N_j/b and of its
+    kinematics at s from the *nominal* rotation, as λ_j: ρ_p = s, ρ_g = N_pN_g − s,
     V_s = ω_p ρ_p − ω_g ρ_g, V_e = (ω_p ρ_p + ω_g ρ_g)/2, R = ρ_p ρ_g/N_pN_g. sgn(μ_s) = sgn(V_s) =
     −λ_j within a step, so F_j has the constant model's direction and its power −μ_s N_j V_s ≤ 0;
     μ_s is continuous through the pitch point (both models vanish there). The state enters only
     through N_j: ∂F_j/∂N_j = −(μ_s + w ∂μ_s/∂w). V_s, V_e ∝ ω_p ∝ 1/T_m, so at fixed τ
     T_m ∂F_j/∂T_m = N_j (V_s ∂μ_s/∂V_s + V_e ∂μ_s/∂V_e) (the mesh-period column of the continuation).
+    Scalars only (the model's packed constants c0…c2 read by :func:`mesh_state`), inlined with the
+    models: no call in the right-hand side, so the step keeps numba's reference-count pruning.
     """
     if not n_N > 0.0:
         return 0.0, 0.0, 0.0, 0.0
-    loa = fr[P_LOA]
     rho_g = loa - s_m
-    u_p = fr[P_FR_OMEGA_P] * s_m
-    u_g = fr[P_FR_OMEGA_G] * rho_g
+    u_p = omega_p * s_m
+    u_g = omega_g * rho_g
     v_s = u_p - u_g
     v_e = 0.5 * (u_p + u_g)
-    w = n_N * fr[P_FR_INV_B]
-    mu, d_w, d_vs, d_ve = fric.pair_mu_derivatives(fr[P_FR_C:], w, v_s, v_e, s_m * rho_g / loa)
+    w = n_N * inv_b
+    if model == fric.MODEL_XU2007:  # c0…c2: Xu's case constants (friction.xu2007_case_constants)
+        mu, d_w, d_vs, d_ve = _xu2007_inline(w, v_s, v_e, s_m * rho_g / loa, c0, c1, c2)
+    else:  # Benedict–Kelley; c0…c2: viscosity, roughness factor C_R, sliding scale
+        mu, d_w, d_vs, d_ve = _benedict_kelley_inline(w, v_s, v_e, c0, c1, c2)
+    mu, d_w, d_vs, d_ve = factor * mu, factor * d_w, factor * d_vs, factor * d_ve
     return -mu * n_N, -(mu + w * d_w), mu, n_N * (v_s * d_vs + v_e * d_ve)
 
 
@@ -253,8 +266,17 @@ def mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, out):
         f0 = lam0 * (p[P_MU] * max(mode * w0, 0.0))
         f1 = lam1 * (p[P_MU] * max(mode * w1, 0.0))
     else:  # μ_j of each pair from its load and nominal kinematics (pair 1 carries nothing out of contact)
-        f0, out[W_DFDN0], out[W_MU0], out[W_DFDT0] = lubricated_friction(fr, max(mode * w0, 0.0), s0)
-        f1, out[W_DFDN1], out[W_MU1], out[W_DFDT1] = lubricated_friction(fr, max(mode * w1, 0.0), s1)
+        c = P_FR_C
+        model = int(fr[c + fric.F_MODEL])
+        if model == fric.MODEL_XU2007:
+            c0, c1, c2 = fr[c + fric.F_XU_LNK], fr[c + fric.F_XU_LGNU], fr[c + fric.F_XU_LNE]
+        else:
+            c0, c1, c2 = fr[c + fric.F_VISCOSITY_PA_S], fr[c + fric.F_BK_CR], fr[c + fric.F_BK_SCALE]
+        factor, om_p, om_g, inv_b, loa = fr[c + fric.F_FACTOR], fr[P_FR_OMEGA_P], fr[P_FR_OMEGA_G], fr[P_FR_INV_B], p[P_LOA]
+        f0, out[W_DFDN0], out[W_MU0], out[W_DFDT0] = lubricated_friction(
+            model, factor, c0, c1, c2, om_p, om_g, inv_b, loa, max(mode * w0, 0.0), s0)
+        f1, out[W_DFDN1], out[W_MU1], out[W_DFDT1] = lubricated_friction(
+            model, factor, c0, c1, c2, om_p, om_g, inv_b, loa, max(mode * w1, 0.0), s1)
     friction = f0 + f1
     # Friction moments in each gear's sense of rotation: arms s_j on the pinion,
     # N_pN_g − s_j on the gear (docs/model.md, Eq. M5).
