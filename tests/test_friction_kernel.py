@@ -282,6 +282,7 @@ def test_dlc_example_runs_through_the_api():
     assert 0.0 < power["dlc"] < 0.8 * power["steel"]
 
 
+@pytest.mark.extended  # about 40 s: a 22-point branch with the variational equations
 def test_speed_continuation_with_a_lubricated_model_equals_direct_shooting(paper_geometry, smooth_table):
     """Pseudo-arclength continuation in the mesh frequency (its column with μ's speed term): every checked point
     is the orbit Newton shooting finds on a system packed afresh at that speed (ω_p, ω_g and μ's kinematics)."""
