@@ -29,14 +29,6 @@ def coating_factor(friction: dict) -> float:
     return float(friction.get("coating_factor", 1.0))
 
 
-def is_default_physics(friction: dict | None, coated: bool) -> bool:
-    """True if *friction* (a validated ``dynamics.friction``, or None) computes today's constant μ:
-    no block, or ``model: constant`` with no coating factor that applies (factor 1, or an uncoated pair)."""
-    if friction is None:
-        return True
-    return friction.get("model") == "constant" and (not coated or coating_factor(friction) == 1.0)
-
-
 def friction_problems(where: str, friction: dict | None, coated: bool, mu0: float,
                       mesh_model: str = "paper") -> list[str]:
     """Plan-time problems of a case's validated ``dynamics.friction`` (*where*: its config path).

@@ -164,30 +164,18 @@ def dead_zone(delta_m, b_m, mode):
     return 0.0
 
 
-# The lubricated models inlined into the lubricated specialisation's right-hand side: a call inside the
-# stages' loop would keep numba from pruning the step's reference counts (module docstring). The constant
-# model's specialisation prunes the branch that holds them.
+# The lubricated models inlined into :func:`lubricated_friction`, which is itself a call: code inlined into
+# the right-hand side would be type-inferred in the constant model's specialisation too before its branch is
+# pruned (measured: +30 % JIT for the plain kernels, +70 % for the orbit's), while a call in a pruned branch
+# is never compiled there.
 _xu2007_inline = njit(cache=True, error_model="numpy", inline="always")(fric.xu2007_from_constants.py_func)
 _benedict_kelley_inline = njit(cache=True, error_model="numpy", inline="always")(
     fric.benedict_kelley_derivatives.py_func)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def lubricated_friction(model, factor, c0, c1, c2, omega_p, omega_g, inv_b, loa, n_N, s_m):
-    """One pair's friction from a lubricated model at LOA position s: (F_j, ∂F_j/∂N_j, μ_s, T_m ∂F_j/∂T_m).
-
-    F_j = −μ_s N_j is the friction force on the pinion along x (docs/model.md §2), μ_s the model's
-    (:func:`.friction.pair_mu_derivatives`: Benedict & Kelley 1961; Xu et al. 2007, J. Mech. Des.
-    129:58–68) times the coating factor, of the pair's load per unit width w = N_j/b and of its
-    kinematics at s from the *nominal* rotation, as λ_j: ρ_p = s, ρ_g = N_pN_g − s,
-    V_s = ω_p ρ_p − ω_g ρ_g, V_e = (ω_p ρ_p + ω_g ρ_g)/2, R = ρ_p ρ_g/N_pN_g. sgn(μ_s) = sgn(V_s) =
-    −λ_j within a step, so F_j has the constant model's direction and its power −μ_s N_j V_s ≤ 0;
-    μ_s is continuous through the pitch point (both models vanish there). The state enters only
-    through N_j: ∂F_j/∂N_j = −(μ_s + w ∂μ_s/∂w). V_s, V_e ∝ ω_p ∝ 1/T_m, so at fixed τ
-    T_m ∂F_j/∂T_m = N_j (V_s ∂μ_s/∂V_s + V_e ∂μ_s/∂V_e) (the mesh-period column of the continuation).
-    Scalars only (the model's packed constants c0…c2 read by :func:`mesh_state`), inlined with the
-    models: no call in the right-hand side, so the step keeps numba's reference-count pruning.
-    """
+def _lubricated_pair(model, factor, c0, c1, c2, omega_p, omega_g, inv_b, loa, n_N, s_m):
+    """One pair's (F_j, ∂F_j/∂N_j, μ_s, T_m ∂F_j/∂T_m); see :func:`lubricated_friction`."""
     if not n_N > 0.0:
         return 0.0, 0.0, 0.0, 0.0
     rho_g = loa - s_m
@@ -202,6 +190,27 @@ def lubricated_friction(model, factor, c0, c1, c2, omega_p, omega_g, inv_b, loa,
         mu, d_w, d_vs, d_ve = _benedict_kelley_inline(w, v_s, v_e, c0, c1, c2)
     mu, d_w, d_vs, d_ve = factor * mu, factor * d_w, factor * d_vs, factor * d_ve
     return -mu * n_N, -(mu + w * d_w), mu, n_N * (v_s * d_vs + v_e * d_ve)
+
+
+@njit(cache=True, error_model="numpy")
+def lubricated_friction(model, factor, c0, c1, c2, omega_p, omega_g, inv_b, loa, n0_N, s0_m, n1_N, s1_m):
+    """Both pairs' friction from a lubricated model: (F_j, ∂F_j/∂N_j, μ_s, T_m ∂F_j/∂T_m) of pair 0, then pair 1.
+
+    F_j = −μ_s N_j is the friction force on the pinion along x (docs/model.md §2), μ_s the model's
+    (:func:`.friction.pair_mu_derivatives`: Benedict & Kelley 1961; Xu et al. 2007, J. Mech. Des.
+    129:58–68) times the coating factor, of the pair's load per unit width w = N_j/b and of its
+    kinematics at s_j from the *nominal* rotation, as λ_j: ρ_p = s, ρ_g = N_pN_g − s,
+    V_s = ω_p ρ_p − ω_g ρ_g, V_e = (ω_p ρ_p + ω_g ρ_g)/2, R = ρ_p ρ_g/N_pN_g. sgn(μ_s) = sgn(V_s) =
+    −λ_j within a step, so F_j has the constant model's direction and its power −μ_s N_j V_s ≤ 0;
+    μ_s is continuous through the pitch point (both models vanish there). The state enters only
+    through N_j: ∂F_j/∂N_j = −(μ_s + w ∂μ_s/∂w). V_s, V_e ∝ ω_p ∝ 1/T_m, so at fixed τ
+    T_m ∂F_j/∂T_m = N_j (V_s ∂μ_s/∂V_s + V_e ∂μ_s/∂V_e) (the mesh-period column of the continuation).
+    One call per right-hand side, scalars only (the model's packed constants c0…c2 read by
+    :func:`mesh_state`): no reference counting in the call.
+    """
+    f0, d0, m0, t0 = _lubricated_pair(model, factor, c0, c1, c2, omega_p, omega_g, inv_b, loa, n0_N, s0_m)
+    f1, d1, m1, t1 = _lubricated_pair(model, factor, c0, c1, c2, omega_p, omega_g, inv_b, loa, n1_N, s1_m)
+    return f0, d0, m0, t0, f1, d1, m1, t1
 
 
 @njit(cache=True, error_model="numpy")
@@ -273,10 +282,9 @@ def mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, out):
         else:
             c0, c1, c2 = fr[c + fric.F_VISCOSITY_PA_S], fr[c + fric.F_BK_CR], fr[c + fric.F_BK_SCALE]
         factor, om_p, om_g, inv_b, loa = fr[c + fric.F_FACTOR], fr[P_FR_OMEGA_P], fr[P_FR_OMEGA_G], fr[P_FR_INV_B], p[P_LOA]
-        f0, out[W_DFDN0], out[W_MU0], out[W_DFDT0] = lubricated_friction(
-            model, factor, c0, c1, c2, om_p, om_g, inv_b, loa, max(mode * w0, 0.0), s0)
-        f1, out[W_DFDN1], out[W_MU1], out[W_DFDT1] = lubricated_friction(
-            model, factor, c0, c1, c2, om_p, om_g, inv_b, loa, max(mode * w1, 0.0), s1)
+        (f0, out[W_DFDN0], out[W_MU0], out[W_DFDT0], f1, out[W_DFDN1], out[W_MU1],
+         out[W_DFDT1]) = lubricated_friction(model, factor, c0, c1, c2, om_p, om_g, inv_b, loa,
+                                             max(mode * w0, 0.0), s0, max(mode * w1, 0.0), s1)
     friction = f0 + f1
     # Friction moments in each gear's sense of rotation: arms s_j on the pinion,
     # N_pN_g − s_j on the gear (docs/model.md, Eq. M5).
