@@ -44,13 +44,14 @@ from .lanes import (
     add_rows4, dense_coefficients_intrinsic, dense_sample_intrinsic, lane, lanes4, search_bits4, signal_terms_intrinsic,
     store4_2d,
 )
+from . import friction as fric
 from . import pair_kernel as pk
 from .params import (
     P_AT, P_B, P_CB, P_CM, P_CT, P_DMAX, P_EA, P_H0, P_KB, P_LOA,
     P_MU, P_PB, P_PHE, P_PHI0, P_RTOL, P_SEND, P_SPITCH,
     P_SSTART, P_TMESH, P_WE, P_ATOL_X, P_ATOL_V, N_STATE,
     P_INV_MP, P_INV_MG, P_INV_DS, P_RBP_IP, P_RBG_IG, P_ZORIGIN, P_ZCELLS,
-    ZONE_DOUBLE, ZONE_SINGLE, ZONE_LEAVING, PP_BP, PP_NBP,
+    ZONE_DOUBLE, ZONE_SINGLE, ZONE_LEAVING, PP_BP, PP_NBP, P_FR_OMEGA_P, P_FR_OMEGA_G, P_FR_INV_B, P_FR_C,
 )
 
 # Dormand & Prince (1980) RK5(4)7M tableau, as in Hairer, Nørsett & Wanner, Table II.5.2.
@@ -84,6 +85,10 @@ ERROR_EXPONENT = -1.0 / 5.0
 STATUS_OK, STATUS_NAN, STATUS_DELTA, STATUS_UNDERFLOW, STATUS_MAX_STEPS = 0, 1, 2, 3, 4
 
 N_WORK = 18  # entries mesh_state fills (the paper model 11, the per-pair model 18: pair_kernel.W_*)
+# the paper model with a lubricated friction model fills 7 more (mesh_state): per pair j = 0, 1
+W_DFDN0, W_DFDN1 = 11, 12  # ∂F_j/∂N_j = −(μ_s + w ∂μ_s/∂w): the variational equations' coefficient
+W_MU0, W_MU1 = 13, 14  # μ_s of each pair (signed as V_s; 0 out of contact)
+W_DFDT0, W_DFDT1 = 15, 16  # T_m ∂F_j/∂T_m at fixed τ and state, through V_s, V_e ∝ 1/T_m (parameter column)
 
 # Contact modes of the backlash dead zone, Eq. (7).
 MODE_DRIVE, MODE_APART, MODE_BACK = 1, 0, -1
@@ -159,8 +164,79 @@ def dead_zone(delta_m, b_m, mode):
     return 0.0
 
 
+# The lubricated models inlined into :func:`lubricated_friction`, which is itself a call: code inlined into
+# the right-hand side would be type-inferred in the constant model's specialisation too before its branch is
+# pruned (measured: +30 % JIT for the plain kernels, +70 % for the orbit's), while a call in a pruned branch
+# is never compiled there.
+_xu2007_inline = njit(cache=True, error_model="numpy", inline="always")(fric.xu2007_from_constants.py_func)
+_benedict_kelley_inline = njit(cache=True, error_model="numpy", inline="always")(
+    fric.benedict_kelley_derivatives.py_func)
+
+
 @njit(cache=True, error_model="numpy", inline="always")
-def mesh_state(t, y, p, curve, pp, phase, in1, lam0, lam1, mode, out):
+def _lubricated_pair(model, factor, c0, c1, c2, omega_p, omega_g, inv_b, loa, n_N, s_m):
+    """One pair's (F_j, ∂F_j/∂N_j, μ_s, T_m ∂F_j/∂T_m); see :func:`lubricated_friction`."""
+    if not n_N > 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    rho_g = loa - s_m
+    u_p = omega_p * s_m
+    u_g = omega_g * rho_g
+    v_s = u_p - u_g
+    v_e = 0.5 * (u_p + u_g)
+    w = n_N * inv_b
+    if model == fric.MODEL_XU2007:  # c0…c2: Xu's case constants (friction.xu2007_case_constants)
+        mu, d_w, d_vs, d_ve = _xu2007_inline(w, v_s, v_e, s_m * rho_g / loa, c0, c1, c2)
+    else:  # Benedict–Kelley; c0…c2: viscosity, roughness factor C_R, sliding scale
+        mu, d_w, d_vs, d_ve = _benedict_kelley_inline(w, v_s, v_e, c0, c1, c2)
+    mu, d_w, d_vs, d_ve = factor * mu, factor * d_w, factor * d_vs, factor * d_ve
+    return -mu * n_N, -(mu + w * d_w), mu, n_N * (v_s * d_vs + v_e * d_ve)
+
+
+@njit(cache=True, error_model="numpy")
+def lubricated_friction(model, factor, c0, c1, c2, omega_p, omega_g, inv_b, loa, n0_N, s0_m, n1_N, s1_m):
+    """Both pairs' friction from a lubricated model: (F_j, ∂F_j/∂N_j, μ_s, T_m ∂F_j/∂T_m) of pair 0, then pair 1.
+
+    F_j = −μ_s N_j is the friction force on the pinion along x (docs/model.md §2), μ_s the model's
+    (:func:`.friction.pair_mu_derivatives`: Benedict & Kelley 1961; Xu et al. 2007, J. Mech. Des.
+    129:58–68) times the coating factor, of the pair's load per unit width w = N_j/b and of its
+    kinematics at s_j from the *nominal* rotation, as λ_j: ρ_p = s, ρ_g = N_pN_g − s,
+    V_s = ω_p ρ_p − ω_g ρ_g, V_e = (ω_p ρ_p + ω_g ρ_g)/2, R = ρ_p ρ_g/N_pN_g. sgn(μ_s) = sgn(V_s) =
+    −λ_j within a step, so F_j has the constant model's direction and its power −μ_s N_j V_s ≤ 0;
+    μ_s is continuous through the pitch point (both models vanish there). The state enters only
+    through N_j: ∂F_j/∂N_j = −(μ_s + w ∂μ_s/∂w). V_s, V_e ∝ ω_p ∝ 1/T_m, so at fixed τ
+    T_m ∂F_j/∂T_m = N_j (V_s ∂μ_s/∂V_s + V_e ∂μ_s/∂V_e) (the mesh-period column of the continuation).
+    One call per right-hand side, scalars only (the model's packed constants c0…c2 read by
+    :func:`mesh_state`): no reference counting in the call.
+    """
+    f0, d0, m0, t0 = _lubricated_pair(model, factor, c0, c1, c2, omega_p, omega_g, inv_b, loa, n0_N, s0_m)
+    f1, d1, m1, t1 = _lubricated_pair(model, factor, c0, c1, c2, omega_p, omega_g, inv_b, loa, n1_N, s1_m)
+    return f0, d0, m0, t0, f1, d1, m1, t1
+
+
+@njit(cache=True, error_model="numpy")
+def lubricated_active(fr, n_N, s_m):
+    """Whether a pair's lubricated friction force is on the active side of its kink (the variational clip flags).
+
+    F_j(N_j) is continuous with a jump in ∂F_j/∂N_j where it switches on: at N_j = 0 and, for
+    Benedict–Kelley, where the logarithm's argument 29.66 w/(ν₀ √(V_s² + v²) V_r²) reaches 1 (the clip
+    max(0, ·) of :func:`.friction.benedict_kelley_derivatives`). The orbit integration locates both.
+    """
+    if not n_N > 0.0:
+        return False
+    c = P_FR_C
+    if int(fr[c + fric.F_MODEL]) != fric.MODEL_BENEDICT_KELLEY:
+        return True
+    u_p = fr[P_FR_OMEGA_P] * s_m
+    u_g = fr[P_FR_OMEGA_G] * (fr[P_LOA] - s_m)
+    v_s = u_p - u_g
+    v = fr[c + fric.F_BK_SCALE]
+    v_r = u_p + u_g
+    w = n_N * fr[P_FR_INV_B]
+    return fric.BK_CONSTANT_SI * w > fr[c + fric.F_VISCOSITY_PA_S] * np.sqrt(v_s * v_s + v * v) * v_r * v_r
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, out):
     """Mesh quantities at time t: fills out[0:11] (the per-pair model out[0:N_WORK]).
 
     out = (δ, δ̇, f(δ), e, W0, W1, F_friction, k_mesh, friction term of ü,
@@ -169,7 +245,10 @@ def mesh_state(t, y, p, curve, pp, phase, in1, lam0, lam1, mode, out):
     W_j = k_j f(δ) + (k_j/k_m) c_m δ̇ (Eq. 5, total damping c_m of Eq. 6 shared by
     stiffness, acting only in contact). With ``pp`` (the per-pair model's packed
     parameters, None for the paper's: numba compiles each model on its own) this is
-    :func:`.pair_kernel.mesh_state`, for which ``mode`` encodes every pair.
+    :func:`.pair_kernel.mesh_state`, for which ``mode`` encodes every pair. With ``fr`` (the packed
+    parameters of a lubricated friction model, slots P_FR_*; None for the constant μ, whose
+    specialisation then has none of its code) μ_j is evaluated per pair (:func:`lubricated_friction`)
+    and out[11:17] get its slots W_DFDN*, W_MU*, W_DFDT*.
     """
     if pp is not None:
         pk.mesh_state_inline(t, y, pp, curve, phase, mode, out)
@@ -192,13 +271,25 @@ def mesh_state(t, y, p, curve, pp, phase, in1, lam0, lam1, mode, out):
     # Coulomb friction acts on the compressive normal force N_j ≥ 0: W_j in drive
     # contact, −W_j on the back flanks, none under the damping-induced tension just
     # before separation. With F_j = μ λ_j N_j its power is −μ N_j |v_j| ≤ 0 always.
-    mu_n0 = p[P_MU] * max(mode * w0, 0.0)
-    mu_n1 = p[P_MU] * max(mode * w1, 0.0)
-    friction = lam0 * mu_n0 + lam1 * mu_n1
+    if fr is None:
+        f0 = lam0 * (p[P_MU] * max(mode * w0, 0.0))
+        f1 = lam1 * (p[P_MU] * max(mode * w1, 0.0))
+    else:  # μ_j of each pair from its load and nominal kinematics (pair 1 carries nothing out of contact)
+        c = P_FR_C
+        model = int(fr[c + fric.F_MODEL])
+        if model == fric.MODEL_XU2007:
+            c0, c1, c2 = fr[c + fric.F_XU_LNK], fr[c + fric.F_XU_LGNU], fr[c + fric.F_XU_LNE]
+        else:
+            c0, c1, c2 = fr[c + fric.F_VISCOSITY_PA_S], fr[c + fric.F_BK_CR], fr[c + fric.F_BK_SCALE]
+        factor, om_p, om_g, inv_b, loa = fr[c + fric.F_FACTOR], fr[P_FR_OMEGA_P], fr[P_FR_OMEGA_G], fr[P_FR_INV_B], p[P_LOA]
+        (f0, out[W_DFDN0], out[W_MU0], out[W_DFDT0], f1, out[W_DFDN1], out[W_MU1],
+         out[W_DFDT1]) = lubricated_friction(model, factor, c0, c1, c2, om_p, om_g, inv_b, loa,
+                                             max(mode * w0, 0.0), s0, max(mode * w1, 0.0), s1)
+    friction = f0 + f1
     # Friction moments in each gear's sense of rotation: arms s_j on the pinion,
     # N_pN_g − s_j on the gear (docs/model.md, Eq. M5).
-    moment_p = lam0 * mu_n0 * s0 + lam1 * mu_n1 * s1
-    moment_g = -(lam0 * mu_n0 * (p[P_LOA] - s0) + lam1 * mu_n1 * (p[P_LOA] - s1))
+    moment_p = f0 * s0 + f1 * s1
+    moment_g = -(f0 * (p[P_LOA] - s0) + f1 * (p[P_LOA] - s1))
     out[0] = delta
     out[1] = delta_dot
     out[2] = f
@@ -213,13 +304,13 @@ def mesh_state(t, y, p, curve, pp, phase, in1, lam0, lam1, mode, out):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def rhs(t, y, p, curve, pp, period_index, in1, lam0, lam1, mode, work, dydt, row):
+def rhs(t, y, p, curve, pp, fr, period_index, in1, lam0, lam1, mode, work, dydt, row):
     """dy/dt of the 10-state model (docs/model.md, Eqs. M1–M5) into dydt[row].
 
     y = (x_p, y_p, x_g, y_g, v, ẋ_p, ẏ_p, ẋ_g, ẏ_g, v̇), v = u − e(t).
     """
     phase = p[P_PHI0] + t / p[P_TMESH] - period_index
-    mesh_state(t, y, p, curve, pp, phase, in1, lam0, lam1, mode, work)
+    mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, work)
     w_total = work[4] + work[5]
     friction = work[6]
     kb, cb = p[P_KB], p[P_CB]
@@ -234,9 +325,9 @@ def rhs(t, y, p, curve, pp, period_index, in1, lam0, lam1, mode, work, dydt, row
 
 
 @njit(cache=True, error_model="numpy")
-def rhs_call(t, y, p, curve, pp, period_index, in1, lam0, lam1, mode, work, dydt, row):
+def rhs_call(t, y, p, curve, pp, fr, period_index, in1, lam0, lam1, mode, work, dydt, row):
     """:func:`rhs` as a call, not inlined: for the drivers' once-per-breakpoint f0 (compile time)."""
-    rhs(t, y, p, curve, pp, period_index, in1, lam0, lam1, mode, work, dydt, row)
+    rhs(t, y, p, curve, pp, fr, period_index, in1, lam0, lam1, mode, work, dydt, row)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -756,7 +847,7 @@ def breakpoint_phases(p, pp):
 
 
 @njit(cache=True, error_model="numpy")
-def mesh_outputs(p, curve, pp, t_out, phase_out, states, modes, derived):
+def mesh_outputs(p, curve, pp, fr, t_out, phase_out, states, modes, derived):
     """Mesh quantities at the output samples (one row each, N_WORK columns as mesh_state).
 
     ``states`` are physical (u, u̇) rows, as :func:`from_kernel_state` leaves them.
@@ -775,7 +866,7 @@ def mesh_outputs(p, curve, pp, t_out, phase_out, states, modes, derived):
         mode = np.int64(modes[k])
         if pp is not None:  # the samples carry each pair's contact bits; the interval follows from the phase
             mode = pk.sample_mode(pp, curve, mode, ph, t_out[k], y_kernel)
-        mesh_state(t_out[k], y_kernel, p, curve, pp, ph, in1, lam0, lam1, mode, work)
+        mesh_state(t_out[k], y_kernel, p, curve, pp, fr, ph, in1, lam0, lam1, mode, work)
         for j in range(N_WORK):
             derived[k, j] = work[j]
 
