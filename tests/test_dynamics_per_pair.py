@@ -4,6 +4,10 @@ References independent of the per-pair kernel: the paper model's kernel (the ide
 paper's STE written for every pair), the built-in loaded tooth contact analysis (quasi-static δ and
 load shares), the closed-form quasi-static solution of the kernel's own linear springs with gaps
 (:func:`coatgear.stiffness.ltca.water_fill`), and central differences of the flow (monodromy).
+
+The tests that integrate the per-pair model compile its integrator (≈ 50 CPU-s cold, more than the paper
+model's two kernels together) and run in CI's extended step (``python -m pytest -m extended``); the default
+run checks the per-pair force law at given states (the response tables' code), which compiles in seconds.
 """
 
 import numpy as np
@@ -13,7 +17,7 @@ from coatgear.analysis import analyse
 from coatgear.dynamics import DynamicsParams, SolverSettings
 from coatgear.dynamics import orbits as ob
 from coatgear.dynamics import pair_kernel as pk
-from coatgear.dynamics.params import P_B, P_PB, P_SSTART, P_TMESH, pack
+from coatgear.dynamics.params import P_B, P_CM, P_PB, P_SSTART, P_TMESH, pack
 from coatgear.dynamics.simulate import run, static_initial_state
 from coatgear.stiffness.builtin import Coating, Material, builtin_stiffness_table
 from coatgear.stiffness.ltca import builtin_ltca, water_fill
@@ -58,6 +62,7 @@ METRICS = ("delta_m_mean", "delta_m_rms", "delta_m_p2p", "delta_m_max", "delta_m
            "x_p_m_p2p", "frac_teeth_apart", "frac_back_contact")
 
 
+@pytest.mark.extended  # the per-pair integrator's compile (≈ 50 CPU-s cold): CI's extended step
 @pytest.mark.parametrize("case,mesh_frequency_Hz", [("uncoated", 400.0), ("soft", 400.0), ("stiff", 400.0),
                                                     ("uncoated", 4500.0)])
 def test_identity_with_the_paper_model(paper_geometry, tables, case, mesh_frequency_Hz):
@@ -85,6 +90,7 @@ def test_identity_with_the_paper_model(paper_geometry, tables, case, mesh_freque
         assert mb[key] == pytest.approx(ma[key], rel=1e-9, abs=1e-15), key
 
 
+@pytest.mark.extended  # the per-pair integrator's compile (≈ 50 CPU-s cold): CI's extended step
 def test_per_pair_without_sine_has_no_ste(paper_geometry, tables):
     """Without per_pair_sine_ste the unmodified pair is excited by its stiffness alone: e ≡ 0."""
     solver = SolverSettings(span_mesh_periods=4, samples_per_mesh_period=16)
@@ -130,6 +136,7 @@ def _linear_quasi_static(table, ltca):
     return water_fill(ltca.gap_m, 1.0 / k, ltca.normal_force_N)
 
 
+@pytest.mark.extended  # the per-pair integrator's compile (≈ 50 CPU-s cold): CI's extended step
 @pytest.mark.parametrize("name", list(QS_MODIFICATIONS))
 def test_quasi_static_matches_the_ltca(paper_geometry, tables, quasi_static, name):
     """δ − b and each pair's load share at 5 Hz against the built-in LTCA at the same torque.
@@ -168,6 +175,7 @@ def test_quasi_static_matches_the_ltca(paper_geometry, tables, quasi_static, nam
     assert np.ptp(delta) == pytest.approx(np.ptp(ltca.lte_m), rel=0.08)
 
 
+@pytest.mark.extended  # the per-pair integrator's compile (≈ 50 CPU-s cold): CI's extended step
 def test_extended_contact_on_the_tip_rounding(quasi_static, paper_geometry):
     """A 0.3 mm rounding: the next pair touches before s_start under load (pair −1), as the LTCA finds."""
     resp, ltca = quasi_static["rounded_0.3mm"]
@@ -178,6 +186,7 @@ def test_extended_contact_on_the_tip_rounding(quasi_static, paper_geometry):
     assert early_kernel == pytest.approx(early_ltca, abs=3 / 360)
 
 
+@pytest.mark.extended  # the per-pair integrator's compile (≈ 50 CPU-s cold): CI's extended step
 def test_tip_relief_lowers_the_excitation(paper_geometry, tables, quasi_static):
     """Long tip relief halves the loaded TE's peak-to-peak (the LTCA) and the per-pair dynamics follows:
     at low speed δ's peak-to-peak falls in the LTCA's ratio, and the mesh force's peak-to-peak falls, at low
@@ -311,3 +320,89 @@ def test_a_per_pair_case_runs_through_the_stages(tmp_path):
     r = res.response
     assert {"W_pairm1_N", "g_pair0_m", "contact_pair1", "n_pairs_contact"} <= set(r.columns)
     assert np.allclose(r["W_pairm1_N"] + r["W_pair0_N"] + r["W_pair1_N"], r["W_N"], rtol=1e-12, atol=1e-9)
+
+
+# --- the per-pair force law at given states (no integration: the default run's fast per-pair check) ----------
+
+def _quasi_static_states(p, delta_m, n_samples):
+    """Rest states (all velocities 0) with mesh deflection δ = y_p − y_g + u at every sample."""
+    states = np.zeros((n_samples, 10))
+    states[:, 1], states[:, 3] = -2e-6, 1e-6
+    states[:, 4] = delta_m - states[:, 1] + states[:, 3]
+    return states
+
+
+def test_per_pair_force_law_at_given_states(paper_geometry, tables):
+    """The per-pair mesh force at prescribed states, without integrating (the response tables' own code:
+    :func:`coatgear.dynamics.simulate.response_frame`): unmodified, each pair in contact carries
+    k_j (δ − b) and together they carry the paper model's W at the same state; with long tip relief
+    each pair's separation is :func:`pair_separation`'s g(s_j) and its force k_j (δ − b − g_j), and a pair
+    whose δ − b is below its g carries none. The integrated identity and quasi-static tests (above) are
+    CI's extended step: they compile the per-pair integrator (≈ 50 CPU-s)."""
+    from coatgear.dynamics.simulate import response_frame
+
+    g = paper_geometry
+    table = tables["uncoated"]
+    n_per = 90  # samples per mesh period, on the table's phase grid (every 4th phase of 360)
+    solver = SolverSettings(span_mesh_periods=1, samples_per_mesh_period=n_per)
+    phase = np.arange(n_per) / n_per
+    s0 = g.s_start_m + phase * g.base_pitch_m
+    grid = table.iloc[::len(table) // n_per].reset_index(drop=True)
+    k0, k1 = grid["k_pair0_N_per_m"].to_numpy(), grid["k_pair1_N_per_m"].to_numpy()
+    b = DynamicsParams().backlash_half_m
+
+    # unmodified, with the paper's STE written for every pair: per-pair against the paper model at the same states
+    p_paper, c_paper = pack(g, DynamicsParams(), solver, table)
+    p_pp, c_pp = pack(g, DynamicsParams(mesh_model="per_pair", per_pair_sine_ste=True), solver, table)
+    states = _quasi_static_states(p_pp, b + 30e-6, n_per)
+    paper = response_frame(p_paper, c_paper, states, np.ones(n_per, np.int64), n_per)
+    both = np.where(k1 > 0, 5, 1).astype(np.int64)  # slot A (pair 0) in drive contact, and slot B where it holds pair 1
+    pp = response_frame(p_pp, c_pp, states, both, n_per)
+    d, d_dot = pp["delta_m"].to_numpy(), pp["delta_dot_m_per_s"].to_numpy()
+    np.testing.assert_allclose(d, paper["delta_m"], rtol=1e-12)
+    assert np.ptp(d) > 1e-6 and d.min() > b  # the STE moves δ; every pair stays in contact
+    # f_j = δ − b and c_j = c_m k_j / k_mesh: W_j = k_j (δ − b + c_m δ̇ / k_mesh)
+    k_mesh = grid["k_mesh_N_per_m"].to_numpy()
+    f_eff = d - b + p_pp[P_CM] * d_dot / k_mesh
+    assert np.max(np.abs(p_pp[P_CM] * d_dot / k_mesh)) > 1e-8  # the damping term counts
+    np.testing.assert_allclose(pp["W_pair0_N"], k0 * f_eff, rtol=1e-9)
+    np.testing.assert_allclose(pp["W_pair1_N"], k1 * f_eff, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(pp["W_N"], paper["W_N"], rtol=1e-9)
+    np.testing.assert_allclose(pp["W_N"], k_mesh * f_eff, rtol=1e-9)
+    np.testing.assert_allclose(pp["F_fric_N"], paper["F_fric_N"], rtol=1e-9, atol=1e-9)
+    assert np.all(pp["g_pair0_m"] == 0.0) and np.all(pp["W_pairm1_N"] == 0.0)
+    assert np.array_equal(pp["n_pairs_contact"], np.where(k1 > 0, 2, 1))
+
+    # long tip relief: each pair's own separation and force
+    mods = long_tip_relief(g, 10e-6)
+    p_m, c_m = pack(g, DynamicsParams(mesh_model="per_pair", modifications=mods), solver, table)
+    sep = resolve_pair(g, mods)
+    gap = lambda s: pair_separation(g, sep, np.minimum(s, g.s_end_m)).gap_m  # noqa: E731
+    s1 = s0 + g.base_pitch_m
+    g0, g1 = gap(s0), gap(s1)
+    delta_m = b + 4e-6  # below the relief's largest separation (10 µm): pairs near their tips are apart (no STE)
+    bits0 = (delta_m >= b + g0).astype(np.int64)
+    bits1 = np.where(k1 > 0, (delta_m >= b + g1).astype(np.int64), 0)
+    assert 0 < bits0.sum() < n_per and bits1.sum() < np.count_nonzero(k1)  # both states occur
+    recorded = bits0 | (bits1 << 2)
+    # the driver records a sample on a breakpoint with the interval before (pair_kernel.sample_mode): at phase 0
+    # slot A still holds the pair that becomes pair 1, and slot B is empty (single contact at the period's end)
+    assert k1[-1] == 0
+    recorded[0] = bits1[0]
+    r = response_frame(p_m, c_m, _quasi_static_states(p_m, delta_m, n_per), recorded, n_per)
+    np.testing.assert_allclose(r["g_pair0_m"], g0, rtol=1e-6, atol=1e-12)
+    assert np.all(r["e_m"] == 0.0)  # no STE without per_pair_sine_ste
+    # at rest δ̇ = 0, but a relieved pair's separation moves with its contact point: ḟ_j = −ġ_j = −g'(s_j) ṡ
+    s_dot = g.base_pitch_m / p_m[P_TMESH]
+    h = 1e-8
+    c_per_k = p_m[P_CM] / k_mesh
+    for s, k, gj, bits, col in ((s0, k0, g0, bits0, "W_pair0_N"), (s1, k1, g1, bits1, "W_pair1_N")):
+        # forward differences (right-continuous in time, as the samples: a relief's start is a kink of g),
+        # backward at the path's end
+        lo = np.where(s + h > g.s_end_m, s - h, s)
+        dg = (gap(lo + h) - gap(lo)) / h
+        want = np.where(bits == 1, k * (delta_m - b - gj - c_per_k * dg * s_dot), 0.0)
+        assert np.max(np.abs(r[col] - want)) < 1e-6 * np.max(np.abs(want)) + 1e-9, col
+    assert np.array_equal(r["contact_pair0"], bits0) and np.array_equal(r["contact_pair1"], bits1)
+    sharp = k_mesh * (delta_m - b)  # the unmodified pair at this δ
+    assert np.all(r["W_N"] <= sharp * (1 + 1e-9)) and np.any(r["W_N"] < 0.9 * sharp)  # relief only unloads
