@@ -29,7 +29,10 @@ def test_in_step_dips_make_the_map_independent_of_the_tolerance(paper_geometry):
 
 
 def _dip_by_bisection(y, y_new, h, k_stages, b, mode):
-    """The dip search without the reach shortcut: bisect every sign change of δ̇ (reference)."""
+    """The dip search without the reach shortcut: bisect every sign change of δ̇ (reference).
+
+    The step's interpolant is the kernel's compiled dense_eval (the search, not the interpolant, is under test;
+    its Python version made this test take 11 CPU-s instead of 0.5)."""
     from coatgear.dynamics import kernel
 
     r0, r1 = y[6] - y[8] + y[9], y_new[6] - y_new[8] + y_new[9]
@@ -39,7 +42,7 @@ def _dip_by_bisection(y, y_new, h, k_stages, b, mode):
     lo, hi = 0.0, 1.0
     for _ in range(60):
         mid = 0.5 * (lo + hi)
-        kernel.dense_eval.py_func(y, h, k_stages, mid, out)
+        kernel.dense_eval(y, h, k_stages, mid, out)
         if (out[6] - out[8] + out[9]) * r0 > 0.0:
             lo = mid
         else:
@@ -47,7 +50,7 @@ def _dip_by_bisection(y, y_new, h, k_stages, b, mode):
         if hi - lo < 1e-13:
             break
     theta = 0.5 * (lo + hi)
-    kernel.dense_eval.py_func(y, h, k_stages, theta, out)
+    kernel.dense_eval(y, h, k_stages, theta, out)
     mode_ext = kernel.mode_of.py_func(out[1] - out[3] + out[4], b)
     return (theta, mode_ext) if mode_ext != mode else (1.0, mode)
 
