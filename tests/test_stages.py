@@ -132,13 +132,15 @@ def test_run_job_user_error_is_one_line_and_a_bug_keeps_its_traceback(tmp_path, 
         run_job(tmp_path / "b.log", bug, title="x")
 
 
+@pytest.mark.extended  # ≈ 14 CPU-s (the FE table and its 2× refined mesh): CI's extended step
 def test_a_case_can_select_the_fe_stiffness_model(tmp_path):
     from coatgear.stages.stiffness import run_stiffness
     from coatgear.stiffness.table import validate_table
 
     # linear elements: the point is that the stage runs the model the case selects, with the
-    # case's settings (1 s instead of 8 s); the FE model itself, with the default quadratic
-    # elements, is tested in tests/test_fe_model.py
+    # case's settings; the FE model itself, with the default quadratic elements, is tested in
+    # tests/test_fe_model.py (the default run). The stage also computes the table on the 2× refined
+    # mesh for its uncertainty (tests/test_fe_uncertainty.py): about 14 CPU-s in all.
     fe = {"n_positions": 8, "teeth_per_gear": 3, "contact_size_um": 20.0, "elements_through_layer": 2,
           "element_order": 1}
     config = {**CONFIG, "stiffness": {"model": "fe", "fe": fe},
