@@ -478,17 +478,17 @@ def test_a_table_with_more_than_a_million_rows_is_refused(tmp_path):
 
     n = 1_000_001
     theta = np.linspace(0.0, 22.5, n)
-    pd.DataFrame({"theta_p_deg": theta, "k_mesh_N_per_mm": 3.6e5 + 0 * theta}).to_csv(tmp_path / "long.csv",
-                                                                                      index=False)
+    table = pd.DataFrame({"theta_p_deg": theta, "k_mesh_N_per_mm": 3.6e5 + 0 * theta})
+    table.to_csv(tmp_path / "long.csv", index=False)
     assert _table_problems(_table_config("long.csv"), tmp_path) == [
         "cases.fe.stiffness_table.path: 'long.csv' has more than 1,000,000 rows; a stiffness table has at most "
         "1,000,000 (a mesh period is resampled to a few hundred phases; resample it)"]
-    pd.read_csv(tmp_path / "long.csv").to_parquet(tmp_path / "long.parquet")
+    table.to_parquet(tmp_path / "long.parquet")  # the same table (not read back from the CSV: 1 CPU-s less)
     assert _table_problems(_table_config("long.parquet"), tmp_path) == [
         "cases.fe.stiffness_table.path: 'long.parquet' has 1,000,001 rows; a stiffness table has at most "
         "1,000,000 (a mesh period is resampled to a few hundred phases; resample it)"]
     # a table of exactly the limit is not refused for its length
-    pd.read_csv(tmp_path / "long.csv").iloc[:1_000_000].to_parquet(tmp_path / "limit.parquet")
+    table.iloc[:1_000_000].to_parquet(tmp_path / "limit.parquet")
     assert not any("rows" in p for p in _refusal_lines(_table_config("limit.parquet"), tmp_path))
 
 
