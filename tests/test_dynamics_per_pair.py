@@ -355,8 +355,8 @@ def test_per_pair_force_law_at_given_states(paper_geometry, tables):
     p_paper, c_paper = pack(g, DynamicsParams(), solver, table)
     p_pp, c_pp = pack(g, DynamicsParams(mesh_model="per_pair", per_pair_sine_ste=True), solver, table)
     states = _quasi_static_states(p_pp, b + 30e-6, n_per)
-    paper = response_frame(p_paper, c_paper, states, np.ones(n_per, np.int64), n_per)
-    both = np.where(k1 > 0, 5, 1).astype(np.int64)  # slot A (pair 0) in drive contact, and slot B where it holds pair 1
+    paper = response_frame(p_paper, c_paper, states, np.ones(n_per, np.int8), n_per)
+    both = np.where(k1 > 0, 5, 1).astype(np.int8)  # slot A (pair 0) in drive contact, and slot B where it holds pair 1
     pp = response_frame(p_pp, c_pp, states, both, n_per)
     d, d_dot = pp["delta_m"].to_numpy(), pp["delta_dot_m_per_s"].to_numpy()
     np.testing.assert_allclose(d, paper["delta_m"], rtol=1e-12)
@@ -384,7 +384,7 @@ def test_per_pair_force_law_at_given_states(paper_geometry, tables):
     bits0 = (delta_m >= b + g0).astype(np.int64)
     bits1 = np.where(k1 > 0, (delta_m >= b + g1).astype(np.int64), 0)
     assert 0 < bits0.sum() < n_per and bits1.sum() < np.count_nonzero(k1)  # both states occur
-    recorded = bits0 | (bits1 << 2)
+    recorded = (bits0 | (bits1 << 2)).astype(np.int8)  # the driver's mode_out dtype
     # the driver records a sample on a breakpoint with the interval before (pair_kernel.sample_mode): at phase 0
     # slot A still holds the pair that becomes pair 1, and slot B is empty (single contact at the period's end)
     assert k1[-1] == 0

@@ -171,6 +171,8 @@ def test_fe_validation_comparison_is_relative_to_the_same_thickness_and_model():
         comparison_table(pd.DataFrame(rows[1:2]), 210.0, section)
 
 
+@pytest.mark.extended  # ≈ 13 CPU-s (a table of its own mesh): CI's extended step; the default run keeps the FE
+# outline and touching gap of rounded tips (tests/test_fe_modifications.py)
 def test_coarse_fe_table_with_rounded_tips(uncoated, paper_geometry):
     """Rounded tips (0.2 mm, both gears) on the coarse test mesh: the table contract holds; the entering pair at
     phase 0 touches on the gear's rounding with the LTCA's gap and carries less than on the sharp corner; away from
