@@ -336,8 +336,8 @@ def test_per_pair_force_law_at_given_states(paper_geometry, tables):
     """The per-pair mesh force at prescribed states, without integrating (the response tables' own code:
     :func:`coatgear.dynamics.simulate.response_frame`): unmodified, each pair in contact carries
     k_j (δ − b) and together they carry the paper model's W at the same state; with long tip relief
-    each pair's separation is :func:`pair_separation`'s g(s_j) and its force k_j (δ − b − g_j), and a pair
-    whose δ − b is below its g carries none. The integrated identity and quasi-static tests (above) are
+    each pair's separation is :func:`pair_separation`'s g(s_j) and its force k_j (δ − b − g_j) plus the damping
+    of its moving separation (−c_j ġ_j), and a pair whose δ − b is below its g carries none. The integrated identity and quasi-static tests (above) are
     CI's extended step: they compile the per-pair integrator (≈ 50 CPU-s)."""
     from coatgear.dynamics.simulate import response_frame
 
