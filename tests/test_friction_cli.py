@@ -8,6 +8,8 @@ import numpy as np
 import pytest
 import yaml
 
+from checks import fake_snakemake_runs
+
 from coatgear import api, cli
 from coatgear.api import derive_case, parse_case_name
 from coatgear.config import codehash, plan_workflow, validate_config
@@ -55,17 +57,7 @@ def test_a_friction_model_derived_case_has_the_keys_of_the_same_physics_in_the_c
 
 
 def _fake_run(tmp_path, monkeypatch, config):
-    (tmp_path / "config").mkdir()
-    (tmp_path / "config" / "config.yaml").write_text(yaml.safe_dump(config))
-    monkeypatch.chdir(tmp_path)
-    calls = []
-
-    def fake_snakemake(cmd, filtered):
-        calls.append(yaml.safe_load(Path(cmd[cmd.index("--configfile") + 2]).read_text()))
-        return 0
-
-    monkeypatch.setattr(cli, "execute", fake_snakemake)
-    return calls
+    return fake_snakemake_runs(tmp_path, monkeypatch, cli, config)
 
 
 def test_run_friction_model_flag_derives_the_case(tmp_path, monkeypatch, capsys):

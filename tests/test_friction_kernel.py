@@ -8,6 +8,8 @@ docs/model.md (M1–M5), the flow's derivatives by central differences of plain 
 import numpy as np
 import pytest
 
+from checks import mesh_period_column_error
+
 from coatgear import api
 from coatgear.config import codehash
 from coatgear.dynamics import DynamicsParams, SolverSettings, simulate
@@ -95,14 +97,7 @@ def test_monodromy_matches_finite_differences_of_the_flow(paper_geometry, smooth
 def test_mesh_period_column_matches_finite_differences(paper_geometry, smooth_table):
     """∂y(τ=1)/∂T_m at fixed τ: the lubricated μ follows V_s, V_e ∝ 1/T_m (the continuation's speed column)."""
     _, p, curve, orb = _orbit(paper_geometry, smooth_table, "xu2007", "impacting", rtol=1e-12)
-    fl = ob.flow(p, curve, orb.y0, 1, sens=ob.mesh_period_sensitivity(p))
-    t_m = p[P.P_TMESH]
-    h = 1e-5 * t_m
-    plus = ob.flow(ob.with_mesh_frequency(p, 1 / (t_m + h)), curve, orb.y0, 1, variational=False).y_end
-    minus = ob.flow(ob.with_mesh_frequency(p, 1 / (t_m - h)), curve, orb.y0, 1, variational=False).y_end
-    sc = ob.state_scale(p)
-    fd = (plus - minus) / (2 * h) / sc
-    assert np.max(np.abs(fl.sensitivity / sc - fd)) < 1e-5 * np.max(np.abs(fd))
+    assert mesh_period_column_error(ob, P, p, curve, orb.y0) < 1e-5
 
 
 def _energy_terms(geom, params, p, curve, orb):

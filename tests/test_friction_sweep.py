@@ -11,6 +11,8 @@ import pandas as pd
 import pytest
 import yaml
 
+from checks import fake_snakemake_runs
+
 from coatgear import cli
 from coatgear.api import derive_case, parse_case_name
 from coatgear.config import ConfigError, read_yaml, validate_config
@@ -116,17 +118,8 @@ def test_a_friction_derived_case_has_the_keys_of_the_same_physics_in_the_config(
 
 
 def test_run_friction_flag_derives_the_case_and_refuses_a_bad_mu(tmp_path, monkeypatch, capsys):
-    (tmp_path / "config").mkdir()
-    (tmp_path / "config" / "config.yaml").write_text(yaml.safe_dump(
-        {"cases": {"uncoated": {"label": "uncoated", "coating": {"E_GPa": 210.0}}}}))
-    monkeypatch.chdir(tmp_path)
-    calls = []
-
-    def fake_snakemake(cmd, filtered):
-        calls.append(yaml.safe_load(Path(cmd[cmd.index("--configfile") + 2]).read_text()))
-        return 0
-
-    monkeypatch.setattr(cli, "execute", fake_snakemake)
+    calls = fake_snakemake_runs(tmp_path, monkeypatch, cli,
+                                {"cases": {"uncoated": {"label": "uncoated", "coating": {"E_GPa": 210.0}}}})
     assert cli.main(["run", "uncoated", "--friction", "0.03"]) == 0
     capsys.readouterr()
     assert calls[0] == {"cases": {"uncoated@0.03mu": {"label": "uncoated, μ = 0.03",

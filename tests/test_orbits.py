@@ -13,6 +13,8 @@ from scipy.interpolate import CubicSpline
 from scipy.linalg import expm
 from scipy.optimize import brentq
 
+from checks import mesh_period_column_error
+
 from coatgear.dynamics import DynamicsParams, SolverSettings, simulate
 from coatgear.dynamics import orbits as ob
 from coatgear.dynamics import params as P
@@ -188,14 +190,7 @@ def test_stable_orbit_agrees_with_brute_force(paper_geometry, smooth_table, impa
 def test_parameter_column_matches_finite_differences(impacting):
     """∂y(τ=1)/∂T_m at fixed τ from the sensitivity column against central differences in T_m."""
     _, p, curve, orb = impacting
-    fl = ob.flow(p, curve, orb.y0, 1, sens=ob.mesh_period_sensitivity(p))
-    t_m = p[P.P_TMESH]
-    h = 1e-5 * t_m
-    plus = ob.flow(ob.with_mesh_frequency(p, 1 / (t_m + h)), curve, orb.y0, 1, variational=False).y_end
-    minus = ob.flow(ob.with_mesh_frequency(p, 1 / (t_m - h)), curve, orb.y0, 1, variational=False).y_end
-    sc = ob.state_scale(p)
-    fd = (plus - minus) / (2 * h) / sc
-    assert np.max(np.abs(fl.sensitivity / sc - fd)) < 1e-5 * np.max(np.abs(fd))
+    assert mesh_period_column_error(ob, P, p, curve, orb.y0) < 1e-5
 
 
 def test_orbit_metrics_against_dense_sampling(impacting, paper_geometry, smooth_table):

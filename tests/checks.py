@@ -1,0 +1,37 @@
+"""Checks and stand-ins shared by several test modules (imported as ``checks``; tests/ is on sys.path)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+
+def mesh_period_column_error(ob, P, p, curve, y0) -> float:
+    """The orbit flow's ∂y(τ=1)/∂T_m (the continuation's speed column) against central differences in
+    T_m, as the largest scaled difference over the largest scaled column entry."""
+    fl = ob.flow(p, curve, y0, 1, sens=ob.mesh_period_sensitivity(p))
+    t_m = p[P.P_TMESH]
+    h = 1e-5 * t_m
+    plus = ob.flow(ob.with_mesh_frequency(p, 1 / (t_m + h)), curve, y0, 1, variational=False).y_end
+    minus = ob.flow(ob.with_mesh_frequency(p, 1 / (t_m - h)), curve, y0, 1, variational=False).y_end
+    sc = ob.state_scale(p)
+    fd = (plus - minus) / (2 * h) / sc
+    return float(np.max(np.abs(fl.sensitivity / sc - fd)) / np.max(np.abs(fd)))
+
+
+def fake_snakemake_runs(tmp_path, monkeypatch, cli, config: dict) -> list:
+    """Write ``config`` as tmp_path/config/config.yaml, work there, and replace the CLI's Snakemake call:
+    the returned list collects the config overlay of each call (nothing runs)."""
+    (tmp_path / "config").mkdir()
+    (tmp_path / "config" / "config.yaml").write_text(yaml.safe_dump(config))
+    monkeypatch.chdir(tmp_path)
+    calls = []
+
+    def fake_snakemake(cmd, filtered):
+        calls.append(yaml.safe_load(Path(cmd[cmd.index("--configfile") + 2]).read_text()))
+        return 0
+
+    monkeypatch.setattr(cli, "execute", fake_snakemake)
+    return calls
