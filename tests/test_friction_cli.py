@@ -2,11 +2,9 @@
 (config/examples/dlc_friction.yaml) planned and run through the API."""
 
 import copy
-from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 
 from checks import fake_snakemake_runs
 
