@@ -35,3 +35,22 @@ def fake_snakemake_runs(tmp_path, monkeypatch, cli, config: dict) -> list:
 
     monkeypatch.setattr(cli, "execute", fake_snakemake)
     return calls
+
+
+def monodromy_errors(ob, p, curve, y0, bare: bool = True) -> tuple[float, float]:
+    """The variational monodromy Φ over one period against central differences of the flow (state-scaled),
+    with and without the saltation matrices, each as the largest difference over the largest entry of
+    the finite-difference Φ: (with saltation, without; NaN unless ``bare``)."""
+    sc = ob.state_scale(p)
+
+    def scaled(m):
+        return m * sc[None, :] / sc[:, None]
+
+    m_fd = scaled(ob.monodromy_fd(p, curve, y0, 1, rel_step=1e-4))
+    norm = np.max(np.abs(m_fd))
+    m_var = scaled(ob.flow(p, curve, y0, 1).monodromy)
+    without = np.nan
+    if bare:
+        m_bare = scaled(ob.flow(p, curve, y0, 1, saltation=False).monodromy)
+        without = float(np.max(np.abs(m_bare - m_fd)) / norm)
+    return float(np.max(np.abs(m_var - m_fd)) / norm), without

@@ -12,6 +12,7 @@ run checks the per-pair force law at given states (the response tables' code), w
 
 import numpy as np
 import pytest
+from checks import monodromy_errors
 
 from coatgear.analysis import analyse
 from coatgear.dynamics import DynamicsParams, SolverSettings
@@ -263,13 +264,8 @@ def test_per_pair_saltation_matches_finite_differences(relieved_orbits, mesh_fre
     against central differences of the flow; without saltation it is wrong."""
     p, curve, orb = relieved_orbits[mesh_frequency_Hz]
     assert orb.n_events >= 2
-    sc = ob.state_scale(p)
-    scaled = lambda m: m * sc[None, :] / sc[:, None]  # noqa: E731
-    m_var = scaled(ob.flow(p, curve, orb.y0, 1).monodromy)
-    m_fd = scaled(ob.monodromy_fd(p, curve, orb.y0, 1, rel_step=1e-4))
-    assert np.max(np.abs(m_var - m_fd)) < 1e-6 * np.max(np.abs(m_fd))
-    m_bare = scaled(ob.flow(p, curve, orb.y0, 1, saltation=False).monodromy)
-    assert np.max(np.abs(m_bare - m_fd)) > 1e-4 * np.max(np.abs(m_fd))
+    with_saltation, without = monodromy_errors(ob, p, curve, orb.y0)
+    assert with_saltation < 1e-6 and without > 1e-4
 
 
 @pytest.mark.extended  # the per-pair variational kernel's compile (≈ 21 CPU-s): CI's extended step

@@ -8,7 +8,7 @@ docs/model.md (M1–M5), the flow's derivatives by central differences of plain 
 import numpy as np
 import pytest
 
-from checks import mesh_period_column_error
+from checks import mesh_period_column_error, monodromy_errors
 
 from coatgear import api
 from coatgear.config import codehash
@@ -87,11 +87,8 @@ def test_monodromy_matches_finite_differences_of_the_flow(paper_geometry, smooth
     back-flank impacts (saltation) in the orbit."""
     _, p, curve, orb = _orbit(paper_geometry, smooth_table, model, "impacting", rtol=1e-12)
     assert friction_arg(p) is not None and orb.n_events >= 4
-    sc = ob.state_scale(p)
-    scaled = lambda m: m * sc[None, :] / sc[:, None]  # noqa: E731
-    m_var = scaled(ob.flow(p, curve, orb.y0, 1).monodromy)
-    m_fd = scaled(ob.monodromy_fd(p, curve, orb.y0, 1, rel_step=1e-4))
-    assert np.max(np.abs(m_var - m_fd)) < 1e-6 * np.max(np.abs(m_fd))
+    with_saltation, _ = monodromy_errors(ob, p, curve, orb.y0, bare=False)
+    assert with_saltation < 1e-6
 
 
 def test_mesh_period_column_matches_finite_differences(paper_geometry, smooth_table):

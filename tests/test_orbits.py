@@ -13,7 +13,7 @@ from scipy.interpolate import CubicSpline
 from scipy.linalg import expm
 from scipy.optimize import brentq
 
-from checks import mesh_period_column_error
+from checks import mesh_period_column_error, monodromy_errors
 
 from coatgear.dynamics import DynamicsParams, SolverSettings, simulate
 from coatgear.dynamics import orbits as ob
@@ -159,14 +159,9 @@ def test_saltation_matches_finite_differences(impacting):
     assert orb.n_events >= 4  # drive → apart → back → apart → drive
     met = ob.orbit_metrics(p, curve, orb.y0, 1)
     assert met["frac_teeth_apart"] > 0.1 and met["frac_back_contact"] > 0.1
-    sc = ob.state_scale(p)
-    scaled = lambda m: m * sc[None, :] / sc[:, None]  # noqa: E731
-    m_var = scaled(ob.flow(p, curve, orb.y0, 1).monodromy)
-    m_fd = scaled(ob.monodromy_fd(p, curve, orb.y0, 1, rel_step=1e-4))
-    assert np.max(np.abs(m_var - m_fd)) < 1e-6 * np.max(np.abs(m_fd))
-    # the check can fail: without the saltation matrices Φ is wrong by O(1)
-    m_bare = scaled(ob.flow(p, curve, orb.y0, 1, saltation=False).monodromy)
-    assert np.max(np.abs(m_bare - m_fd)) > 1e-2 * np.max(np.abs(m_fd))
+    with_saltation, without = monodromy_errors(ob, p, curve, orb.y0)
+    assert with_saltation < 1e-6
+    assert without > 1e-2  # the check can fail: without the saltation matrices Φ is wrong by O(1)
 
 
 def test_stable_orbit_agrees_with_brute_force(paper_geometry, smooth_table, impacting):

@@ -34,9 +34,14 @@ def fe_validation_outputs():
 def fe_twin_inputs():
     """The summary stage's entries of the FE twins, with each twin's dynamics and analysis spec (for
     the rerun on the refined FE table, stages/fe_twins.py)."""
+    entries = case_summary_inputs(FE_TWINS)
     return {
-        name: {**entry, "dynamics_spec": PLAN.dynamics[p.dynamics_key], "analysis_spec": PLAN.analysis[p.analysis_key]}
-        for (name, entry), p in zip(case_summary_inputs(FE_TWINS).items(), FE_TWINS.values())
+        name: {
+            **entries[name],
+            "dynamics_spec": PLAN.dynamics[p.dynamics_key],
+            "analysis_spec": PLAN.analysis[p.analysis_key],
+        }
+        for name, p in FE_TWINS.items()
     }
 
 

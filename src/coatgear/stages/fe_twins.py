@@ -53,13 +53,13 @@ def refined_table(table, meta: Mapping):
     return fine
 
 
-def _refined_metrics(twin: Mapping, table, s_meta: Mapping, work: Path):
-    """The twin's metrics row on the refined table: its dynamics and analysis stages, in ``work``."""
+def _refined_metrics(twin: Mapping, fine_table, s_meta: Mapping, work: Path):
+    """The twin's metrics row on its refined FE table: its dynamics and analysis stages, in ``work``."""
     from .analysis import run_analysis
     from .dynamics import run_dynamics
     from .store import DYNAMICS_PRODUCTS
 
-    stiffness = io.write_table(refined_table(table, s_meta), work / "stiffness.parquet",
+    stiffness = io.write_table(fine_table, work / "stiffness.parquet",
                                {k: v for k, v in s_meta.items() if k != "resolution_per_position"})
     dyn = {p: work / f"{p}.parquet" for p in DYNAMICS_PRODUCTS}
     run_dynamics(twin["dynamics_spec"], "refined", stiffness, dyn, cases=f"{twin['name']} (refined FE table)")
@@ -106,9 +106,10 @@ def run_fe_twin_summary(cases: str | Mapping, out_path: str | Path) -> Path:
     for name, c in cases.items():
         metrics, _ = io.read_table(c["metrics"])
         table, s_meta = io.read_table(c["stiffness"])
+        fine_table = refined_table(table, s_meta)
         with tempfile.TemporaryDirectory(prefix="coatgear-fe-twin-") as tmp:
-            refined = _refined_metrics({"name": name, **c}, table, s_meta, Path(tmp))
-        fine = refined_columns(metrics, refined, refined_table(table, s_meta))
+            refined = _refined_metrics({"name": name, **c}, fine_table, s_meta, Path(tmp))
+        fine = refined_columns(metrics, refined, fine_table)
         integrator = {col: float(metrics[col].iloc[0]) for col in metrics.columns if col.endswith("_unc")}
         unc = stiffness_uncertainty(metrics, refined, integrator)
         for col in ("dynamic_factor", "delta_m_p2p", "W_N_p2p"):
