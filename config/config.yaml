@@ -136,6 +136,16 @@ sweeps_full:
     cases: [uncoated, stiff]
     samples_per_mesh_period: 256  # the friction power is a sample mean, first order in the spacing
     batch_size: 11            # one job per case
+  friction_lubricated:  # the coating's own friction under a lubricated model at the same point: modulus or friction?
+    parameter: friction_coating_factor  # mu of the coated pair / mu of steel under the same oil (coated points only)
+    values: [0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]
+    cases: [uncoated, stiff]
+    friction:                 # Xu et al. 2007, the oil and flanks of config/examples/dlc_friction.yaml
+      model: xu2007
+      lubricant: {viscosity_mPa_s: 23.2}  # mineral ISO VG 100 at 70 C
+      roughness_um: 0.4                   # ground flanks, RMS
+    samples_per_mesh_period: 256
+    batch_size: 7             # one job per case
   # Periodic orbits by pseudo-arclength continuation (docs/orbits.md): stable and unstable
   # branches, Floquet multipliers, located folds, period doublings and grazings.
   speed_continuation:       # about 4 s per case; the brute-force `speed` sweep overlaid

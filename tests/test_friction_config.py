@@ -44,12 +44,28 @@ def test_writing_the_constant_model_moves_no_key(raw):
     # the same physics as the shipped config: every case, sweep batch and continuation run keeps its key
     before = all_keys(plan_workflow(validate_config(copy.deepcopy(raw))))
     for edit in (lambda c: c["dynamics"].update(friction={"model": "constant"}),
-                 lambda c: c["cases"]["stiff"].setdefault("dynamics", {}).update(friction={"model": "constant"}),
-                 lambda c: c["cases"]["uncoated"].setdefault("dynamics", {}).update(
-                     friction={"model": "constant", "coating_factor": 0.5})):  # an uncoated pair ignores it
+                 lambda c: c["cases"]["stiff"].setdefault("dynamics", {}).update(friction={"model": "constant"})):
         c = copy.deepcopy(raw)
         edit(c)
         assert all_keys(plan_workflow(validate_config(c))) == before
+
+
+def test_a_sweep_point_takes_the_coating_factor_of_its_own_coating(raw):
+    # an uncoated case ignores its coating factor, so its keys stay; the coating map's points from it are
+    # coated except at E_c = E_s, and take the factor there as a coated case would (sweep_spec.point_case)
+    before = all_keys(plan_workflow(validate_config(copy.deepcopy(raw))))
+    c = copy.deepcopy(raw)
+    c["cases"]["uncoated"].setdefault("dynamics", {}).update(friction={"model": "constant", "coating_factor": 0.5})
+    plan = plan_workflow(validate_config(c))
+    after = all_keys(plan)
+    assert {n: after[n] for n in plan.cases} == {n: before[n] for n in plan.cases}
+    sweeps = plan.sweeps["sweeps"]
+    mu = {}
+    for chunk in sweeps.chunks["coating_map"]:
+        for (_, _, e_c, _), point in zip(chunk["labels"], sweeps.batches[chunk["batch"]].points):
+            mu[e_c] = point["dynamics"]["dynamics"]["friction_coefficient"]
+    assert mu[210.0] == 0.067
+    assert {e: m for e, m in mu.items() if e != 210.0} == {e: 0.067 * 0.5 for e in mu if e != 210.0}
 
 
 @pytest.mark.parametrize("friction, path, words", [

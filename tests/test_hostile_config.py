@@ -37,8 +37,11 @@ MIN_ITEMS: dict = {}  # array path -> its minItems
 
 
 def _numeric_paths(schema: dict, root: dict, path: tuple):
-    if "$ref" in schema:
-        schema = root["$defs"][schema["$ref"].split("/")[-1]]
+    if "$ref" in schema:  # a local JSON pointer: "#/$defs/sweep", "#/properties/dynamics/properties/friction"
+        target = root
+        for part in schema["$ref"].removeprefix("#/").split("/"):
+            target = target[part]
+        schema = target
     types = schema.get("type", ())
     types = {types} if isinstance(types, str) else set(types)
     if types & {"number", "integer"}:

@@ -1,5 +1,5 @@
 # Helpers of report.smk: the case figures and the report's inputs.
-from coatgear.figures.catalog import CASE_FIGURES
+from coatgear.figures.catalog import CASE_FIGURES, FRICTION_PARAMETERS
 
 
 def case_figure_files():
@@ -45,11 +45,12 @@ def reference_inputs():
 
 
 def friction_sweeps():
-    """The brute-force 1-D sweeps over the friction level with two or more cases, of either section."""
+    """The brute-force 1-D sweeps over the friction level (the constant μ or a friction model's coating
+    factor) with two or more cases, of either section."""
     return sorted(
         n
         for n, s in ALL_SWEEP_SPECS.items()
-        if s["parameter"] == "friction_coefficient" and "parameter_y" not in s and len(s["cases"]) > 1
+        if s["parameter"] in FRICTION_PARAMETERS and "parameter_y" not in s and len(s["cases"]) > 1
     )
 
 
@@ -68,19 +69,28 @@ def friction_report_inputs():
         e_ref = CASES[reference].resolved["coating"]["E_GPa"]
         others = [c for c in spec["cases"] if c != reference]
         coated = max(others, key=lambda c: (abs(CASES[c].resolved["coating"]["E_GPa"] - e_ref), c))
+        model = (spec.get("friction") or CASES[coated].friction_source[0] or {}).get("model", "constant")
         out[name] = {
             "points": f"results/sweeps/{name}/points.parquet",
+            "poincare": f"results/sweeps/{name}/poincare.parquet",
+            "parameter": spec["parameter"],
+            "model": model,
+            "rtol": spec["rtol"],
             "reference": reference,
             "coated": coated,
             "case_mu": {c: CASES[c].resolved["dynamics"]["friction_coefficient"] for c in spec["cases"]},
             "figures": [
                 (f"results/figures/{stem}.png", title)
                 for f, stem, title in sweep_figures(name, spec)
-                if f.kind == "friction"
+                if f.kind in ("friction", "friction_bars")
             ],
         }
     return out
 
 
 def friction_report_files():
-    return [p for fr in friction_report_inputs().values() for p in [fr["points"]] + [png for png, _ in fr["figures"]]]
+    return [
+        p
+        for fr in friction_report_inputs().values()
+        for p in [fr["points"], fr["poincare"]] + [png for png, _ in fr["figures"]]
+    ]

@@ -21,7 +21,7 @@ from .codehash import source_hash
 from .convert_continuation import SETTINGS_FIELDS
 from .keys import content_hash, dynamics_params_of, stiffness_params_of
 from .schema import ConfigError
-from .sweep_spec import BRUTE_FORCE_KEYS, RANGE_OF, apply_parameter, bound_problem, is_continuation
+from .sweep_spec import BRUTE_FORCE_KEYS, RANGE_OF, apply_parameter, bound_problem, is_continuation, point_case
 
 #: Parameters the continuation follows.
 CONTINUATION_PARAMETERS = ("mesh_frequency_Hz", "torque_pinion_Nm", "coating_E_GPa")
@@ -148,7 +148,8 @@ def plan_continuation(name: str, spec: dict, plans: dict, section: str = "sweeps
             raise ConfigError(f"{at}.cases: case {case!r} has an ingested stiffness table, which carries no "
                               f"coating model to vary")
         for e in spec.get("coating_E_GPa_values") or [None]:
-            base = plans[case].resolved if e is None else apply_parameter(plans[case].resolved, "coating_E_GPa", e)
+            base = point_case(plans[case].resolved, plans[case].friction_source,
+                              [] if e is None else [("coating_E_GPa", e)], spec.get("friction"))
             resolved = apply_parameter(base, par, spec["start"])
             stiff = stiffness_params_of(resolved, table_ref)
             nodes = None

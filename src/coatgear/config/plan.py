@@ -21,6 +21,7 @@ sweep's defaults, checks and jobs from :mod:`.sweeps` (brute force) or
 
 from __future__ import annotations
 
+import copy
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -49,6 +50,10 @@ class CasePlan:
     dynamics_key: str
     analysis_params: dict
     analysis_key: str
+    #: The case's friction as written, before :func:`.convert_friction.resolve_friction`: ``(the merged
+    #: dynamics.friction block or None, dynamics.friction_coefficient)``; sweep points resolve it again
+    #: for their own coating (:func:`.sweep_spec.point_case`).
+    friction_source: tuple = (None, None)
 
     @property
     def ingested(self) -> bool:
@@ -124,13 +129,15 @@ def _check_torque(name: str, resolved: dict, override: dict) -> None:
                           f"speed needs T_g = T_p z_g/z_p = {t_g:.6g} N m (docs/model.md)")
 
 
-def _check_friction(name: str, resolved: dict, override: dict) -> None:
+def _check_friction(name: str, resolved: dict, override: dict) -> tuple:
     """The friction model's plan-time checks (:func:`.convert_friction.friction_problems`), then the block as the
     dynamics stage takes it (:func:`.convert_friction.resolve_friction`): one that computes today's constant μ is
-    dropped from the case, so writing it shares the results of not writing it."""
+    dropped from the case, so writing it shares the results of not writing it. Returns the friction as written
+    (``CasePlan.friction_source``)."""
     friction = resolved["dynamics"].get("friction")
+    source = (None if friction is None else copy.deepcopy(friction), resolved["dynamics"]["friction_coefficient"])
     if friction is None:
-        return
+        return source
     coated = not is_uncoated(resolved)
     own = "friction" in (override.get("dynamics") or {})
     where = f"cases.{name}.dynamics.friction" if own else "dynamics.friction"
@@ -139,6 +146,7 @@ def _check_friction(name: str, resolved: dict, override: dict) -> None:
     if problems:
         raise ConfigError("\n  ".join(problems))
     resolve_friction(resolved["dynamics"], coated, resolved["substrate"])
+    return source
 
 
 def plan_case(name: str, cfg: dict, base_dir: Path = Path(".")) -> CasePlan:
@@ -152,7 +160,7 @@ def plan_case(name: str, cfg: dict, base_dir: Path = Path(".")) -> CasePlan:
     # speed in rad/s only, whatever unit it was given in: the key depends on the physics alone
     resolved["operating"] = resolve_operating(cfg["operating"], case_operating, resolved["gear_pair"])
     _check_torque(name, resolved, override)
-    _check_friction(name, resolved, override)
+    friction_source = _check_friction(name, resolved, override)
     table_at = f"cases.{name}.stiffness_table" if override.get("stiffness_table") is not None else "stiffness_table"
     stiffness_params = stiffness_params_of(resolved, _table_ref(table_at, resolved["stiffness_table"], base_dir))
     s_key = stage_key("stiffness", stiffness_params)
@@ -161,7 +169,7 @@ def plan_case(name: str, cfg: dict, base_dir: Path = Path(".")) -> CasePlan:
     analysis_params = {"dynamics_key": d_key, "analysis": resolved["analysis"]}
     a_key = stage_key("analysis", analysis_params)
     return CasePlan(name, override.get("label", name), resolved, stiffness_params, s_key,
-                    dynamics_params, d_key, analysis_params, a_key)
+                    dynamics_params, d_key, analysis_params, a_key, friction_source)
 
 
 _SI_FIELD = re.compile(r"\b(\w+)_m=([-+0-9.eE]+)")
@@ -495,6 +503,11 @@ def plan_sweeps(cfg: dict, plans: dict, section: str = "sweeps") -> SweepPlan:
         if is_continuation(spec):
             try:
                 full = with_defaults(name, spec, section, cfg.get("limits"))
+                unknown = [c for c in full["cases"] if c not in plans]
+                friction = [] if unknown else sweep_friction_problems(f"{section}.{name}", full, plans)
+                if friction:
+                    problems += friction
+                    continue
                 jobs, runs = plan_continuation(name, full, plans, section)
             except ConfigError as exc:
                 problems.append(str(exc))
@@ -510,6 +523,11 @@ def plan_sweeps(cfg: dict, plans: dict, section: str = "sweeps") -> SweepPlan:
             continue
         try:
             full = with_defaults(name, spec, section, cfg.get("limits"))
+            unknown = [c for c in full["cases"] if c not in plans]
+            friction = [] if unknown else sweep_friction_problems(f"{section}.{name}", full, plans)
+            if friction:
+                problems += friction
+                continue
             sweep_batches, sweep_chunks = plan_sweep(name, full, plans)
         except ConfigError as exc:
             problems.append(str(exc))
@@ -582,6 +600,32 @@ def sweep_point_problems(where: str, spec: dict, plans: dict) -> list[str]:
                     text = f"case {case!r}: {text}"
                 return [f"{where}: {label} {parameter} = {value:g}: {text}"]
     return []
+
+
+def sweep_friction_problems(where: str, spec: dict, plans: dict) -> list[str]:
+    """The friction of a sweep's points, checked as a case's (:func:`.convert_friction.friction_problems`): the
+    sweep's own ``friction`` block, and a swept ``friction_coating_factor`` with no block to set it in. (A swept
+    ``friction_coefficient`` of a lubricated case is not refused: its points are one physics, which the
+    sweep stage computes once, and a base-section model must not refuse the shipped sweeps.)"""
+    from .sweep_spec import FRICTION_BLOCK_PARAMETERS
+
+    block = spec.get("friction")
+    out = []
+    if block is not None:
+        for case in spec["cases"]:
+            dyn = plans[case].resolved["dynamics"]
+            found = friction_problems(f"{where}.friction", block, True, plans[case].friction_source[1],
+                                      dyn.get("mesh_model", "paper"))
+            out += [p for p in found if p not in out]
+    swept = [spec[f"parameter{s}"] for s in ("", "_y") if f"parameter{s}" in spec]
+    for case in spec["cases"]:
+        written = block if block is not None else plans[case].friction_source[0]
+        for axis, parameter in zip(("parameter", "parameter_y"), swept):
+            if parameter in FRICTION_BLOCK_PARAMETERS and written is None:
+                out.append(f"{where}.{axis}={parameter}: case {case!r} has no dynamics.friction block to set "
+                           f"{FRICTION_BLOCK_PARAMETERS[parameter]} in; give the sweep one ({where}.friction) or "
+                           f"the case")
+    return out
 
 
 def sweep_shape_problems(where: str, spec: dict) -> list[str]:

@@ -328,8 +328,7 @@ def normalise(value, schema: dict, root: dict):
     Numeric strings (``snakemake --config solver.rtol=1e-7`` passes strings) become
     numbers; anything that is not a number is left for the validator to report.
     """
-    if "$ref" in schema:
-        schema = root["$defs"][schema["$ref"].split("/")[-1]]
+    schema = _resolve(schema, root)
     types = _types(schema)
     if isinstance(value, dict):
         props = schema.get("properties", {})
@@ -344,7 +343,13 @@ def normalise(value, schema: dict, root: dict):
 
 
 def _resolve(schema: dict, root: dict) -> dict:
-    return root["$defs"][schema["$ref"].split("/")[-1]] if "$ref" in schema else schema
+    """The sub-schema a local ``$ref`` ("#/$defs/sweep", "#/properties/dynamics/properties/friction") points to."""
+    if "$ref" not in schema:
+        return schema
+    node = root
+    for part in schema["$ref"].removeprefix("#/").split("/"):
+        node = node[part]
+    return node
 
 
 def non_finite(value, schema: dict, root: dict, path: str, out: dict) -> dict:

@@ -253,12 +253,13 @@ $defs:
     additionalProperties: false
     required: [parameter, cases]
     properties:
-      parameter: {enum: [mesh_frequency_Hz, torque_pinion_Nm, coating_E_GPa, coating_thickness_um, friction_coefficient], description: "swept parameter (its unit is in the name; friction_coefficient is the dimensionless Coulomb mu of dynamics.friction_coefficient, swept in (0, 0.3])"}
+      parameter: {enum: [mesh_frequency_Hz, torque_pinion_Nm, coating_E_GPa, coating_thickness_um, friction_coefficient, friction_coating_factor], description: "swept parameter (its unit is in the name; friction_coefficient is the dimensionless Coulomb mu of dynamics.friction_coefficient, swept in (0, 0.3]; friction_coating_factor is dynamics.friction.coating_factor of the case's or the sweep's friction block, which applies to coated points only)"}
       start: {type: number}
       step: {type: number, exclusiveMinimum: 0}
       stop: {type: number}
       values: {type: array, items: {type: number}, minItems: 1}
-      parameter_y: {enum: [mesh_frequency_Hz, torque_pinion_Nm, coating_E_GPa, coating_thickness_um, friction_coefficient], description: second parameter of a 2-D design map}
+      parameter_y: {enum: [mesh_frequency_Hz, torque_pinion_Nm, coating_E_GPa, coating_thickness_um, friction_coefficient, friction_coating_factor], description: second parameter of a 2-D design map}
+      friction: {$ref: "#/properties/dynamics/properties/friction", description: "the sweep's own friction model for its cases, in place of theirs (the keys of dynamics.friction); resolved per point: its coating_factor applies to the coated points only"}
       start_y: {type: number}
       step_y: {type: number, exclusiveMinimum: 0}
       stop_y: {type: number}

@@ -21,7 +21,7 @@ import numpy as np
 from .codehash import source_hash
 from .keys import content_hash, dynamics_params_of, stiffness_params_of
 from .schema import ConfigError
-from .sweep_spec import CONTINUATION_KEYS, apply_parameter, grid_problems, parameter_of
+from .sweep_spec import CONTINUATION_KEYS, grid_problems, parameter_of, point_case
 
 # Solver settings a sweep sets for its points (the rest comes from the base case).
 SWEEP_SOLVER_KEYS = ("rtol", "span_mesh_periods", "samples_per_mesh_period")
@@ -107,9 +107,8 @@ def plan_sweep(name: str, spec: dict, plans: dict, code: str | None = None) -> t
                 grid = grid[::-1]
             points, prev_key = [], None
             for i, x, j, y in grid:
-                resolved = apply_parameter(base, spec["parameter"], x)
-                if y is not None:
-                    resolved = apply_parameter(resolved, spec["parameter_y"], y)
+                settings_xy = [(spec["parameter"], x)] + ([(spec["parameter_y"], y)] if y is not None else [])
+                resolved = point_case(base, plans[case].friction_source, settings_xy, spec.get("friction"))
                 resolved["solver"] = point_solver(resolved, spec)
                 stiff = stiffness_params_of(resolved, plans[case].stiffness_params["table"])
                 dyn = dynamics_params_of(resolved, None)

@@ -244,6 +244,27 @@ def _friction(points, poincare, ctx, stem):
     return friction_response(in_case_order(points, ctx.case_order), stem, labels=ctx.labels)
 
 
+#: The swept parameters that set the friction level: the constant μ, a friction model's coating factor.
+FRICTION_PARAMETERS = ("friction_coefficient", "friction_coating_factor")
+
+def _friction_bars(points, poincare, ctx, stem):
+    from .sweeps import friction_bars
+
+    order = [c for c in ctx.case_order if c in set(points["case"].astype(str))] or sorted(set(points["case"]))
+    ref = ctx.reference if ctx.reference in order else order[0]
+    coated = [c for c in order if c != ref][-1]  # the stiffest other case (case_order runs by E_c)
+    return friction_bars(points, stem, ref, coated, labels=ctx.labels)
+
+
+def _has_friction_levels(spec: Mapping) -> bool:
+    """A 1-D sweep of a friction level with two cases or more, whose grid holds the reference and DLC-like levels."""
+    from ..friction_levels import FRICTION_LEVELS
+
+    if _is_map(spec) or spec["parameter"] not in FRICTION_PARAMETERS or len(spec["cases"]) < 2 or "values" not in spec:
+        return False
+    return all(any(abs(v - level) <= 1e-9 for v in spec["values"]) for level in FRICTION_LEVELS[spec["parameter"]])
+
+
 SWEEP_FIGURES = (
     SweepFigure("bifurcation", "Sweep '{name}': bifurcation diagram, Poincaré samples of δ vs {x}",
                 lambda s: not _is_map(s), _bifurcation),
@@ -255,8 +276,12 @@ SWEEP_FIGURES = (
                 "reference case (the uncoated pair) vs {x}", lambda s: not _is_map(s) and len(s["cases"]) > 1,
                 _coating_change),
     SweepFigure("friction", "Sweep '{name}': peak-to-peak x_p and DTE, dynamic factor and mean friction power "
-                "vs {x}, the paper's μ = 0.067 marked", lambda s: not _is_map(s) and s["parameter"] ==
-                "friction_coefficient", _friction),
+                "vs {x}, dotted at the paper's μ = 0.067 (a sweep of μ) or at a coating factor of 1", lambda s:
+                not _is_map(s) and s["parameter"] in FRICTION_PARAMETERS, _friction),
+    SweepFigure("friction_bars", "Sweep '{name}': Fig. 14 with the coating's friction: the metrics of the uncoated "
+                "and the coated pair at the reference friction level, and at a DLC-like level (the paper's μ = 0.067 "
+                "and 0.04, or a coating factor of 1 and 0.6), each with its change from the uncoated pair",
+                _has_friction_levels, _friction_bars),
     SweepFigure("map_delta_p2p", "Design map '{name}': peak-to-peak DTE over {x} × {y}", _is_map,
                 _map("delta_m_p2p")),
     SweepFigure("map_dynamic_factor", "Design map '{name}': dynamic factor over {x} × {y}", _is_map,
@@ -322,7 +347,8 @@ CONTINUATION_FIGURES = (
 #: a swept parameter in the words of a caption (plain text: the report typesets f_m as f<sub>m</sub>)
 CAPTION_PARAMETERS = {"mesh_frequency_Hz": "mesh frequency f_m (Hz)", "torque_pinion_Nm": "pinion torque T_p (N m)",
                       "coating_E_GPa": "coating modulus E_c (GPa)", "coating_thickness_um": "coating thickness (µm)",
-                      "friction_coefficient": "friction coefficient μ"}
+                      "friction_coefficient": "friction coefficient μ",
+                      "friction_coating_factor": "coating friction factor μ_coated/μ_steel"}
 
 
 def sweep_figures(name: str, spec: Mapping) -> list[tuple[SweepFigure | ContinuationFigure, str, str]]:

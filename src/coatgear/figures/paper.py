@@ -321,7 +321,8 @@ def short_case_labels(labels: Sequence[str], width: int = 12) -> list[str]:
 
 def metrics_bars(summary: pd.DataFrame, stem, columns: Sequence[tuple[str, str]] = SUMMARY_METRICS,
                  label_column: str = "case", labels: Mapping[str, str] | None = None,
-                 reference: str | None = None, reference_text: str | None = None) -> list[Path]:
+                 reference: str | None = None, reference_text: str | None = None,
+                 ticks: Sequence[str] | None = None) -> list[Path]:
     """Summary metrics across cases, one panel column per (column, quantity label).
 
     ``summary`` has one row per case (``label_column`` names it), in the order shown; values
@@ -329,7 +330,7 @@ def metrics_bars(summary: pd.DataFrame, stem, columns: Sequence[tuple[str, str]]
     its numerical uncertainty (``<column>_unc`` if present) on an axis that does not start
     at zero, so 1–2 % differences show. With ``reference`` (a value of ``label_column``) a
     bottom row shows 100 (m / m_ref − 1) as bars, each labelled with its value, on an axis
-    of at least ±2 %.
+    of at least ±2 %, under tick labels ``ticks`` (default: the labels, shortened).
     """
     labels = dict(labels or {})
     require(summary, [label_column] + [c for c, _ in columns], "summary")
@@ -374,7 +375,8 @@ def metrics_bars(summary: pd.DataFrame, stem, columns: Sequence[tuple[str, str]]
                     continue
                 bax.annotate(format_percent(p), (x[i], p), xytext=(0, 2 if p >= 0 else -2), textcoords="offset points",
                              ha="center", va="bottom" if p >= 0 else "top", fontsize=6.0)
-            bax.set_xticks(x, short_case_labels([str(labels.get(k, k)) for k in keys]), fontsize=6.0)
+            bax.set_xticks(x, list(ticks) if ticks is not None else short_case_labels([str(labels.get(k, k))
+                                                                                         for k in keys]), fontsize=6.0)
             bax.set_xlim(-0.6, len(values) - 0.4)
             bax.grid(axis="x", visible=False)
             if j == 0:

@@ -30,6 +30,7 @@ from matplotlib.patches import Patch
 from matplotlib import patheffects
 
 from ..analysis.sweep_change import change_against_case
+from ..friction_levels import FRICTION_LEVELS
 from .style import (COLORS, DOUBLE_COLUMN_IN, SINGLE_COLUMN_IN, case_label, display_scale, legend_below,
                     line_style, render, robust_limits)
 
@@ -44,12 +45,14 @@ PARAMETER_LABELS = {
     "coating_E_GPa": r"Coating modulus $E_\mathrm{c}$ (GPa)",
     "coating_thickness_um": r"Coating thickness $t_\mathrm{c}$ (µm)",
     "friction_coefficient": r"Friction coefficient $\mu$",
+    "friction_coating_factor": r"Coating friction factor $\mu_\mathrm{coated}/\mu_\mathrm{steel}$",
 }
 
 #: Short symbol and unit of each swept parameter, for notes on a figure.
 _SHORT_PARAMETER = {"mesh_frequency_Hz": ("$f_m$", " Hz"), "torque_pinion_Nm": ("$T_p$", " N·m"),
                     "coating_E_GPa": (r"$E_\mathrm{c}$", " GPa"), "coating_thickness_um": (r"$t_\mathrm{c}$", " µm"),
-                    "friction_coefficient": (r"$\mu$", "")}
+                    "friction_coefficient": (r"$\mu$", ""),
+                    "friction_coating_factor": (r"$\mu_\mathrm{coated}/\mu_\mathrm{steel}$", "")}
 
 #: Quantity names of the metric columns (the unit comes from :func:`metric_axis_label`).
 METRIC_NAMES = {
@@ -701,7 +704,6 @@ def coating_change(points: pd.DataFrame, reference: str, stem, *, labels: Mappin
 
 # --------------------------------------------------------------------------- friction level
 #: The paper's constant friction coefficient (Xiao et al. 2020, Table 3), marked on a friction axis.
-PAPER_FRICTION_COEFFICIENT = 0.067
 #: (column, axis label, factor to the shown unit) of the panels of :func:`friction_response`.
 _FRICTION_PANELS = (("x_p_m_p2p", r"Peak-to-peak $x_p$ (µm)", 1e6),
                     ("delta_m_p2p", r"Peak-to-peak DTE $\delta$ (µm)", 1e6),
@@ -709,11 +711,19 @@ _FRICTION_PANELS = (("x_p_m_p2p", r"Peak-to-peak $x_p$ (µm)", 1e6),
                     ("friction_power_W", r"Friction power $\bar{P}_f$ (W)", 1.0))
 
 
-def friction_response(points: pd.DataFrame, stem, *, labels: Mapping[str, str] | None = None,
-                      mark: float = PAPER_FRICTION_COEFFICIENT) -> list:
+#: Where :func:`friction_response` marks each friction parameter: the paper's μ, a coating factor of 1 (the
+#: coated flank as steel).
+FRICTION_MARKS = {"friction_coefficient": (FRICTION_LEVELS["friction_coefficient"][0], r"paper's $\mu$ = {:g}"),
+                  "friction_coating_factor": (FRICTION_LEVELS["friction_coating_factor"][0],
+                                              "factor {:g}: coated flank as steel")}
+
+
+def friction_response(points: pd.DataFrame, stem, *, labels: Mapping[str, str] | None = None) -> list:
     """x_p and δ peak-to-peak (µm), dynamic factor and mean friction power (W) vs the friction level, stacked.
 
-    One line per (case, direction), the cases overlaid; a dotted vertical line at ``mark`` (the paper's μ).
+    The friction level is the constant μ or a lubricated model's coating factor (the table's ``parameter``).
+    One line per (case, direction), the cases overlaid; a dotted vertical line at the parameter's
+    :data:`FRICTION_MARKS` value (the paper's μ, or a factor of 1).
     The friction-power panel has the loss in % of the transmitted power T_p ω_p on its right axis (the
     cases of one sweep share T_p and ω_p unless the table says otherwise, then the right axis is left out).
 
@@ -727,6 +737,7 @@ def friction_response(points: pd.DataFrame, stem, *, labels: Mapping[str, str] |
     if points.empty:
         raise ValueError("points table is empty")
     parameter = _single_parameter(points)
+    mark, mark_text = FRICTION_MARKS[parameter]
     cases = _cases(points)
     series = _series(points)
     p = points["friction_power_W"].to_numpy(dtype=float)
@@ -741,7 +752,7 @@ def friction_response(points: pd.DataFrame, stem, *, labels: Mapping[str, str] |
             ax.sharex(axs[0])
         for ax, (col, ylab, factor), letter in zip(axs, _FRICTION_PANELS, "abcd"):
             ax.axvline(mark, color="0.35", linestyle=":", linewidth=0.8, zorder=0.8,
-                       label=rf"paper's $\mu$ = {mark:g}" if ax is axs[0] else None)
+                       label=mark_text.format(mark) if ax is axs[0] else None)
             for c, d in series:
                 st = _series_style(cases.index(c), d, len(cases))
                 s = points[(points["case"].astype(str) == c) & (points["direction"].astype(str) == d)]
@@ -763,3 +774,54 @@ def friction_response(points: pd.DataFrame, stem, *, labels: Mapping[str, str] |
         legend_below(fig, axs[0], ncols=1)
 
     return render(draw, SINGLE_COLUMN_IN, 7.6, stem, nrows=4)
+
+
+#: The quantities of :func:`friction_bars`: Fig. 14's, and the friction power.
+FRICTION_BAR_METRICS = (("delta_m_p2p", r"DTE $\delta$, peak-to-peak"), ("x_p_m_p2p", r"$x_p$, peak-to-peak"),
+                        ("y_p_m_p2p", r"$y_p$, peak-to-peak"), ("dynamic_factor", r"Dynamic factor $W_{max}/W_0$"),
+                        ("friction_power_W", r"Friction power $\bar{P}_f$"))
+
+
+def friction_bar_rows(points: pd.DataFrame, reference: str, coated: str,
+                      labels: Mapping[str, str] | None = None) -> tuple[pd.DataFrame, list[str], list[str]]:
+    """The rows of :func:`friction_bars` from a friction sweep's points: (table, legend names, tick labels).
+
+    At the parameter's reference level (the paper's μ, or a coating factor of 1) and its DLC-like level
+    (:data:`coatgear.friction_levels.FRICTION_LEVELS`): the reference case and the coated case at the
+    reference level (the modulus alone), then the coated case at the DLC-like level (modulus and friction:
+    the coating as bought). Raises ValueError if a level is not on the sweep's grid.
+    """
+    from .paper import short_case_label
+
+    labels = dict(labels or {})
+    parameter = _single_parameter(points)
+    level, low = FRICTION_LEVELS[parameter]
+    symbol = {"friction_coefficient": "μ", "friction_coating_factor": "factor"}[parameter]
+    rows, names, ticks = [], [], []
+    for case, value in ((reference, level), (coated, level), (coated, low)):
+        at = points[(points["case"].astype(str) == case) & (np.abs(points["value"].to_numpy(dtype=float) - value)
+                                                            <= 1e-9)]
+        if at.empty:
+            raise ValueError(f"sweep has no point of case {case!r} at {parameter} = {value:g}")
+        rows.append({"row": f"{case}@{value:g}", **{c: float(at[c].iloc[0]) for c, _ in FRICTION_BAR_METRICS},
+                     **({"friction_power_W_unc": float(at["friction_power_W_unc"].iloc[0])}
+                        if "friction_power_W_unc" in at.columns else {})})
+        short = short_case_label(str(labels.get(case, case)), 24)
+        if parameter == "friction_coating_factor" and case == reference:  # a coating factor is no uncoated pair's
+            names.append(f"{short}, steel friction")
+        else:
+            names.append(f"{short}, {symbol} {value:g}" + (" (DLC-like)" if value != level else ""))
+        ticks.append("")  # the narrow panels have no room for words: the legend names each colour
+    return pd.DataFrame(rows), names, ticks
+
+
+def friction_bars(points: pd.DataFrame, stem, reference: str, coated: str, *,
+                  labels: Mapping[str, str] | None = None) -> list:
+    """Fig. 14 with the coating's friction beside its modulus: the metrics of :func:`friction_bar_rows`, each with
+    its change from the reference case at the reference level (:func:`coatgear.figures.paper.metrics_bars`)."""
+    from .paper import metrics_bars
+
+    table, names, ticks = friction_bar_rows(points, reference, coated, labels)
+    keys = [str(k) for k in table["row"]]
+    return metrics_bars(table, stem, columns=FRICTION_BAR_METRICS, label_column="row", labels=dict(zip(keys, names)),
+                        reference=keys[0], reference_text=names[0], ticks=ticks)

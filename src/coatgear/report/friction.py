@@ -1,5 +1,6 @@
 """The report's answer to "which matters more at the paper's operating point: the coating's modulus or its
-friction?", from a sweep over the friction level (docs/friction.md, *Modulus or friction*).
+friction?", from a sweep over the friction level (docs/friction.md, *Modulus or friction*): the constant μ
+(:func:`friction_answer`), or a lubricated model's coating factor (:func:`coating_friction_answer`).
 
 Two changes of each quantity (x_p and δ peak-to-peak, dynamic factor, mean friction power), in % of the
 reference value, the uncoated pair at the paper's μ:
@@ -23,13 +24,8 @@ from typing import Mapping
 import numpy as np
 import pandas as pd
 
-#: The lower, DLC-like friction level of (b): 0.067 lowered by 39 % is 0.041, the grid point 0.04. Bobzin,
-#: Brögelmann, Kalscheuer, Thiex, Ebner, Lohner & Stahl (Lubrication Science 30(6):285-299, 2018) report
-#: that a ZrCg (a-C:H:Zr) DLC on the gear flanks lowers the mean coefficient of friction on the FZG
-#: efficiency test rig by up to 39 % against uncoated flanks.
-DLC_FRICTION_COEFFICIENT = 0.04
-DLC_SOURCE = ("Bobzin et al., Lubrication Science 30(6):285-299, 2018: a ZrCg (a-C:H:Zr) DLC on the gear flanks "
-              "lowers the mean friction coefficient on the FZG efficiency rig by up to 39 % (0.067 → 0.041)")
+from ..friction_levels import DLC_COATING_FACTOR, DLC_FRICTION_COEFFICIENT, DLC_SOURCE
+
 #: (column, quantity, unit, factor to the shown unit).
 QUANTITIES = (("x_p_m_p2p", "x_p peak-to-peak", "µm", 1e6), ("delta_m_p2p", "δ peak-to-peak", "µm", 1e6),
               ("dynamic_factor", "dynamic factor W_max/W_0", "", 1.0),
@@ -140,3 +136,102 @@ def friction_unanswered_html(name: str, why: str, figures=()) -> str:
     return "\n".join(['<h2 id="friction">Modulus or friction</h2>',
                       f"<p>The sweep <code>{escape(name)}</code> cannot answer: {escape(why)}.</p>",
                       *[_figure_html(t, data) for t, data in figures]])
+
+
+def settle_resolution(poincare: pd.DataFrame, case: str, value: float, p2p: float) -> float:
+    """Relative resolution of a brute-force sweep point that no case computes: how far its steady part is from
+    settled, the spread of its Poincaré samples of δ over its analysed periods over its δ peak-to-peak
+    (0 on a settled period-1 orbit, of order 1 on a period-n or chaotic one). NaN without samples."""
+    rows = poincare[(poincare["case"].astype(str) == case)
+                    & (np.abs(poincare["value"].to_numpy(dtype=float) - value) <= MATCH_TOL)]
+    delta = rows["delta_m"].to_numpy(dtype=float)
+    if delta.size == 0 or not p2p > 0.0:
+        return math.nan
+    return float(delta.max() - delta.min()) / p2p
+
+
+def coating_friction_answer(points: pd.DataFrame, poincare: pd.DataFrame, reference: str, coated: str, rtol: float,
+                            factor_low: float = DLC_COATING_FACTOR) -> pd.DataFrame:
+    """One row per quantity, from a sweep of a lubricated model's coating factor (a factor of 1 is the coated
+    flank with steel's friction): (a) the modulus, ``reference`` → ``coated`` at factor 1; (b) the coating's
+    friction, ``coated`` at factor 1 → ``factor_low``; (a+b) the coating as bought, ``reference`` →
+    ``coated`` at ``factor_low``; all in % of the reference's value, with their resolutions, and which of
+    (a) and (b) is larger. The factor does not apply to the uncoated reference (one physics at every factor).
+
+    A point's resolution is relative: the sweep's integration tolerance ``rtol`` plus
+    :func:`settle_resolution`, times the value, plus the point's own ``_unc`` (the friction power's sampling).
+    A change's resolution is the sum of its two points'.
+    """
+    out = []
+    for col, name, unit, factor in QUANTITIES:
+        ref, c1, c_low = _point(points, reference, 1.0), _point(points, coated, 1.0), _point(points, coated, factor_low)
+        if ref is None or c1 is None or c_low is None:
+            raise ValueError(f"the coating-factor sweep has no point at factor 1 or {factor_low:g} for {reference!r} "
+                             f"and {coated!r}: add both to its values")
+
+        def u(case, pt):
+            rel = rtol + settle_resolution(poincare, case, float(pt["value"]), float(pt["delta_m_p2p"]))
+            own = float(pt[f"{col}_unc"]) if f"{col}_unc" in pt.index else 0.0
+            return rel * abs(float(pt[col])) + own
+
+        base = float(ref[col])
+        u_ref, u_c1, u_low = u(reference, ref), u(coated, c1), u(coated, c_low)
+
+        def pct(a, b, ua, ub):
+            return 100.0 * (float(b[col]) - float(a[col])) / abs(base), 100.0 * (ua + ub) / abs(base)
+
+        a, ua = pct(ref, c1, u_ref, u_c1)
+        b, ub = pct(c1, c_low, u_c1, u_low)
+        ab, uab = pct(ref, c_low, u_ref, u_low)
+        if not (math.isfinite(ua) and math.isfinite(ub)) or abs(abs(a) - abs(b)) <= ua + ub:
+            larger = "neither (within their resolutions)"
+        else:
+            larger = "modulus" if abs(a) > abs(b) else "friction"
+        out.append({"column": col, "quantity": name, "unit": unit, "reference_value": base * factor,
+                    "reference_value_unc": u_ref * factor, "modulus_change_pct": a, "modulus_change_pct_unc": ua,
+                    "friction_change_pct": b, "friction_change_pct_unc": ub,
+                    "coating_change_pct": ab, "coating_change_pct_unc": uab, "larger": larger})
+    return pd.DataFrame(out)
+
+
+def coating_friction_html(name: str, answer: pd.DataFrame, labels: Mapping[str, str], reference: str, coated: str,
+                          model: str, factor_low: float = DLC_COATING_FACTOR, figures=()) -> str:
+    """The section "Modulus or friction" of a coating-factor sweep (every text escaped); see
+    :func:`coating_friction_answer`."""
+    from html import escape
+
+    from ..numbers import format_percent, format_uncertain
+    from .html import _figure_html
+
+    ref_l, coat_l = escape(str(labels.get(reference, reference))), escape(str(labels.get(coated, coated)))
+    head = (f"<tr><th>quantity</th><th>{ref_l}</th><th>(a) modulus: {ref_l} → {coat_l}, factor 1</th>"
+            f"<th>(b) coating friction: factor 1 → {factor_low:g}, {coat_l}</th>"
+            f"<th>(a+b) coated as bought: {ref_l} → {coat_l}, factor {factor_low:g}</th>"
+            "<th>larger: (a) or (b)</th></tr>")
+    rows = []
+    for _, r in answer.iterrows():
+        unit = f" {escape(r['unit'])}" if r["unit"] else ""
+        rows.append("<tr><td>{}</td><td>{}{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>".format(
+            escape(r["quantity"]), escape(format_uncertain(r["reference_value"], r["reference_value_unc"])), unit,
+            escape(format_percent(r["modulus_change_pct"], r["modulus_change_pct_unc"])),
+            escape(format_percent(r["friction_change_pct"], r["friction_change_pct_unc"])),
+            escape(format_percent(r["coating_change_pct"], r["coating_change_pct_unc"])), escape(r["larger"])))
+    vib = answer[answer["column"] != "friction_power_W"]
+    verdict = vib["larger"].unique()
+    if len(verdict) == 1 and verdict[0] in ("modulus", "friction"):
+        words = {"modulus": "the coating's modulus", "friction": "the coating's friction"}[verdict[0]]
+        summary_text = f"For every vibration quantity of the table, {words} changes it more."
+    else:
+        summary_text = "The vibration quantities do not agree on which changes them more; see the last column."
+    figs = "\n".join(_figure_html(t, data) for t, data in figures)
+    return "\n".join([
+        f'<h2 id="friction-{escape(name)}">Modulus or friction, lubricated ({escape(model)})</h2>',
+        f"<p>From the sweep <code>{escape(name)}</code> over the coating friction factor of the friction model "
+        f"{escape(model)} (μ of the coated pair over μ of steel under the same oil; the uncoated pair has no "
+        f"factor). A DLC-like factor is {factor_low:g} ({escape(DLC_SOURCE)}). Changes in % of the value of "
+        f"{ref_l}, ± their numerical resolution: the integration tolerance plus how far each point is from "
+        f"settled (the spread of its Poincaré samples of δ), and for the friction power its sampling resolution. "
+        f"{escape(summary_text)}</p>",
+        f"<table>{head}{''.join(rows)}</table>",
+        figs,
+    ])

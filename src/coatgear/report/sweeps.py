@@ -41,7 +41,7 @@ HYSTERESIS_REL = COEXISTING_REL
 #: (symbol, factor from the table's value, unit) of each swept parameter, for text.
 PARAMETERS = {"mesh_frequency_Hz": ("f_m", 1e-3, "kHz"), "torque_pinion_Nm": ("T_p", 1.0, "N·m"),
               "coating_E_GPa": ("E_c", 1.0, "GPa"), "coating_thickness_um": ("t_c", 1.0, "µm"),
-              "friction_coefficient": ("μ", 1.0, "")}
+              "friction_coefficient": ("μ", 1.0, ""), "friction_coating_factor": ("μ_coated/μ_steel", 1.0, "")}
 
 
 @dataclass(frozen=True)

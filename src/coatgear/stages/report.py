@@ -132,20 +132,30 @@ def run_report(summary_path: str | Path, figures: Sequence[tuple[str, str]], swe
         stress_section = stresses_html(case_sums, all_labels, dyn, sweep_tables, figs, st.get("without_model", ()))
     friction_sections = []
     for name, fr in sorted((as_params(friction) if friction else {}).items()):
-        from ..report.friction import friction_answer, friction_html, friction_unanswered_html
+        from ..report.friction import (coating_friction_answer, coating_friction_html, friction_answer,
+                                       friction_html, friction_unanswered_html)
 
         points, _ = io.read_table(fr["points"])
         figs = [(title, Path(png).read_bytes()) for png, title in fr["figures"]]
+        by_factor = fr.get("parameter") == "friction_coating_factor"
         try:
-            answer = friction_answer(points, summary, fr["reference"], fr["coated"], fr["case_mu"])
-        except ValueError as exc:  # a grid without the two μ compared: say so, and still show the figure
+            if by_factor:
+                answer = coating_friction_answer(points, io.read_table(fr["poincare"])[0], fr["reference"],
+                                                 fr["coated"], fr["rtol"])
+            else:
+                answer = friction_answer(points, summary, fr["reference"], fr["coated"], fr["case_mu"])
+        except ValueError as exc:  # a grid without the two levels compared: say so, and still show the figure
             logger.warning(f"  modulus or friction ({name}): {exc}")
             friction_sections.append(friction_unanswered_html(name, str(exc), figures=figs))
             continue
         logger.info(f"  modulus or friction ({name}): " + "; ".join(f"{r.quantity}: {r.larger}"
                                                                      for r in answer.itertuples()))
-        friction_sections.append(friction_html(name, answer, labels, fr["reference"], fr["coated"],
-                                               fr["case_mu"][fr["reference"]], figures=figs))
+        if by_factor:
+            friction_sections.append(coating_friction_html(name, answer, labels, fr["reference"], fr["coated"],
+                                                           fr["model"], figures=figs))
+        else:
+            friction_sections.append(friction_html(name, answer, labels, fr["reference"], fr["coated"],
+                                                   fr["case_mu"][fr["reference"]], figures=figs))
     text = render_report(claims, pngs, provenance_info(prov["case_keys"], prov["config"]), summary=summary,
                          sweeps=sweeps, run=run_details(html_path), fe_section=fe_section,
                          stress_section=stress_section, friction_section="\n".join(friction_sections) or None)

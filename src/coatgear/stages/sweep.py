@@ -96,15 +96,20 @@ def run_batch(batch: Mapping, previous_points: str | Path | None, points_path: s
     if previous_points is not None:
         prev, _ = io.read_table(previous_points)
         y0 = prev[[f"final_state_{i}" for i in range(10)]].to_numpy()[-1]
-    rows, sections, tables = [], [], {}
+    rows, sections, tables, done = [], [], {}, {}
     n = len(batch["points"])
     for ordinal, point in enumerate(batch["points"]):
         t0 = time.perf_counter()
-        skey = content_hash(point["stiffness_params"])
-        if skey not in tables:
-            tables[skey] = stiffness_table(point["stiffness_params"], base_dir)[0]
-        geom = mesh_geometry(gear_pair_spec(point["dynamics"]["gear_pair"]))
-        row, sec, final = run_point(tables[skey], geom, point, y0 if batch["continued"] else None)
+        if point["key"] in done:  # the same physics as an earlier point (an uncoated point of a coating-factor sweep)
+            row, sec, final = done[point["key"]]
+        else:
+            skey = content_hash(point["stiffness_params"])
+            if skey not in tables:
+                tables[skey] = stiffness_table(point["stiffness_params"], base_dir)[0]
+            geom = mesh_geometry(gear_pair_spec(point["dynamics"]["gear_pair"]))
+            row, sec, final = run_point(tables[skey], geom, point, y0 if batch["continued"] else None)
+            if not batch["continued"]:
+                done[point["key"]] = row, sec, final
         rows.append({"point": ordinal, **row})
         sections.append(sec.assign(point=ordinal))
         y0 = final
