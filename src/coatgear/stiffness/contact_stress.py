@@ -20,8 +20,8 @@ edge of the contact when the counterface slides in +x over the body).
         σ(x, z) = p0 ∫₀^∞ (J1(s)/s) [H_N(sζ, st) trig_N(sξ) + μ H_T(sζ, st) trig_T(sξ)] ds.
     The homogeneous kernels (f = (1 + kz)e^{−kz}, g = z e^{−kz}) are subtracted and replaced by the
     closed form (1): the remaining kernel ΔH decays at least like e^{−kt} (the wave reflected at
-    the interface), so the k-integral is truncated at s_max = 45 a/t and integrated with 8-point
-    Gauss–Legendre panels (geometric panels at small s where ΔH varies on the scale a/t, then
+    the interface), so the k-integral is truncated at s_max = 20 a/t (e^{−20} ≈ 2e−9) and integrated
+    with 6-point Gauss–Legendre panels (geometric panels at small s where ΔH varies on the scale a/t, then
     panels of width h ≤ min(1, 4 a/max|x|) resolving cos(kx)).  Accuracy (tests): refinement
     changes the field by < 1e-7 p0; the unsubtracted transform of the homogeneous kernels
     reproduces the closed form to < 1e-6 p0.
@@ -173,12 +173,16 @@ def _layer_coefficients(tau, E_s, nu_s, E_c, nu_c):
     return np.linalg.solve(M, rhs)
 
 
-_GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
+#: Gauss–Legendre points per panel and the cut s_max λ of the k-integral (λ = t/a). Against 8 points and
+#: s_max = 45/λ they change the peaks of normalized_peaks (E_c/E_s ∈ {0.5, 2, 3}, λ = 0.03–10) and the
+#: stress field by < 2e-8 relative at a quarter of the cost.
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(6)
+S_MAX_TIMES_LAMBDA = 20.0
 
 
 def _panels(lam, xi_max, refine=1):
     """Gauss–Legendre nodes/weights in s = ka for the difference kernel (see module docstring)."""
-    s_max = 45.0 / lam
+    s_max = S_MAX_TIMES_LAMBDA / lam
     s_lo = min(0.02, 0.02 / lam, 0.5 * s_max)
     geo_top = min(1.0, s_max)
     edges = [0.0]
