@@ -265,11 +265,14 @@ def check_torque_balance(geom: MeshGeometry, params: DynamicsParams, rtol: float
                          f"T_g = T_p z_g/z_p = {expected:.6g} N m")
 
 
-def pack(geom: MeshGeometry, params: DynamicsParams, solver: SolverSettings, table: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
+def pack(geom: MeshGeometry, params: DynamicsParams, solver: SolverSettings, table: pd.DataFrame,
+         pair_curve: tuple | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Pack the dataclasses and the table once into the kernel's arrays.
 
     ``params.mesh_model == "per_pair"`` appends the per-pair slots (PP_*) and curve zones
     (:func:`.per_pair.pack_per_pair`); the first N_PARAMS slots mean the same in both models.
+    ``pair_curve``: :func:`pair_curve_from_table` of this table and geometry, already built (read only), for a
+    caller that packs many operating points of one table (its splines are most of the cost of a pack).
     """
     check_torque_balance(geom, params)
     k_mean = float(table["k_mesh_N_per_m"].mean())
@@ -302,7 +305,7 @@ def pack(geom: MeshGeometry, params: DynamicsParams, solver: SolverSettings, tab
     p[P_INV_MP], p[P_INV_MG] = 1.0 / p[P_MP], 1.0 / p[P_MG]
     p[P_INV_DS] = 1.0 / p[P_DS]
     p[P_RBP_IP], p[P_RBG_IG] = rbp / p[P_IP], rbg / p[P_IG]
-    curve, origins, cells = pair_curve_from_table(table, geom)
+    curve, origins, cells = pair_curve if pair_curve is not None else pair_curve_from_table(table, geom)
     p[P_ZORIGIN:P_ZORIGIN + 3], p[P_ZCELLS:P_ZCELLS + 3] = origins, cells
     if params.mesh_model == "per_pair":
         from .per_pair import pack_per_pair

@@ -106,14 +106,16 @@ def run_case_stresses(spec: str | Mapping, steady_path: str | Path | None, out_p
     return out
 
 
-def point_dynamic_force(table, geom, dynamics: Mapping, final_state, n_phase: int, periods: int = SWEEP_STRESS_PERIODS):
+def point_dynamic_force(table, geom, dynamics: Mapping, final_state, n_phase: int, periods: int = SWEEP_STRESS_PERIODS,
+                        pair_curve: tuple | None = None):
     """W_dyn per mesh phase of a sweep point: the max of W_N per phase over ``periods`` mesh periods integrated
     from the point's final state (its steady orbit: the point's own run ended there at a whole period).
 
     The kernel and its response frame directly (:func:`coatgear.dynamics.simulate.run_kernel`,
     :func:`~coatgear.dynamics.simulate.response_frame`): the table was validated by its own stage, and the
     per-period statistics and sections that :func:`~coatgear.dynamics.simulate.run` also builds would cost
-    more than the integration of these few periods.
+    more than the integration of these few periods. ``pair_curve``: the table's pair curve
+    (:func:`coatgear.dynamics.params.pair_curve_from_table`), built once for the points of one table.
     """
     import numpy as np
 
@@ -126,7 +128,7 @@ def point_dynamic_force(table, geom, dynamics: Mapping, final_state, n_phase: in
 
     params = dynamics_params(dynamics["operating"], dynamics["dynamics"], dynamics.get("gear_pair"))
     solver = solver_settings(dynamics["solver"])
-    p, curve = pack(geom, params, solver, table)
+    p, curve = pack(geom, params, solver, table, pair_curve)
     status, states, modes, _, t_reached = run_kernel(p, curve, np.asarray(final_state, float), int(periods),
                                                      int(n_phase), solver.max_steps)
     if status != kernel.STATUS_OK:
@@ -160,6 +162,7 @@ def run_sweep_stresses(spec: str | Mapping, points_path: str | Path, stiffness_p
     import pandas as pd
 
     from ..config.convert import gear_pair_spec
+    from ..dynamics.params import pair_curve_from_table
     from ..geometry import mesh_geometry
     from ..stiffness.flank_stresses import safety_factors, sweep_flank_peaks
     from .ltca import _inputs
@@ -176,8 +179,10 @@ def run_sweep_stresses(spec: str | Mapping, points_path: str | Path, stiffness_p
         geom, substrate, coating, _, settings = _inputs(cspec)
         table, _ = io.read_table(stiffness_paths[case])
         dgeom = mesh_geometry(gear_pair_spec(cspec["gear_pair"]))
-        forces = [point_dynamic_force(table, dgeom, spec["points"][f"{r.case}/{r.direction}/{r.index}"], [getattr(r, c) for c in finals],
-                                      settings.n_phase) for r in sel.itertuples(index=False)]
+        curve = pair_curve_from_table(table, dgeom)  # a speed sweep's points share the table: its splines once
+        forces = [point_dynamic_force(table, dgeom, spec["points"][f"{r.case}/{r.direction}/{r.index}"],
+                                      [getattr(r, c) for c in finals], settings.n_phase, pair_curve=curve)
+                  for r in sel.itertuples(index=False)]
         static, dynamic = sweep_flank_peaks(geom, substrate, coating, cspec["torque_pinion_Nm"],
                                             cspec["friction_coefficient"], forces, settings,
                                             n_phase=cspec.get("n_phase_stress", STRESS_N_PHASE))
