@@ -130,6 +130,11 @@ sweeps_full:
     stop_y: 660.0
     cases: [uncoated]
     batch_size: 60
+  torque:             # pinion torque at the paper's speed (400 Hz): the coating stresses and the vibration against load
+    parameter: torque_pinion_Nm
+    values: [20.0, 40.0, 60.0, 90.0, 120.0, 160.0, 200.0]  # 60: the paper's
+    cases: [uncoated, stiff]
+    batch_size: 7             # one job per case
   friction:           # friction level at the paper's operating point (400 Hz, 60 N m): modulus or friction?
     parameter: friction_coefficient
     values: [0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.067, 0.07, 0.08, 0.09, 0.10]  # 0.067: the paper's

@@ -149,4 +149,7 @@ def test_stress_figures_are_in_their_own_catalogue():
     speed = {"parameter": "mesh_frequency_Hz", "cases": ["uncoated"]}
     assert [stem for _, stem, _ in stress_sweep_figures("speed", speed)] == ["sweep_speed_stresses"]
     assert stress_sweep_figures("m", {**speed, "parameter_y": "coating_E_GPa"}) == []
-    assert stress_sweep_figures("t", {**speed, "parameter": "torque_pinion_Nm"}) == []
+    assert [stem for _, stem, _ in stress_sweep_figures("t", {**speed, "parameter": "torque_pinion_Nm"})] == \
+        ["sweep_t_stresses"]  # a torque sweep: one stress body per point
+    lubricated = {**speed, "parameter": "friction_coating_factor", "friction": {"model": "xu2007"}}
+    assert stress_sweep_figures("k", lubricated) == []  # the stresses' traction is the constant μ

@@ -78,6 +78,56 @@ def test_sweep_peaks_equal_the_case_table_for_the_same_load(paper_geometry):
         assert dyn["pinion"][q] == pytest.approx(s[f"{q}_dynamic_Pa"], rel=0.01)
 
 
+def _sweep_stress_run(tmp_path, cfg, parameter, values):
+    """run_sweep_stresses on a 1-D sweep of ``stiff`` planned from the shipped config (8 re-simulated periods from
+    the static state stand in for the steady orbit: the static stresses do not depend on them)."""
+    from coatgear.config.stiffness_models import stiffness_table
+    from coatgear.stages import stresses as stage
+
+    c = copy.deepcopy(cfg)
+    c.pop("sweeps_full")
+    c["sweeps"] = {"s": {"parameter": parameter, "values": values, "cases": ["stiff"], "span_mesh_periods": 40,
+                         "transient_mesh_periods": 20}}
+    plan = plan_workflow(validate_config(c))
+    sp, case = plan.sweeps["sweeps"], plan.cases["stiff"]
+    cspec = dict(stage.stress_case_spec("stiff", case.stiffness_params, MU), n_phase_stress=12)
+    spec = {"cases": {"stiff": cspec}, "points": stage.sweep_point_dynamics(sp.chunks["s"], sp.batches)}
+    own = stage.sweep_point_stiffness(sp.chunks["s"], sp.batches, {"stiff": case.stiffness_params})
+    if own:
+        spec["point_stiffness"] = own
+    table = io.write_table(stiffness_table(case.stiffness_params)[0], tmp_path / "k.parquet", {})
+    rows = [{"sweep": "s", "case": "stiff", "direction": "none", "parameter": parameter, "index": i, "value": v,
+             "point_key": f"p{i}", "dynamic_factor": 1.0, **{f"final_state_{k}": 0.0 for k in range(10)}}
+            for i, v in enumerate(values)]
+    points = io.write_table(pd.DataFrame(rows), tmp_path / "points.parquet", {})
+    out, _ = io.read_table(stage.run_sweep_stresses(spec, points, {"stiff": table}, tmp_path / "st.parquet"))
+    pin = out[out["gear"] == "pinion"].set_index("value")
+    return pin, own, cspec, plan
+
+
+def test_a_torque_sweeps_stresses_follow_the_load_and_meet_the_case_at_its_torque(tmp_path, cfg, paper_geometry):
+    pin, own, cspec, plan = _sweep_stress_run(tmp_path, cfg, "torque_pinion_Nm", [30.0, 60.0, 120.0])
+    assert sorted(float(p["torque_pinion_Nm"]) for p in own.values()) == [30.0, 120.0]  # 60 N m is the case's
+    case = plan.cases["stiff"].resolved
+    static, _ = fs.sweep_flank_peaks(paper_geometry, Material(E, NU), Coating(55e-6, 420e9, NU), 60.0, MU, [],
+                                     n_phase=12)
+    for q in ("interface_shear_max", "von_mises_layer_max", "surface_tension_max"):
+        # the same LTCA and body; the peak tables span other loads here (their nodes follow the t/a range)
+        assert pin.loc[60.0, f"{q}_static_Pa"] == pytest.approx(static["pinion"][q], rel=1e-3)
+        # a Hertz pressure grows as √W: 4× the torque is less than 4× and more than the same stress
+        lo, mid, hi = (pin.loc[t, f"{q}_static_Pa"] for t in (30.0, 60.0, 120.0))
+        assert lo < mid < hi < 4.0 * lo
+    assert case["coating"]["E_GPa"] == 420.0
+
+
+def test_a_friction_sweeps_interface_shear_grows_with_mu_at_one_load(tmp_path, cfg):
+    pin, own, _, _ = _sweep_stress_run(tmp_path, cfg, "friction_coefficient", [0.02, 0.1])
+    assert own == {}  # μ changes neither the stiffness nor the body: one group per μ, the case's table
+    assert pin.loc[0.1, "interface_shear_max_static_Pa"] > pin.loc[0.02, "interface_shear_max_static_Pa"]
+    assert pin.loc[0.1, "surface_tension_max_static_Pa"] > pin.loc[0.02, "surface_tension_max_static_Pa"]
+    assert pin.loc[0.1, "p0_max_static_Pa"] == pytest.approx(pin.loc[0.02, "p0_max_static_Pa"], rel=1e-12)
+
+
 def test_safety_factor_is_strength_over_peak():
     peaks = {"interface_shear_max": 150e6, "von_mises_layer_max": np.nan}
     assert fs.safety_factors(peaks, {"interface_shear_Pa": 300e6, "layer_von_mises_Pa": 1e9}) == {"interface_shear": 2.0}

@@ -1,9 +1,9 @@
 # The coating stresses (docs/stresses.md, "The pipeline stage"), part of `all`: one table and one stress
-# field per case, a table per speed sweep, their figures; the design chart is in `sweeps_full`. Specs and
+# field per case, a table per 1-D sweep, their figures; the design chart is in `sweeps_full`. Specs and
 # file lists here; the rules are in stresses.smk. The stages' code hashes are codehash.STAGE_MODULES's
 # "stresses" and "stresses_figures", the figures those of figures/catalog_stresses.py.
 from coatgear.figures.catalog_stresses import DESIGN_CHART_FIGURES, STRESS_FIGURES, stress_sweep_figures
-from coatgear.stages.stresses import sweep_point_dynamics, stress_case_spec
+from coatgear.stages.stresses import sweep_point_dynamics, sweep_point_stiffness, stress_case_spec
 from coatgear.config.convert_strength import strength_Pa
 
 # Cases with a stress model: not those whose stiffness comes from an ingested table (docs/stresses.md).
@@ -28,7 +28,8 @@ DESIGN_E_GPA = [60.0, 105.0, 150.0, 210.0, 315.0, 420.0, 525.0, 660.0]
 
 
 def stress_sweeps(plan):
-    """The sweeps of a section that have stresses (1-D speed sweeps of cases with a stress model)."""
+    """The sweeps of a section that have stresses (1-D brute-force sweeps of cases with a stress model,
+    catalog_stresses.sweep_has_stresses)."""
     return sorted(
         n
         for n, spec in plan.specs.items()
@@ -38,10 +39,14 @@ def stress_sweeps(plan):
 
 def stress_sweep_spec(name):
     spec = ALL_SWEEP_SPECS[name]
-    return {
+    out = {
         "cases": {c: STRESS_SPECS[c] for c in spec["cases"]},
         "points": sweep_point_dynamics(ALL_CHUNKS[name], ALL_BATCHES),
     }
+    own = sweep_point_stiffness(ALL_CHUNKS[name], ALL_BATCHES, {c: CASES[c].stiffness_params for c in spec["cases"]})
+    if own:  # a torque or coating sweep: the points' own stress bodies and loads (a speed sweep has none)
+        out["point_stiffness"] = own
+    return out
 
 
 def stress_sweep_figure_files(names):

@@ -59,11 +59,19 @@ STRESS_FIGURES = (
 )
 
 
+#: The swept parameters whose 1-D sweeps have stresses. Not a lubricated model's coating factor: the stresses'
+#: traction is the constant μ (docs/stresses.md).
+STRESS_SWEEP_PARAMETERS = ("mesh_frequency_Hz", "torque_pinion_Nm", "coating_E_GPa", "coating_thickness_um",
+                           "friction_coefficient")
+
+
 def sweep_has_stresses(spec: Mapping) -> bool:
-    """A 1-D brute-force sweep of the mesh frequency: its points share the case's stress body and torque, so one
-    LTCA and one set of peak tables serve them all (docs/stresses.md)."""
+    """A 1-D brute-force sweep of a parameter of :data:`STRESS_SWEEP_PARAMETERS` with the constant μ: the points of
+    one stress body, torque and μ share one LTCA and one set of peak tables (a speed sweep's are one such group
+    per case; docs/stresses.md)."""
+    lubricated = (spec.get("friction") or {}).get("model", "constant") != "constant"
     return (spec.get("method", "brute_force") != "continuation" and "parameter_y" not in spec
-            and spec["parameter"] == "mesh_frequency_Hz")
+            and spec["parameter"] in STRESS_SWEEP_PARAMETERS and not lubricated)
 
 
 @dataclass(frozen=True)
@@ -81,7 +89,7 @@ def _sweep_stresses(table, labels, stem):
 
 STRESS_SWEEP_FIGURES = (
     StressSweepFigure("stresses", "Sweep '{name}': peak interface shear and peak von Mises in the layer (uncoated: "
-                      "in the body) against mesh frequency, static and dynamic load, per case", _sweep_stresses),
+                      "in the body) against {x}, static and dynamic load, per case", _sweep_stresses),
 )
 
 
@@ -89,7 +97,9 @@ def stress_sweep_figures(name: str, spec: Mapping) -> list[tuple[StressSweepFigu
     """(figure, file stem, title) of every stress figure of a sweep (none if it has no stresses)."""
     if not sweep_has_stresses(spec):
         return []
-    return [(f, f"sweep_{name}_{f.kind}", f.title.format(name=name)) for f in STRESS_SWEEP_FIGURES]
+    x = {"mesh_frequency_Hz": "mesh frequency", "torque_pinion_Nm": "pinion torque", "coating_E_GPa": "coating modulus",
+         "coating_thickness_um": "coating thickness", "friction_coefficient": "friction coefficient"}[spec["parameter"]]
+    return [(f, f"sweep_{name}_{f.kind}", f.title.format(name=name, x=x)) for f in STRESS_SWEEP_FIGURES]
 
 
 @dataclass(frozen=True)

@@ -6,7 +6,7 @@ from :mod:`coatgear.stages.stresses`.
   colour per case.  Each loaded tooth pair is its own line (two pairs share the load in double contact).
   The uncoated case has no layer: panel (b) shows its body's peak von Mises as the reference.
 - :func:`stress_field_figure`: von Mises and τ_xz in and below the layer at the worst mesh position, per case.
-- :func:`sweep_stresses_figure`: the peaks along a speed sweep, coated against uncoated.
+- :func:`sweep_stresses_figure`: the peaks along a 1-D sweep, coated against uncoated.
 - :func:`design_chart_figure`: peak interface shear over coating thickness × modulus, static and dynamic.
 """
 
@@ -106,8 +106,9 @@ def stress_field_figure(fields: pd.DataFrame, stem) -> list[Path]:
 
 
 def sweep_stresses_figure(table: pd.DataFrame, labels, stem) -> list[Path]:
-    """Peak interface shear (a) and peak layer (uncoated: body) von Mises (b) against mesh frequency, max of both
-    flanks; solid: dynamic load, dashed: static; sweep directions up and down as markers."""
+    """Peak interface shear (a) and peak layer (uncoated: body) von Mises (b) against the swept parameter (the table's
+    ``parameter``), max of both flanks; solid: dynamic load, dashed: static (the largest over the sweep: a speed
+    sweep has one static load, a torque or coating sweep one per point); sweep directions up and down as markers."""
     import numpy as np
 
     from .style import COLORS, DOUBLE_COLUMN_IN, case_label, legend_below, panel_letter, render, require
@@ -116,6 +117,13 @@ def sweep_stresses_figure(table: pd.DataFrame, labels, stem) -> list[Path]:
                     "von_mises_layer_max_dynamic_Pa", "von_mises_substrate_max_dynamic_Pa"], "sweep stress table")
     cases = list(dict.fromkeys(table["case"]))
     markers = {"up": "^", "down": "v", "none": "o"}
+    parameter = str(table["parameter"].iloc[0]) if "parameter" in table.columns and len(table) else "mesh_frequency_Hz"
+    if parameter == "mesh_frequency_Hz":
+        x_div, x_label = 1e3, r"mesh frequency $f_\mathrm{m}$ (kHz)"
+    else:
+        from .style import parameter_label
+
+        x_div, x_label = 1.0, parameter_label(parameter)
 
     def draw(fig, axes):
         for col, (q, ylabel) in enumerate((("interface_shear_max", r"peak interface $|\tau_{xz}|$ (MPa)"),
@@ -133,17 +141,23 @@ def sweep_stresses_figure(table: pd.DataFrame, labels, stem) -> list[Path]:
                 per = c.groupby(["direction", "value"], sort=True)[[f"{qq}_dynamic_Pa", f"{qq}_static_Pa"]].max()
                 for d, g in per.groupby(level="direction"):
                     x = g.index.get_level_values("value").to_numpy()
-                    ax.plot(x / 1e3, g[f"{qq}_dynamic_Pa"].to_numpy() / 1e6, color=COLORS[i % len(COLORS)],
+                    ax.plot(x / x_div, g[f"{qq}_dynamic_Pa"].to_numpy() / 1e6, color=COLORS[i % len(COLORS)],
                             marker=markers.get(d, "o") if x.size <= 80 else None, markersize=2.5, linewidth=0.8,
                             label=(f"{label}, dynamic" + (f" ({d})" if d != "none" else "")) if col == 1 else None)
                 st = per[f"{qq}_static_Pa"].to_numpy() / 1e6
-                ax.axhline(float(np.nanmax(st)), color=COLORS[i % len(COLORS)], linestyle="--", linewidth=0.8,
-                           label=f"{label}, static" if col == 1 else None)
+                if np.nanmax(st) - np.nanmin(st) <= 1e-9 * np.nanmax(np.abs(st)):  # one static load (a speed sweep)
+                    ax.axhline(float(np.nanmax(st)), color=COLORS[i % len(COLORS)], linestyle="--", linewidth=0.8,
+                               label=f"{label}, static" if col == 1 else None)
+                else:  # a torque or coating sweep: the static load's peak moves with the parameter
+                    xs = per.index.get_level_values("value").to_numpy()
+                    order = np.argsort(xs, kind="stable")
+                    ax.plot(xs[order] / x_div, st[order], color=COLORS[i % len(COLORS)], linestyle="--",
+                            linewidth=0.8, label=f"{label}, static" if col == 1 else None)
             if not ax.lines:  # an uncoated-only sweep has no interface
                 ax.text(0.5, 0.5, "no coated case in this sweep:\nno interface", transform=ax.transAxes,
                         ha="center", va="center")
                 ax.set_yticks([])
-            ax.set_xlabel(r"mesh frequency $f_\mathrm{m}$ (kHz)")
+            ax.set_xlabel(x_label)
             ax.set_ylabel(ylabel)
             ax.grid(True, linewidth=0.3)
         legend_below(fig, axes[0, 1], ncols=2)

@@ -303,3 +303,19 @@ def robust_limits(z: np.ndarray, low_pct: float = 2.0, high_pct: float = 98.0,
     if vmax <= vmin:
         vmin, vmax = vmin - 0.5 * (abs(vmin) or 1.0), vmax + 0.5 * (abs(vmax) or 1.0)
     return vmin, vmax, clip_lo, clip_hi
+
+
+#: Axis label with unit of each swept parameter (sweep, continuation and stress-sweep figures).
+PARAMETER_LABELS = {
+    "mesh_frequency_Hz": "Mesh frequency $f_m$ (Hz)",
+    "torque_pinion_Nm": "Pinion torque $T_p$ (N·m)",
+    "coating_E_GPa": r"Coating modulus $E_\mathrm{c}$ (GPa)",
+    "coating_thickness_um": r"Coating thickness $t_\mathrm{c}$ (µm)",
+    "friction_coefficient": r"Friction coefficient $\mu$",
+    "friction_coating_factor": r"Coating friction factor $\mu_\mathrm{coated}/\mu_\mathrm{steel}$",
+}
+
+
+def parameter_label(parameter: str) -> str:
+    """Axis label with unit of a swept parameter (the raw name if it is not a known one)."""
+    return PARAMETER_LABELS.get(parameter, parameter)

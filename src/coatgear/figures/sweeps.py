@@ -31,22 +31,13 @@ from matplotlib import patheffects
 
 from ..analysis.sweep_change import change_against_case
 from ..friction_levels import FRICTION_LEVELS
+from .style import PARAMETER_LABELS, parameter_label  # noqa: F401 (re-exported: the sweep figures' axis labels)
 from .style import (COLORS, DOUBLE_COLUMN_IN, SINGLE_COLUMN_IN, case_label, display_scale, legend_below,
                     line_style, render, robust_limits)
 
 __all__ = ["bifurcation_diagram", "frequency_response", "friction_response", "periodicity_map", "design_map",
            "coating_change",
            "PARAMETER_LABELS", "PERIODICITY_STYLES", "parameter_label", "metric_axis_label"]
-
-#: Axis label (with unit) of each swept parameter; ``value`` is already in that unit.
-PARAMETER_LABELS = {
-    "mesh_frequency_Hz": "Mesh frequency $f_m$ (Hz)",
-    "torque_pinion_Nm": "Pinion torque $T_p$ (N·m)",
-    "coating_E_GPa": r"Coating modulus $E_\mathrm{c}$ (GPa)",
-    "coating_thickness_um": r"Coating thickness $t_\mathrm{c}$ (µm)",
-    "friction_coefficient": r"Friction coefficient $\mu$",
-    "friction_coating_factor": r"Coating friction factor $\mu_\mathrm{coated}/\mu_\mathrm{steel}$",
-}
 
 #: Short symbol and unit of each swept parameter, for notes on a figure.
 _SHORT_PARAMETER = {"mesh_frequency_Hz": ("$f_m$", " Hz"), "torque_pinion_Nm": ("$T_p$", " N·m"),
@@ -116,11 +107,6 @@ def _require_columns(df: pd.DataFrame, columns: Sequence[str], what: str) -> Non
     missing = [c for c in columns if c not in df.columns]
     if missing:
         raise ValueError(f"{what} table is missing required column(s) {missing}")
-
-
-def parameter_label(parameter: str) -> str:
-    """Axis label with unit of a swept parameter (the raw name if it is not a known one)."""
-    return PARAMETER_LABELS.get(parameter, parameter)
 
 
 def metric_axis_label(metric: str, label: str | None = None) -> tuple[float, str]:

@@ -1,6 +1,6 @@
 """The report's "Coating stresses" section: per case and flank the peak stresses in MPa, static and under the
 dynamic load, the dynamic stress factor beside the dynamic factor, where on the flank, safety factors where
-the case gives a strength (docs/stresses.md), a line per speed sweep, and the stress figures."""
+the case gives a strength (docs/stresses.md), a line per 1-D sweep, and the stress figures."""
 
 from __future__ import annotations
 
@@ -17,6 +17,15 @@ QUANTITIES = (("interface_shear_max", "Interface |τ<sub>xz</sub>|"),
               ("von_mises_layer_max", "von Mises, layer"),
               ("von_mises_substrate_max", "von Mises, substrate"),
               ("surface_tension_max", "Surface tension σ<sub>x</sub>"))
+
+
+def _at_value(parameter: str):
+    """A sweep point's parameter value in the report's words (HTML): f<sub>m</sub> = 4.5 kHz, T<sub>p</sub> = 90 N·m."""
+    words = {"mesh_frequency_Hz": ("f<sub>m</sub>", 1e3, " kHz"), "torque_pinion_Nm": ("T<sub>p</sub>", 1.0, " N·m"),
+             "coating_E_GPa": ("E<sub>c</sub>", 1.0, " GPa"), "coating_thickness_um": ("t<sub>c</sub>", 1.0, " µm"),
+             "friction_coefficient": ("μ", 1.0, "")}
+    symbol, div, unit = words.get(parameter, (_e(parameter), 1.0, ""))
+    return lambda v: f"{symbol} = {float(v) / div:.3g}{unit}"
 
 
 def _sig(v, sig: int) -> str:
@@ -85,12 +94,13 @@ def stresses_html(cases: Mapping[str, Mapping], labels: Mapping[str, str], dynam
                      "ingested table, which has no stress model.</p>")
     for name, t in sorted(sweeps.items()):
         lines = []
+        at = _at_value(str(t["parameter"].iloc[0]) if "parameter" in t.columns and len(t) else "mesh_frequency_Hz")
         for case, c in t.groupby("case", sort=False):
             q = "interface_shear_max" if c["interface_shear_max_dynamic_Pa"].notna().any() else "von_mises_substrate_max"
             i = c[f"{q}_dynamic_Pa"].idxmax()
             text = (f"{label_html(labels.get(case, case))}: largest dynamic "
                     f"{'interface shear' if q == 'interface_shear_max' else 'body von Mises'} "
-                    f"{_e(_mpa(c.loc[i, f'{q}_dynamic_Pa']))} MPa at f<sub>m</sub> = {c.loc[i, 'value'] / 1e3:.3g} kHz "
+                    f"{_e(_mpa(c.loc[i, f'{q}_dynamic_Pa']))} MPa at {at(c.loc[i, 'value'])} "
                     f"({_e(c.loc[i, 'direction'])}), factor {_e(_num(c.loc[i, f'{q}_dynamic_stress_factor']))} "
                     f"(static {_e(_mpa(c.loc[i, f'{q}_static_Pa']))} MPa)")
             for k in ("interface_shear", "layer_von_mises"):
@@ -98,7 +108,7 @@ def stresses_html(cases: Mapping[str, Mapping], labels: Mapping[str, str], dynam
                 if col in c.columns and c[col].notna().any():
                     j = c[col].idxmin()
                     text += (f"; lowest safety factor ({k.replace('_', ' ')}) {_e(_num(c.loc[j, col]))} at "
-                             f"{c.loc[j, 'value'] / 1e3:.3g} kHz")
+                             f"{at(c.loc[j, 'value'])}")
             lines.append(f"<li>{text}</li>")
         parts.append(f'<div class="sweep"><h3>Sweep {_e(name)}</h3><ul>{"".join(lines)}</ul></div>')
     parts += [_figure_html(t, p, f"stress-figure-{first_figure + i}") for i, (t, p) in enumerate(figures)]

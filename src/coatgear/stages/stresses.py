@@ -151,23 +151,41 @@ def sweep_point_dynamics(chunks, batches) -> dict:
     return out
 
 
-def run_sweep_stresses(spec: str | Mapping, points_path: str | Path, stiffness_paths: Mapping[str, str],
-                       out_path: str | Path) -> Path:
-    """The coating stresses of every point of a speed sweep (docs/stresses.md): one row per point and flank.
+def sweep_point_stiffness(chunks, batches, case_stiffness: Mapping) -> dict:
+    """"case/direction/index" → stiffness parameters of the points whose stress body or torque is not their
+    case's (``case_stiffness``: case → its stiffness parameters): the points of a torque or coating sweep."""
+    out = {}
+    for c in chunks:
+        for label, point in zip(c["labels"], batches[c["batch"]].points):
+            if point["stiffness_params"] != case_stiffness[c["case"]]:
+                out[f"{c['case']}/{c['direction']}/{label[0]}"] = point["stiffness_params"]
+    return out
 
-    ``spec``: ``cases`` (case → :func:`stress_case_spec`) and ``points`` ("case/direction/index" → the
-    point's dynamics parameters, :func:`sweep_point_dynamics`); ``stiffness_paths``: case → its stiffness table (a speed sweep does not change it).
+
+def run_sweep_stresses(spec: str | Mapping, points_path: str | Path, stiffness_paths: Mapping[str, str],
+                       out_path: str | Path, base_dir: Path = Path(".")) -> Path:
+    """The coating stresses of every point of a 1-D sweep (docs/stresses.md): one row per point and flank.
+
+    ``spec``: ``cases`` (case → :func:`stress_case_spec`), ``points`` ("case/direction/index" → the point's
+    dynamics parameters, :func:`sweep_point_dynamics`) and ``point_stiffness`` (the points whose stiffness
+    parameters are not their case's, :func:`sweep_point_stiffness`); ``stiffness_paths``: case → its
+    stiffness table. The points of one stress body, torque and μ share one LTCA and one set of peak
+    tables (a speed sweep's points are one such group per case); a point of a torque or coating sweep has
+    its own, and its own stiffness table, built as the sweep's batch built it.
     """
     import numpy as np
     import pandas as pd
 
     from ..config.convert import gear_pair_spec
+    from ..config.keys import content_hash
+    from ..config.stiffness_models import stiffness_table
     from ..dynamics.params import pair_curve_from_table
     from ..geometry import mesh_geometry
     from ..stiffness.flank_stresses import safety_factors, sweep_flank_peaks
     from .ltca import _inputs
 
     spec = as_params(spec)
+    own = spec.get("point_stiffness") or {}
     points, _ = io.read_table(points_path)
     finals = sorted((c for c in points.columns if c.startswith("final_state_")), key=lambda c: int(c.rsplit("_", 1)[1]))
     rows = []
@@ -176,28 +194,50 @@ def run_sweep_stresses(spec: str | Mapping, points_path: str | Path, stiffness_p
         sel = points[points["case"] == case]
         if sel.empty:
             continue
-        geom, substrate, coating, _, settings = _inputs(cspec)
-        table, _ = io.read_table(stiffness_paths[case])
-        dgeom = mesh_geometry(gear_pair_spec(cspec["gear_pair"]))
-        curve = pair_curve_from_table(table, dgeom)  # a speed sweep's points share the table: its splines once
-        forces = [point_dynamic_force(table, dgeom, spec["points"][f"{r.case}/{r.direction}/{r.index}"],
-                                      [getattr(r, c) for c in finals], settings.n_phase, pair_curve=curve)
-                  for r in sel.itertuples(index=False)]
-        static, dynamic = sweep_flank_peaks(geom, substrate, coating, cspec["torque_pinion_Nm"],
-                                            cspec["friction_coefficient"], forces, settings,
-                                            n_phase=cspec.get("n_phase_stress", STRESS_N_PHASE))
-        W0 = cspec["torque_pinion_Nm"] / geom.base_radius_pinion_m
-        for (_, r), dyn, W in zip(sel.iterrows(), dynamic, forces):
+        groups: dict = {}  # (stiffness key, μ) → (stress spec, stiffness params or None, [row numbers])
+        for i, r in enumerate(sel.itertuples(index=False)):
+            where = f"{r.case}/{r.direction}/{r.index}"
+            stiff = own.get(where)
+            mu = float(spec["points"][where]["dynamics"]["friction_coefficient"])
+            key = (None if stiff is None else content_hash(stiff), mu)
+            if key not in groups:
+                body = cspec if stiff is None else {**stress_case_spec(case, stiff, mu, cspec.get("strength_Pa")),
+                                                    "label": cspec.get("label", case)}
+                groups[key] = ({**body, "friction_coefficient": mu}, stiff, [])
+            groups[key][2].append(i)
+        case_table = None
+        results = [None] * len(sel)
+        for gspec, stiff, members in groups.values():
+            geom, substrate, coating, _, settings = _inputs(gspec)
+            if stiff is None:
+                case_table = io.read_table(stiffness_paths[case])[0] if case_table is None else case_table
+                table = case_table
+            else:
+                table = stiffness_table(stiff, base_dir)[0]
+            dgeom = mesh_geometry(gear_pair_spec(gspec["gear_pair"]))
+            curve = pair_curve_from_table(table, dgeom)  # the group's points share the table: its splines once
+            forces = []
+            for i in members:
+                r = sel.iloc[i]
+                forces.append(point_dynamic_force(table, dgeom, spec["points"][f"{r['case']}/{r['direction']}/{r['index']}"],
+                                                  [r[c] for c in finals], settings.n_phase, pair_curve=curve))
+            static, dynamic = sweep_flank_peaks(geom, substrate, coating, gspec["torque_pinion_Nm"],
+                                                gspec["friction_coefficient"], forces, settings,
+                                                n_phase=gspec.get("n_phase_stress", STRESS_N_PHASE))
+            W0 = gspec["torque_pinion_Nm"] / geom.base_radius_pinion_m
+            for i, dyn, W in zip(members, dynamic, forces):
+                results[i] = (static, dyn, float(np.max(W) / W0), gspec.get("strength_Pa"))
+        for (_, r), (static, dyn, load_factor, strength) in zip(sel.iterrows(), results):
             for gear in ("pinion", "gear"):
                 row = {k: r[k] for k in ("sweep", "case", "direction", "parameter", "index", "value", "point_key")}
                 row.update({"gear": gear, "dynamic_factor": float(r["dynamic_factor"]),
-                            "dynamic_load_factor": float(np.max(W) / W0)})
+                            "dynamic_load_factor": load_factor})
                 for q in SWEEP_STRESS_QUANTITIES:
                     row[f"{q}_static_Pa"] = static[gear][q]
                     row[f"{q}_dynamic_Pa"] = dyn[gear][q]
                     row[f"{q}_dynamic_stress_factor"] = dyn[gear][q] / static[gear][q]
                 for which, d in (("static", static[gear]), ("dynamic", dyn[gear])):
-                    for k, v in safety_factors(d, cspec.get("strength_Pa")).items():
+                    for k, v in safety_factors(d, strength).items():
                         row[f"safety_factor_{k}_{which}"] = v
                 rows.append(row)
     out = pd.DataFrame(rows)
