@@ -241,3 +241,12 @@ def test_report_section_shows_the_numbers_in_MPa():
     assert '<h2 id="stresses">Coating stresses</h2>' in text
     assert "155.4 / 163.9, 1.05" in text and "1.63" in text and "d = 74.8 mm, roll angle 26.9°" in text
     assert "2.00 / 1.90" in text
+
+
+def test_coatgear_sweep_computes_the_stresses_of_a_sweep_that_has_them(cfg):
+    from coatgear.cli import sweep_targets
+
+    plan = plan_workflow(validate_config(copy.deepcopy(cfg)))
+    for name, has in (("speed", True), ("torque", True), ("friction", True), ("friction_lubricated", False),
+                      ("coating_map", False)):
+        assert (f"results/sweeps/{name}/stresses.parquet" in sweep_targets(plan, name)) is has, name

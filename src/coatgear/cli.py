@@ -245,8 +245,10 @@ def _config_option(configfile: str) -> str:
 
 # --------------------------------------------------------------------------- sweep
 def sweep_targets(plan, name: str) -> list[str]:
-    """The labelled tables and figures of one sweep (brute-force or continuation)."""
+    """The labelled tables and figures of one sweep (brute-force or continuation), and the coating stresses of its
+    points where it has them (docs/stresses.md; their figure is drawn with its section's other stress figures)."""
     from .figures.catalog import sweep_figures
+    from .figures.catalog_stresses import sweep_has_stresses
 
     for section in ("sweeps", "sweeps_full"):
         sp = plan.sweeps[section]
@@ -257,6 +259,8 @@ def sweep_targets(plan, name: str) -> list[str]:
         else:
             continue
         out = [f"results/sweeps/{name}/{t}.parquet" for t in tables]
+        if name in sp.specs and sweep_has_stresses(spec) and not any(plan.cases[c].ingested for c in spec["cases"]):
+            out.append(f"results/sweeps/{name}/stresses.parquet")
         return out + [f"results/figures/{stem}.{ext}" for _, stem, _ in sweep_figures(name, spec)
                       for ext in FIGURE_FORMATS]
     known = sorted(n for sp in plan.sweeps.values() for n in (*sp.specs, *sp.continuation))
