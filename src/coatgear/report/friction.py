@@ -50,6 +50,36 @@ def _resolution(points: pd.DataFrame, summary: pd.DataFrame, case: str, mu_case:
     return abs(float(at[col]) - case_value) + (case_unc if math.isfinite(case_unc) else 0.0) + own
 
 
+def _larger(a: float, ua: float, b: float, ub: float) -> str:
+    """Which of change (a), the modulus, and (b), the friction, is larger: by more than their summed resolutions."""
+    if not (math.isfinite(ua) and math.isfinite(ub)) or abs(abs(a) - abs(b)) <= ua + ub:
+        return "neither (within their resolutions)"
+    return "modulus" if abs(a) > abs(b) else "friction"
+
+
+def _answer_table(answer: pd.DataFrame, head: str, changes) -> tuple[str, str]:
+    """(the table's HTML, the sentence on which changes the vibration more) of an answer; ``changes``: its change
+    columns in the order of ``head``, each with its ``_unc``."""
+    from html import escape
+
+    from ..numbers import format_percent, format_uncertain
+
+    rows = []
+    for _, r in answer.iterrows():
+        unit = f" {escape(r['unit'])}" if r["unit"] else ""
+        cells = "".join(f"<td>{escape(format_percent(r[c], r[f'{c}_unc']))}</td>" for c in changes)
+        rows.append(f"<tr><td>{escape(r['quantity'])}</td><td>"
+                    f"{escape(format_uncertain(r['reference_value'], r['reference_value_unc']))}{unit}</td>"
+                    f"{cells}<td>{escape(r['larger'])}</td></tr>")
+    verdict = answer[answer["column"] != "friction_power_W"]["larger"].unique()
+    if len(verdict) == 1 and verdict[0] in ("modulus", "friction"):
+        words = {"modulus": "the coating's modulus", "friction": "the coating's friction"}[verdict[0]]
+        text = f"For every vibration quantity of the table, {words} changes it more."
+    else:
+        text = "The vibration quantities do not agree on which changes them more; see the last column."
+    return f"<table>{head}{''.join(rows)}</table>", text
+
+
 def friction_answer(points: pd.DataFrame, summary: pd.DataFrame, reference: str, coated: str,
                     case_mu: Mapping[str, float], mu_low: float = DLC_FRICTION_COEFFICIENT) -> pd.DataFrame:
     """One row per quantity: the reference value, change (a) and changes (b) of both cases with their
@@ -74,10 +104,7 @@ def friction_answer(points: pd.DataFrame, summary: pd.DataFrame, reference: str,
         a, ua = change(ref_pt, coat_pt, u_ref, u_coat, base)
         b, ub = change(ref_pt, ref_low, u_ref, u_ref, base)
         bc, ubc = change(coat_pt, coat_low, u_coat, u_coat, float(coat_pt[col]))
-        if not (math.isfinite(ua) and math.isfinite(ub)) or abs(abs(a) - abs(b)) <= ua + ub:
-            larger = "neither (within their resolutions)"
-        else:
-            larger = "modulus" if abs(a) > abs(b) else "friction"
+        larger = _larger(a, ua, b, ub)
         out.append({"column": col, "quantity": name, "unit": unit, "reference_value": base * factor,
                     "reference_value_unc": u_ref * factor, "modulus_change_pct": a, "modulus_change_pct_unc": ua,
                     "friction_change_pct": b, "friction_change_pct_unc": ub,
@@ -90,29 +117,14 @@ def friction_html(name: str, answer: pd.DataFrame, labels: Mapping[str, str], re
     """The report's section "Modulus or friction" (every text escaped); ``figures``: (title, PNG bytes)."""
     from html import escape
 
-    from ..numbers import format_percent, format_uncertain
     from .html import _figure_html
 
     ref_l, coat_l = escape(str(labels.get(reference, reference))), escape(str(labels.get(coated, coated)))
     head = ("<tr><th>quantity</th><th>uncoated at μ = {r:g}</th><th>(a) modulus: {ref} → {coat} at μ = {r:g}</th>"
             "<th>(b) friction: μ = {r:g} → {lo:g}, {ref}</th><th>(b) friction: μ = {r:g} → {lo:g}, {coat}</th>"
             "<th>larger: (a) or (b)</th></tr>").format(r=mu_ref, lo=mu_low, ref=ref_l, coat=coat_l)
-    rows = []
-    for _, r in answer.iterrows():
-        unit = f" {escape(r['unit'])}" if r["unit"] else ""
-        rows.append("<tr><td>{}</td><td>{}{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>".format(
-            escape(r["quantity"]), escape(format_uncertain(r["reference_value"], r["reference_value_unc"])), unit,
-            escape(format_percent(r["modulus_change_pct"], r["modulus_change_pct_unc"])),
-            escape(format_percent(r["friction_change_pct"], r["friction_change_pct_unc"])),
-            escape(format_percent(r["friction_change_coated_pct"], r["friction_change_coated_pct_unc"])),
-            escape(r["larger"])))
-    vib = answer[answer["column"] != "friction_power_W"]
-    verdict = vib["larger"].unique()
-    if len(verdict) == 1 and verdict[0] in ("modulus", "friction"):
-        words = {"modulus": "the coating's modulus", "friction": "the coating's friction"}[verdict[0]]
-        summary_text = f"For every vibration quantity of the table, {words} changes it more."
-    else:
-        summary_text = "The vibration quantities do not agree on which changes them more; see the last column."
+    table, summary_text = _answer_table(answer, head, ("modulus_change_pct", "friction_change_pct",
+                                                      "friction_change_coated_pct"))
     figs = "\n".join(_figure_html(t, data) for t, data in figures)
     return "\n".join([
         '<h2 id="friction">Modulus or friction</h2>',
@@ -122,7 +134,7 @@ def friction_html(name: str, answer: pd.DataFrame, labels: Mapping[str, str], re
         "Changes in % of the value at μ = {r:g} of the same case ((a): of the uncoated pair), ± their numerical "
         "resolution: the sweep's value against the case's own computation at the paper's μ (converged orbit), "
         "and for the friction power also its sampling resolution. {s}</p>".format(r=mu_ref, s=escape(summary_text)),
-        f"<table>{head}{''.join(rows)}</table>",
+        table,
         figs,
     ])
 
@@ -183,10 +195,7 @@ def coating_friction_answer(points: pd.DataFrame, poincare: pd.DataFrame, refere
         a, ua = pct(ref, c1, u_ref, u_c1)
         b, ub = pct(c1, c_low, u_c1, u_low)
         ab, uab = pct(ref, c_low, u_ref, u_low)
-        if not (math.isfinite(ua) and math.isfinite(ub)) or abs(abs(a) - abs(b)) <= ua + ub:
-            larger = "neither (within their resolutions)"
-        else:
-            larger = "modulus" if abs(a) > abs(b) else "friction"
+        larger = _larger(a, ua, b, ub)
         out.append({"column": col, "quantity": name, "unit": unit, "reference_value": base * factor,
                     "reference_value_unc": u_ref * factor, "modulus_change_pct": a, "modulus_change_pct_unc": ua,
                     "friction_change_pct": b, "friction_change_pct_unc": ub,
@@ -200,7 +209,6 @@ def coating_friction_html(name: str, answer: pd.DataFrame, labels: Mapping[str, 
     :func:`coating_friction_answer`."""
     from html import escape
 
-    from ..numbers import format_percent, format_uncertain
     from .html import _figure_html
 
     ref_l, coat_l = escape(str(labels.get(reference, reference))), escape(str(labels.get(coated, coated)))
@@ -208,21 +216,8 @@ def coating_friction_html(name: str, answer: pd.DataFrame, labels: Mapping[str, 
             f"<th>(b) coating friction: factor 1 → {factor_low:g}, {coat_l}</th>"
             f"<th>(a+b) coated as bought: {ref_l} → {coat_l}, factor {factor_low:g}</th>"
             "<th>larger: (a) or (b)</th></tr>")
-    rows = []
-    for _, r in answer.iterrows():
-        unit = f" {escape(r['unit'])}" if r["unit"] else ""
-        rows.append("<tr><td>{}</td><td>{}{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>".format(
-            escape(r["quantity"]), escape(format_uncertain(r["reference_value"], r["reference_value_unc"])), unit,
-            escape(format_percent(r["modulus_change_pct"], r["modulus_change_pct_unc"])),
-            escape(format_percent(r["friction_change_pct"], r["friction_change_pct_unc"])),
-            escape(format_percent(r["coating_change_pct"], r["coating_change_pct_unc"])), escape(r["larger"])))
-    vib = answer[answer["column"] != "friction_power_W"]
-    verdict = vib["larger"].unique()
-    if len(verdict) == 1 and verdict[0] in ("modulus", "friction"):
-        words = {"modulus": "the coating's modulus", "friction": "the coating's friction"}[verdict[0]]
-        summary_text = f"For every vibration quantity of the table, {words} changes it more."
-    else:
-        summary_text = "The vibration quantities do not agree on which changes them more; see the last column."
+    table, summary_text = _answer_table(answer, head, ("modulus_change_pct", "friction_change_pct",
+                                                      "coating_change_pct"))
     figs = "\n".join(_figure_html(t, data) for t, data in figures)
     return "\n".join([
         f'<h2 id="friction-{escape(name)}">Modulus or friction, lubricated ({escape(model)})</h2>',
@@ -232,6 +227,6 @@ def coating_friction_html(name: str, answer: pd.DataFrame, labels: Mapping[str, 
         f"{ref_l}, ± their numerical resolution: the integration tolerance plus how far each point is from "
         f"settled (the spread of its Poincaré samples of δ), and for the friction power its sampling resolution. "
         f"{escape(summary_text)}</p>",
-        f"<table>{head}{''.join(rows)}</table>",
+        table,
         figs,
     ])
