@@ -57,6 +57,20 @@ def _larger(a: float, ua: float, b: float, ub: float) -> str:
     return "modulus" if abs(a) > abs(b) else "friction"
 
 
+def _change(col: str, a, b, ua: float, ub: float, over: float) -> tuple[float, float]:
+    """(change of ``col`` from point a to point b, its resolution), both in % of ``over``."""
+    return 100.0 * (float(b[col]) - float(a[col])) / abs(over), 100.0 * (ua + ub) / abs(over)
+
+
+def _answer_row(col, name, unit, factor, base, u_ref, modulus, friction, **more) -> dict:
+    """One quantity's row of an answer: its reference value, change (a) and (b) with their resolutions, which of the
+    two is larger, and ``more`` (the third change)."""
+    (a, ua), (b, ub) = modulus, friction
+    return {"column": col, "quantity": name, "unit": unit, "reference_value": base * factor,
+            "reference_value_unc": u_ref * factor, "modulus_change_pct": a, "modulus_change_pct_unc": ua,
+            "friction_change_pct": b, "friction_change_pct_unc": ub, **more, "larger": _larger(a, ua, b, ub)}
+
+
 def _answer_table(answer: pd.DataFrame, head: str, changes) -> tuple[str, str]:
     """(the table's HTML, the sentence on which changes the vibration more) of an answer; ``changes``: its change
     columns in the order of ``head``, each with its ``_unc``."""
@@ -97,18 +111,11 @@ def friction_answer(points: pd.DataFrame, summary: pd.DataFrame, reference: str,
         u_ref = _resolution(points, summary, reference, mu_ref, col)
         u_coat = _resolution(points, summary, coated, float(case_mu.get(coated, mu_ref)), col)
         base = float(ref_pt[col])
-
-        def change(a, b, ua, ub, over):
-            return 100.0 * (float(b[col]) - float(a[col])) / abs(over), 100.0 * (ua + ub) / abs(over)
-
-        a, ua = change(ref_pt, coat_pt, u_ref, u_coat, base)
-        b, ub = change(ref_pt, ref_low, u_ref, u_ref, base)
-        bc, ubc = change(coat_pt, coat_low, u_coat, u_coat, float(coat_pt[col]))
-        larger = _larger(a, ua, b, ub)
-        out.append({"column": col, "quantity": name, "unit": unit, "reference_value": base * factor,
-                    "reference_value_unc": u_ref * factor, "modulus_change_pct": a, "modulus_change_pct_unc": ua,
-                    "friction_change_pct": b, "friction_change_pct_unc": ub,
-                    "friction_change_coated_pct": bc, "friction_change_coated_pct_unc": ubc, "larger": larger})
+        a, ua = _change(col, ref_pt, coat_pt, u_ref, u_coat, base)
+        b, ub = _change(col, ref_pt, ref_low, u_ref, u_ref, base)
+        bc, ubc = _change(col, coat_pt, coat_low, u_coat, u_coat, float(coat_pt[col]))
+        out.append(_answer_row(col, name, unit, factor, base, u_ref, (a, ua), (b, ub),
+                               friction_change_coated_pct=bc, friction_change_coated_pct_unc=ubc))
     return pd.DataFrame(out)
 
 
@@ -188,18 +195,11 @@ def coating_friction_answer(points: pd.DataFrame, poincare: pd.DataFrame, refere
 
         base = float(ref[col])
         u_ref, u_c1, u_low = u(reference, ref), u(coated, c1), u(coated, c_low)
-
-        def pct(a, b, ua, ub):
-            return 100.0 * (float(b[col]) - float(a[col])) / abs(base), 100.0 * (ua + ub) / abs(base)
-
-        a, ua = pct(ref, c1, u_ref, u_c1)
-        b, ub = pct(c1, c_low, u_c1, u_low)
-        ab, uab = pct(ref, c_low, u_ref, u_low)
-        larger = _larger(a, ua, b, ub)
-        out.append({"column": col, "quantity": name, "unit": unit, "reference_value": base * factor,
-                    "reference_value_unc": u_ref * factor, "modulus_change_pct": a, "modulus_change_pct_unc": ua,
-                    "friction_change_pct": b, "friction_change_pct_unc": ub,
-                    "coating_change_pct": ab, "coating_change_pct_unc": uab, "larger": larger})
+        a, ua = _change(col, ref, c1, u_ref, u_c1, base)
+        b, ub = _change(col, c1, c_low, u_c1, u_low, base)
+        ab, uab = _change(col, ref, c_low, u_ref, u_low, base)
+        out.append(_answer_row(col, name, unit, factor, base, u_ref, (a, ua), (b, ub),
+                               coating_change_pct=ab, coating_change_pct_unc=uab))
     return pd.DataFrame(out)
 
 
