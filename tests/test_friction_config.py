@@ -86,11 +86,18 @@ def test_a_lubricated_model_is_planned_with_the_coating_factor_where_it_applies(
 
 
 @pytest.mark.parametrize("model", ["benedict_kelley", "xu2007"])
-def test_a_lubricated_model_with_the_per_pair_mesh_model_is_refused(raw, model):
-    found = problems(raw, lambda c: c["cases"]["stiff"].setdefault("dynamics", {}).update(
-        mesh_model="per_pair", friction={**XU, "model": model}))
-    assert len(found) == 1 and found[0].startswith(f"cases.stiff.dynamics.friction.model={model}:")
-    assert "paper mesh model's kernel only" in found[0] and "mesh_model=per_pair" in found[0]
+def test_a_lubricated_model_with_the_per_pair_mesh_model_plans(raw, model):
+    """No longer refused: the per-pair kernel evaluates the lubricated μ per pair (docs/friction.md)."""
+    from coatgear.config.convert_dynamics import dynamics_params
+
+    c = copy.deepcopy(raw)
+    c["cases"]["stiff"].setdefault("dynamics", {}).update(mesh_model="per_pair",
+                                                          friction={**XU, "model": model, "coating_factor": 0.7})
+    plan = plan_workflow(validate_config(c)).cases["stiff"]
+    dyn = plan.dynamics_params
+    params = dynamics_params(dyn["operating"], dyn["dynamics"], dyn["gear_pair"])
+    assert params.mesh_model == "per_pair" and params.lubricated and params.friction.model == model
+    assert params.friction.coating_factor == 0.7 and params.contact_modulus_Pa > 0.0
 
 
 def test_a_constant_model_with_a_coating_factor_is_that_friction_coefficient(raw):

@@ -34,8 +34,8 @@ def friction_problems(where: str, friction: dict | None, coated: bool, mu0: floa
     """Plan-time problems of a case's validated ``dynamics.friction`` (*where*: its config path).
 
     A parameter the selected model needs and does not have is named by its path (the schema has
-    already refused non-positive or out-of-range values, naming theirs); a lubricated model with
-    the per-pair mesh model is refused: its kernel keeps the constant μ.
+    already refused non-positive or out-of-range values, naming theirs). Every model runs with both
+    mesh models (``mesh_model``, ``mu0``: kept for the planner's call; nothing depends on them now).
     """
     if friction is None:
         return []
@@ -45,10 +45,6 @@ def friction_problems(where: str, friction: dict | None, coated: bool, mu0: floa
     missing = [key for key in NEEDS[model] if _get(friction, key) is None]
     if missing:
         return [f"{where}.{key}: model {model} needs it (docs/friction.md)" for key in missing]
-    if model != "constant" and mesh_model != "paper":
-        return [f"{where}.model={model}: the lubricated friction models are in the paper mesh model's kernel only; "
-                f"dynamics.mesh_model={mesh_model} keeps the constant dynamics.friction_coefficient={mu0:g}. Use "
-                f"mesh_model: paper, or model: constant (docs/friction.md)"]
     return []
 
 

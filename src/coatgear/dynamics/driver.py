@@ -38,7 +38,7 @@ from .kernel import (
     step_extrema, step_stats,
 )
 from . import pair_kernel as pk
-from .params import MODEL_PAPER, N_PARAMS, N_PARAMS_FRICTION, N_STATE, P_B, P_DMAX, P_H0, P_MODEL, P_PHI0, P_TMESH
+from .params import MODEL_PAPER, N_PARAMS, N_PARAMS_FRICTION, N_PARAMS_PER_PAIR, N_STATE, P_B, P_DMAX, P_H0, P_MODEL, P_PHI0, P_TMESH
 from . import variational as var
 
 # counters written by drive
@@ -430,10 +430,16 @@ def per_pair_arg(p: np.ndarray) -> np.ndarray | None:
 
 
 def friction_arg(p: np.ndarray) -> np.ndarray | None:
-    """The ``fr`` argument of the numba functions: the packed parameters themselves for a lubricated friction
-    model (the paper mesh model's slots P_FR_* follow its N_PARAMS), None for the constant μ (whose
-    specialisation then has none of the lubricated code: its compiled kernels are today's)."""
-    return p if p.shape[0] == N_PARAMS_FRICTION and p[P_MODEL] == MODEL_PAPER else None
+    """The ``fr`` argument of the numba functions: for a lubricated friction model the packed parameters
+    themselves (the paper mesh model's slots P_FR_* follow its N_PARAMS) or, for the per-pair model, the
+    view of the block of the paper's layout packed after its N_PARAMS_PER_PAIR slots (the same slots at the
+    same indices: ``fr[P_FR_*]``, ``fr[P_LOA]``; writes through it change ``p``); None for the constant μ
+    (whose specialisation then has none of the lubricated code: its compiled kernels are today's)."""
+    if p.shape[0] == N_PARAMS_FRICTION and p[P_MODEL] == MODEL_PAPER:
+        return p
+    if p.shape[0] == N_PARAMS_PER_PAIR + N_PARAMS_FRICTION and p[P_MODEL] != MODEL_PAPER:
+        return p[N_PARAMS_PER_PAIR:]
+    return None
 
 
 def integrate_stats(p, curve, y0, t_end, dt_out, n_out, max_steps, states_out, mode_out, counters,

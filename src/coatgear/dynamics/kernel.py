@@ -84,11 +84,12 @@ ERROR_EXPONENT = -1.0 / 5.0
 
 STATUS_OK, STATUS_NAN, STATUS_DELTA, STATUS_UNDERFLOW, STATUS_MAX_STEPS = 0, 1, 2, 3, 4
 
-N_WORK = 18  # entries mesh_state fills (the paper model 11, the per-pair model 18: pair_kernel.W_*)
-# the paper model with a lubricated friction model fills 7 more (mesh_state): per pair j = 0, 1
-W_DFDN0, W_DFDN1 = 11, 12  # ∂F_j/∂N_j = −(μ_s + w ∂μ_s/∂w): the variational equations' coefficient
-W_MU0, W_MU1 = 13, 14  # μ_s of each pair (signed as V_s; 0 out of contact)
-W_DFDT0, W_DFDT1 = 15, 16  # T_m ∂F_j/∂T_m at fixed τ and state, through V_s, V_e ∝ 1/T_m (parameter column)
+N_WORK = 24  # entries mesh_state fills (the paper model 11, the per-pair model 18: pair_kernel.W_*; lubricated 6 more)
+# a lubricated friction model fills 6 more, in both mesh models (mesh_state): per pair j = 0, 1 (the per-pair
+# model's slots A and B)
+W_DFDN0, W_DFDN1 = 18, 19  # ∂F_j/∂N_j = −(μ_s + w ∂μ_s/∂w): the variational equations' coefficient
+W_MU0, W_MU1 = 20, 21  # μ_s of each pair (signed as V_s; 0 out of contact)
+W_DFDT0, W_DFDT1 = 22, 23  # T_m ∂F_j/∂T_m at fixed τ and state, through V_s, V_e ∝ 1/T_m (parameter column)
 
 # Contact modes of the backlash dead zone, Eq. (7).
 MODE_DRIVE, MODE_APART, MODE_BACK = 1, 0, -1
@@ -236,6 +237,47 @@ def lubricated_active(fr, n_N, s_m):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _friction_constants(fr):
+    """(model, factor, c0, c1, c2, ω_p, ω_g, 1/b) of the packed lubricated model (the arguments of
+    :func:`lubricated_friction` but the pairs' loads and positions)."""
+    c = P_FR_C
+    model = int(fr[c + fric.F_MODEL])
+    if model == fric.MODEL_XU2007:
+        c0, c1, c2 = fr[c + fric.F_XU_LNK], fr[c + fric.F_XU_LGNU], fr[c + fric.F_XU_LNE]
+    else:
+        c0, c1, c2 = fr[c + fric.F_VISCOSITY_PA_S], fr[c + fric.F_BK_CR], fr[c + fric.F_BK_SCALE]
+    return model, fr[c + fric.F_FACTOR], c0, c1, c2, fr[P_FR_OMEGA_P], fr[P_FR_OMEGA_G], fr[P_FR_INV_B]
+
+
+@njit(cache=True, error_model="numpy")
+def per_pair_friction(pp, fr, phase, mode, out):
+    """The per-pair model's friction from a lubricated model, in place of the constant μ's in ``out``.
+
+    ``out`` holds :func:`.pair_kernel.mesh_state` at the state. Each slot's pair (A at s_a, B at s_b,
+    either of which may lie off the theoretical path) gets μ_j from its own compressive normal force
+    N_j = max(σ_j W_j, 0) and the nominal kinematics at s_j (:func:`lubricated_friction`, as the paper
+    model's pairs); F_j = −μ_s N_j has the direction λ_j of the interval (sgn μ_s = sgn V_s = −λ_j).
+    Overwrites the friction force, its term of ü and its moments (out[6], out[8:11]) and fills the
+    slots W_DFDN*, W_MU*, W_DFDT* (j = 0 slot A, 1 slot B). A call: the constant model's right-hand
+    side, whose ``fr is None`` prunes it, never compiles it.
+    """
+    model, factor, c0, c1, c2, om_p, om_g, inv_b = _friction_constants(fr)
+    loa = pp[P_LOA]
+    s_a = pp[P_SSTART] + phase * pp[P_PB]
+    s_b = s_a + out[pk.W_OFF_B] * pp[P_PB]
+    n_a = max(pk._side(mode & 3) * out[4], 0.0)  # σ = 0 apart (and for an empty slot B)
+    n_b = max(pk._side((mode >> 2) & 3) * out[5], 0.0)
+    (f_a, out[W_DFDN0], out[W_MU0], out[W_DFDT0], f_b, out[W_DFDN1], out[W_MU1],
+     out[W_DFDT1]) = lubricated_friction(model, factor, c0, c1, c2, om_p, om_g, inv_b, loa, n_a, s_a, n_b, s_b)
+    moment_p = f_a * s_a + f_b * s_b
+    moment_g = -(f_a * (loa - s_a) + f_b * (loa - s_b))
+    out[6] = f_a + f_b
+    out[8] = pp[P_RBP_IP] * moment_p - pp[P_RBG_IG] * moment_g
+    out[9] = moment_p
+    out[10] = moment_g
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, out):
     """Mesh quantities at time t: fills out[0:11] (the per-pair model out[0:N_WORK]).
 
@@ -247,11 +289,13 @@ def mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, out):
     parameters, None for the paper's: numba compiles each model on its own) this is
     :func:`.pair_kernel.mesh_state`, for which ``mode`` encodes every pair. With ``fr`` (the packed
     parameters of a lubricated friction model, slots P_FR_*; None for the constant μ, whose
-    specialisation then has none of its code) μ_j is evaluated per pair (:func:`lubricated_friction`)
-    and out[11:17] get its slots W_DFDN*, W_MU*, W_DFDT*.
+    specialisation then has none of its code) μ_j is evaluated per pair (:func:`lubricated_friction`;
+    per-pair :func:`per_pair_friction`) and out[18:24] get its slots W_DFDN*, W_MU*, W_DFDT*.
     """
     if pp is not None:
         pk.mesh_state_inline(t, y, pp, curve, phase, mode, out)
+        if fr is not None:
+            per_pair_friction(pp, fr, phase, mode, out)
         return
     e = p[P_EA] * np.sin(p[P_WE] * t + p[P_PHE])
     delta = y[1] - y[3] + y[4]

@@ -46,9 +46,10 @@ def with_mesh_frequency(p: np.ndarray, mesh_frequency_Hz: float) -> np.ndarray:
     q[P_TMESH] = 1.0 / mesh_frequency_Hz
     q[P_WE] = 2.0 * np.pi * mesh_frequency_Hz
     q[P_ATOL_V] = p[P_ATOL_V] * q[P_WE] / p[P_WE]
-    if driver.friction_arg(p) is not None:  # a lubricated model's nominal speeds ∝ f_m
-        q[P_FR_OMEGA_P] = p[P_FR_OMEGA_P] * q[P_WE] / p[P_WE]
-        q[P_FR_OMEGA_G] = p[P_FR_OMEGA_G] * q[P_WE] / p[P_WE]
+    fr_p, fr_q = driver.friction_arg(p), driver.friction_arg(q)  # the per-pair model's: a view of its tail
+    if fr_q is not None:  # a lubricated model's nominal speeds ∝ f_m
+        fr_q[P_FR_OMEGA_P] = fr_p[P_FR_OMEGA_P] * q[P_WE] / p[P_WE]
+        fr_q[P_FR_OMEGA_G] = fr_p[P_FR_OMEGA_G] * q[P_WE] / p[P_WE]
     return q
 
 

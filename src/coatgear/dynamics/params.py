@@ -52,8 +52,6 @@ class DynamicsParams:
         if self.mesh_model not in MESH_MODELS:
             raise ValueError(f"mesh_model={self.mesh_model!r}: use one of {MESH_MODELS}")
         if self.lubricated:
-            if self.mesh_model != "paper":
-                raise ValueError("a lubricated friction model needs mesh_model='paper' (docs/friction.md)")
             if not self.contact_modulus_Pa > 0.0:
                 raise ValueError(f"contact_modulus_Pa={self.contact_modulus_Pa}: a lubricated friction model "
                                  f"needs the flanks' E* > 0")
@@ -122,9 +120,10 @@ P_INV_MP, P_INV_MG, P_INV_DS, P_RBP_IP, P_RBG_IG = 30, 31, 32, 33, 34
 # stiffness zones (see pair_curve_from_table): LOA origin and number of cells of each
 P_ZORIGIN, P_ZCELLS = 35, 38  # three slots each
 N_PARAMS = 41
-# --- lubricated friction (paper mesh model only; docs/friction.md): slots after N_PARAMS --------------
+# --- lubricated friction (docs/friction.md): slots after the paper model's N_PARAMS ---------------------
 # nominal rotation speeds (the kinematics of every pair come from them, as λ_j does), 1/face width, then
-# the friction model packed by friction.pack (its slots F_* from P_FR_C)
+# the friction model packed by friction.pack (its slots F_* from P_FR_C). The per-pair model appends the
+# whole block (N_PARAMS_FRICTION slots, the paper's layout) after its N_PARAMS_PER_PAIR (driver.friction_arg).
 P_FR_OMEGA_P, P_FR_OMEGA_G, P_FR_INV_B = 41, 42, 43
 P_FR_C = 44
 N_PARAMS_FRICTION = P_FR_C + fric.N_FRICTION
@@ -309,13 +308,21 @@ def pack(geom: MeshGeometry, params: DynamicsParams, solver: SolverSettings, tab
 
         if not params.sine_ste:
             p[P_EA] = 0.0  # the excitation is the geometry's
-        return pack_per_pair(p, curve, geom, params.modifications, n_phase)
-    if params.lubricated:
-        q = np.zeros(N_PARAMS_FRICTION)
-        q[:N_PARAMS] = p
-        q[P_FR_OMEGA_P] = params.speed_pinion_rad_per_s
-        q[P_FR_OMEGA_G] = params.speed_pinion_rad_per_s * rbp / rbg
-        q[P_FR_INV_B] = 1.0 / geom.spec.face_width_m
-        q[P_FR_C:] = fric.pack(params.friction, params.contact_modulus_Pa)
+        q, curve = pack_per_pair(p, curve, geom, params.modifications, n_phase)
+        if params.lubricated:  # the friction block in the paper's layout after the per-pair slots
+            q = np.concatenate([q, _friction_block(q, geom, params)])
         return q, curve
+    if params.lubricated:
+        return _friction_block(p, geom, params), curve
     return p, curve
+
+
+def _friction_block(p: np.ndarray, geom: MeshGeometry, params: DynamicsParams) -> np.ndarray:
+    """p[:N_PARAMS] followed by the lubricated model's slots P_FR_* (N_PARAMS_FRICTION values)."""
+    q = np.zeros(N_PARAMS_FRICTION)
+    q[:N_PARAMS] = p[:N_PARAMS]
+    q[P_FR_OMEGA_P] = params.speed_pinion_rad_per_s
+    q[P_FR_OMEGA_G] = params.speed_pinion_rad_per_s * geom.base_radius_pinion_m / geom.base_radius_gear_m
+    q[P_FR_INV_B] = 1.0 / geom.spec.face_width_m
+    q[P_FR_C:] = fric.pack(params.friction, params.contact_modulus_Pa)
+    return q

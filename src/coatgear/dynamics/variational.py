@@ -75,7 +75,7 @@ from .kernel import (
 )
 from .params import (
     P_ATOL_V, P_ATOL_X, P_CM, P_CT, P_INV_MG, P_INV_MP, P_KB, P_CB, P_LOA, P_MU, P_PB, P_PHI0, P_RBG_IG,
-    P_RBP_IP, P_RTOL, P_SSTART, P_TMESH, ZONE_DOUBLE, ZONE_LEAVING, ZONE_SINGLE,
+    P_RBP_IP, P_RTOL, P_SSTART, P_TMESH, ZONE_DOUBLE, ZONE_LEAVING, ZONE_SINGLE, IV_OFF_B, IV_W, PP_IV,
 )
 
 N = 10  # kernel states
@@ -97,6 +97,8 @@ def _w_coefficients(t, y, p, curve, pp, fr, nper, in1, lam0, lam1, mode, work, b
     """
     if pp is not None:
         pk.w_coefficients_inline(t, pp, nper, mode, work, bvec, gvec)
+        if fr is not None:
+            _pair_lubricated_coefficients(t, pp, nper, mode, work, bvec)
         return
     for i in range(N):
         gvec[i] = 0.0
@@ -140,9 +142,49 @@ def _w_coefficients(t, y, p, curve, pp, fr, nper, in1, lam0, lam1, mode, work, b
 
 
 @njit(cache=True, error_model="numpy")
+def _pair_lubricated_coefficients(t, pp, nper, mode, work, bvec):
+    """The per-pair model's friction entries of b with a lubricated μ, in place of the constant μ's.
+
+    As :func:`.pair_kernel.w_coefficients` with ∂F_j/∂N_j = −(μ_s + w ∂μ_s/∂w) (``work``'s W_DFDN*, from
+    :func:`.kernel.per_pair_friction`) in place of μ λ_j: on the active side of its clip slot j adds
+    ∂F_j/∂N_j σ_j k_j/k_c of g. A call, compiled only for a lubricated model.
+    """
+    iv = PP_IV + IV_W * (mode >> pk.IV_SHIFT)
+    k_c = work[7]
+    on = 1.0 if k_c > 0.0 else 0.0
+    inv_kc = on / (k_c + (1.0 - on))
+    s_a = pp[P_SSTART] + (pp[P_PHI0] + t / pp[P_TMESH] - nper) * pp[P_PB]
+    s_b = s_a + pp[iv + IV_OFF_B] * pp[P_PB]
+    loa = pp[P_LOA]
+    sg_a, sg_b = pk._side(mode & 3), pk._side((mode >> 2) & 3)
+    a_a = work[W_DFDN0] * sg_a * work[pk.W_K_A] * inv_kc if sg_a * work[4] > 0.0 else 0.0
+    a_b = work[W_DFDN1] * sg_b * work[pk.W_K_B] * inv_kc if sg_b * work[5] > 0.0 else 0.0
+    fc = a_a + a_b
+    mc = (a_a * (pp[P_RBP_IP] * s_a + pp[P_RBG_IG] * (loa - s_a))
+          + a_b * (pp[P_RBP_IP] * s_b + pp[P_RBG_IG] * (loa - s_b)))
+    bvec[5] = on * fc * pp[P_INV_MP]
+    bvec[7] = -on * fc * pp[P_INV_MG]
+    bvec[9] = on * (-pp[P_CT] + mc)
+
+
+@njit(cache=True, error_model="numpy")
+def _pair_lubricated_flags(t, y, pp, curve, fr, nper, mode, work):
+    """:func:`clip_flags` of the per-pair model with a lubricated μ: bit q while slot q's friction is on the
+    active side of its kinks (:func:`.kernel.lubricated_active` at the slot's N_q and s_q)."""
+    pk.clip_flags(t, y, pp, curve, nper, mode, work)  # fills work (W of each slot)
+    s_a = pp[P_SSTART] + (pp[P_PHI0] + t / pp[P_TMESH] - nper) * pp[P_PB]
+    s_b = s_a + work[pk.W_OFF_B] * pp[P_PB]
+    n_a = max(pk._side(mode & 3) * work[4], 0.0)
+    n_b = max(pk._side((mode >> 2) & 3) * work[5], 0.0)
+    return (1 if lubricated_active(fr, n_a, s_a) else 0) + (2 if lubricated_active(fr, n_b, s_b) else 0)
+
+
+@njit(cache=True, error_model="numpy")
 def clip_flags(t, y, p, curve, pp, fr, nper, in1, lam0, lam1, mode, work):
     """Bit j set while pair j's Coulomb clip is active (mode·W_j > 0): the friction kink."""
     if pp is not None:
+        if fr is not None:
+            return _pair_lubricated_flags(t, y, pp, curve, fr, nper, mode, work)
         return pk.clip_flags(t, y, pp, curve, nper, mode, work)
     phase = p[P_PHI0] + t / p[P_TMESH] - nper
     mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, work)
@@ -196,7 +238,10 @@ def rhs_aug(t, Y, p, curve, pp, fr, nper, in1, lam0, lam1, mode, n_aug, sens, wo
             q0, q1 = sens[0] * work[W_DFDT0], sens[0] * work[W_DFDT1]
             phase = p[P_PHI0] + t / p[P_TMESH] - nper
             s0 = p[P_SSTART] + phase * p[P_PB]
-            s1 = s0 + p[P_PB]
+            if pp is None:
+                s1 = s0 + p[P_PB]
+            else:  # the per-pair model's slots A and B: slot B one base pitch ahead (pair 1) or behind (pair −1)
+                s1 = s0 + work[pk.W_OFF_B] * p[P_PB]
             loa = p[P_LOA]
             dY[row, I_SENS + 5] += (q0 + q1) * inv_m0
             dY[row, I_SENS + 7] -= (q0 + q1) * inv_m1
