@@ -255,8 +255,8 @@ def test_constant_model_packs_and_compiles_as_before(paper_geometry, smooth_tabl
     q, _ = pack(paper_geometry, _params("xu2007", "contact"), SolverSettings(), smooth_table)
     assert np.array_equal(q[:P.N_PARAMS], pack(paper_geometry, _params(None, "contact"), SolverSettings(),
                                                 smooth_table)[0])
-    with pytest.raises(ValueError, match="mesh_model='paper'"):
-        DynamicsParams(mesh_model="per_pair", friction=MODELS["xu2007"], contact_modulus_Pa=ESTAR_PA)
+    with pytest.raises(ValueError, match="contact_modulus_Pa"):  # a lubricated model needs E* (either mesh model)
+        DynamicsParams(mesh_model="per_pair", friction=MODELS["xu2007"])
 
 
 def test_dlc_example_runs_through_the_api():

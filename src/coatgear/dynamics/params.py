@@ -310,7 +310,12 @@ def pack(geom: MeshGeometry, params: DynamicsParams, solver: SolverSettings, tab
             p[P_EA] = 0.0  # the excitation is the geometry's
         q, curve = pack_per_pair(p, curve, geom, params.modifications, n_phase)
         if params.lubricated:  # the friction block in the paper's layout after the per-pair slots
-            q = np.concatenate([q, _friction_block(q, geom, params)])
+            block = _friction_block(q, geom, params)
+            # of its first N_PARAMS slots the friction code reads P_LOA only (the rest from the per-pair slots):
+            # no second copy of T_m, ω_e, … to go stale when orbits.with_mesh_frequency edits p
+            block[:N_PARAMS] = 0.0
+            block[P_LOA] = q[P_LOA]
+            q = np.concatenate([q, block])
         return q, curve
     if params.lubricated:
         return _friction_block(p, geom, params), curve
