@@ -138,6 +138,7 @@ def mesh_state(t, y, p, curve, phase, mode, out):
 
     out[4], out[5]: W of slot A (pair 0) and slot B; out[7]: the stiffness of the pairs in contact;
     out[2]: f(δ) = δ ∓ b of the contact side (0 with all pairs apart), as the paper reports it.
+    The friction is the constant μ's; with a lubricated model :func:`.kernel.per_pair_friction` replaces it.
     """
     iv = _iv(mode)
     # e_a = 0 without the sine STE; a branch around the call would keep the arrays' reference counting
@@ -367,7 +368,8 @@ def w_coefficients(t, p, nper, mode, work, bvec, gvec):
 
     ``work`` holds :func:`mesh_state` at (t, y). With c_j/k_j = c_m/k_path the same for every pair,
     ∂W_j/∂y = k_j ĝ with ĝ = ∂δ/∂y + (c_m/k_path) ∂δ̇/∂y: g = k_c ĝ (k_c the pairs in contact) and
-    each active clip adds μ σ_j k_j/k_c of g to the friction, as in the paper model.
+    each active clip adds μ σ_j k_j/k_c of g to the friction, as in the paper model (a lubricated model's
+    entries: :func:`.variational._pair_lubricated_coefficients`, with ∂F_j/∂N_j in place of μ λ_j).
     """
     iv = _iv(mode)
     k_c = work[7]
