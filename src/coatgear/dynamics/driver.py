@@ -38,7 +38,9 @@ from .kernel import (
     step_extrema, step_stats,
 )
 from . import pair_kernel as pk
-from .params import MODEL_PAPER, N_PARAMS, N_PARAMS_FRICTION, N_PARAMS_PER_PAIR, N_STATE, P_B, P_DMAX, P_H0, P_MODEL, P_PHI0, P_TMESH
+from .params import (
+    MODEL_PAPER, N_PARAMS, N_PARAMS_FRICTION, N_PARAMS_PER_PAIR, N_STATE, P_B, P_DMAX, P_H0, P_MODEL, P_PHI0, P_TMESH,
+)
 from . import variational as var
 
 # counters written by drive
