@@ -234,11 +234,13 @@ def test_friction_power_is_never_positive_per_pair(paper_geometry, smooth_table,
     assert np.all(power <= 1e-12 * np.max(np.abs(power))) and np.min(power) < 0.0
     s_a = g.s_start_m + resp.mesh_phase.to_numpy() * g.base_pitch_m
     off_b = np.where(np.isfinite(resp.g_pair1_m), 1.0, np.where(np.isfinite(resp.g_pairm1_m), -1.0, 0.0))
-    for s, col in ((s_a, "mu_pair0"), (s_a + off_b * g.base_pitch_m, "mu_pair1")):
+    for s, col in ((s_a, "mu_pair0"), (s_a + g.base_pitch_m, "mu_pair1"), (s_a - g.base_pitch_m, "mu_pairm1")):
         v_s = fric.path_kinematics(g, w_p, s)["sliding_m_per_s"]
         assert np.all(resp[col].to_numpy() * v_s >= 0.0)
     assert (resp.contact_pair0 == -1).any() and (resp.contact_pair1 == -1).any()  # back-flank contact is covered
     assert (off_b < 0).any() and np.ptp(resp.mu_pair0) > 0.01
+    # slot B's μ is split by the pair it holds, as W: each column 0 where its pair is not in slot B
+    assert np.all(resp.mu_pair1[off_b <= 0] == 0.0) and np.all(resp.mu_pairm1[off_b >= 0] == 0.0)
 
 
 @pytest.mark.extended  # the per-pair orbit kernel with a lubricated model (≈ 40 CPU-s cold)

@@ -299,4 +299,7 @@ def response_frame(p, curve, states, modes, samples_per_period) -> pd.DataFrame:
             "contact_pairm1": np.where(off_b < 0, c_b, 0).astype(np.int8),
             "n_pairs_contact": ((c_a != 0).astype(np.int8) + (c_b != 0)).astype(np.int8),
         })
+        if "mu_pair1" in cols:  # slot B's μ by the pair it holds, as its W and contact columns
+            cols["mu_pairm1"] = np.where(off_b < 0, cols["mu_pair1"], 0.0)
+            cols["mu_pair1"] = np.where(off_b > 0, cols["mu_pair1"], 0.0)
     return pd.DataFrame(cols)
