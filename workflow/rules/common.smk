@@ -2,6 +2,7 @@
 # constants, the wildcard constraints, canonical job params and the report-entry helpers; each
 # rule file's own helpers sit beside it in <name>_common.smk, included just before it (the linter
 # wants rules and functions in separate files). Everything is resolved once, by coatgear.config.
+import os
 import re
 import sys
 from pathlib import Path
@@ -116,3 +117,38 @@ def start_job_server():
 def stop_job_server():
     while _JOB_SERVERS:
         _JOB_SERVERS.pop().stop()
+
+
+# A script job of a run with a job server (a thread of this process: force-use-threads in the
+# profile) runs its adapter here and hands the stage to the server, instead of starting an
+# interpreter for the adapter (0.2-0.3 CPU-s a job, most of it importing Snakemake to unpickle
+# its job object): coatgear.stages.jobserver.run_adapter. Anything else (no server, a software
+# environment, a shadow directory, a benchmark) runs as Snakemake runs any script.
+_SNAKEMAKE_SCRIPT = globals()["script"]
+
+
+def _script_or_server(path, basedir, input, output, params, wildcards, threads, resources, log, config, rulename,
+                      conda_env, conda_base_path, container_img, singularity_args, env_modules, bench_record,
+                      *rest, **kwargs):
+    adapter = None
+    if _JOB_SERVERS and not (conda_env or container_img or env_modules or bench_record is not None):
+        shadow_dir = rest[3] if len(rest) > 3 else kwargs.get("shadow_dir")
+        folder = basedir.get_path_or_uri(secret_free=True) if hasattr(basedir, "get_path_or_uri") else None
+        candidate = os.path.join(str(folder), str(path)) if folder else None
+        if not shadow_dir and candidate and candidate.endswith(".py") and os.path.isfile(candidate):
+            adapter = candidate
+    if adapter is not None:
+        from types import SimpleNamespace
+
+        from coatgear.stages.jobserver import run_adapter
+
+        job = SimpleNamespace(input=input, output=output, params=params, wildcards=wildcards, threads=threads,
+                              resources=resources, log=log, config=config, rule=rulename)
+        if run_adapter(adapter, job, threads):
+            return
+    return _SNAKEMAKE_SCRIPT(path, basedir, input, output, params, wildcards, threads, resources, log, config,
+                             rulename, conda_env, conda_base_path, container_img, singularity_args, env_modules,
+                             bench_record, *rest, **kwargs)
+
+
+globals()["script"] = _script_or_server

@@ -73,26 +73,69 @@ def warm_numba() -> None:
     """Compile (or load from cache) every kernel once, before jobs fan out.
 
     The variational kernel of the orbit shooting (:func:`warm_orbit_kernel`) compiles
-    in a second process meanwhile: cold, each takes about 15 s of one core, so on two
+    in a second process meanwhile: cold, each takes about 10 s of one core, so on two
     cores the warm-up's wall time stays that of the longer one (numba compiles under the
-    GIL: a thread would not overlap). The two write different cache entries, each file
-    atomically (numba writes to a temporary name and renames).
+    GIL: a thread would not overlap). On Linux that process is forked from this one, which
+    has imported numba and the kernels already (a fresh interpreter would import them again,
+    about 1.5 CPU-s); elsewhere it is a fresh interpreter. The two write different cache
+    entries, each file atomically (numba writes to a temporary name and renames).
     """
-    import subprocess
-    import sys
-
     from ..dynamics import SolverSettings, simulate
 
-    # os._exit: the compiled code is in the cache; the interpreter's teardown would add 0.3 CPU-s
-    orbit = subprocess.Popen([sys.executable, "-c", "from coatgear.stages.dynamics import warm_orbit_kernel; "
-                              "warm_orbit_kernel(); import os; os._exit(0)"],
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    orbit = _start_orbit_warm_up()
     try:
         geom, table = _warm_up_system()
         simulate(table, geom, solver=SolverSettings(span_mesh_periods=4, samples_per_mesh_period=16),
                  case="warm-up")
     finally:
-        _, err = orbit.communicate()
-    if orbit.returncode != 0:
-        raise RuntimeError(f"compiling the orbit kernel failed (exit {orbit.returncode}):\n{err[-3000:]}")
+        code, err = orbit()
+    if code != 0:
+        raise RuntimeError(f"compiling the orbit kernel failed (exit {code}):\n{err[-3000:]}")
     logger.info("  kernels compiled or loaded from the numba cache (the orbit kernel in a second process)")
+
+
+def _start_orbit_warm_up():
+    """Start :func:`warm_orbit_kernel` in a second process; a function that waits for it: (exit status, stderr)."""
+    import os
+    import subprocess
+    import sys
+
+    if sys.platform.startswith("linux"):
+        import traceback
+
+        from ..dynamics import orbits  # noqa: F401 (imported before the fork: the child need not)
+
+        read_fd, write_fd = os.pipe()
+        pid = os.fork()
+        if pid == 0:  # the orbit kernel's process: reports a failure on the pipe, never returns
+            code = 0
+            try:
+                os.close(read_fd)
+                warm_orbit_kernel()
+            except BaseException:
+                code = 1
+                try:
+                    os.write(write_fd, traceback.format_exc()[-3000:].encode())
+                except BaseException:
+                    pass
+            finally:
+                os._exit(code)  # the compiled code is in the cache; no teardown
+        os.close(write_fd)
+
+        def wait():
+            with os.fdopen(read_fd, "rb") as pipe:
+                err = pipe.read().decode(errors="replace")
+            _, status = os.waitpid(pid, 0)
+            return os.waitstatus_to_exitcode(status), err
+
+        return wait
+    # os._exit: the compiled code is in the cache; the interpreter's teardown would add 0.3 CPU-s
+    proc = subprocess.Popen([sys.executable, "-c", "from coatgear.stages.dynamics import warm_orbit_kernel; "
+                             "warm_orbit_kernel(); import os; os._exit(0)"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+    def wait_proc():
+        _, err = proc.communicate()
+        return proc.returncode, err
+
+    return wait_proc

@@ -39,6 +39,7 @@ import os
 import socket
 import struct
 import sys
+import threading
 
 ENV = "COATGEAR_JOB_SERVER"
 DISABLE_ENV = "COATGEAR_NO_JOB_SERVER"  # set (non-empty) to run every script job in its own cold process
@@ -81,6 +82,10 @@ def script_job(log_path, fn_ref: str, *args, title: str, facts: dict | None = No
     Through the job server when one serves this environment, else here (as
     :func:`coatgear.stages.job.run_script_job`); the exit status is the job's either way.
     """
+    capture = getattr(_ADAPTER, "capture", None)
+    if capture is not None:  # an adapter run in the Snakemake process (run_adapter): its stage is the server's
+        capture.append((log_path, fn_ref, args, dict(kwargs, title=title, facts=facts)))
+        return
     log_path, args, kwargs, facts = str(log_path), plain(args), plain(kwargs), plain(facts)
     status = _submit({"fn": fn_ref, "log": log_path, "args": args, "kwargs": kwargs, "title": title,
                       "facts": facts})
@@ -93,7 +98,8 @@ def script_job(log_path, fn_ref: str, *args, title: str, facts: dict | None = No
     os._exit(status)
 
 
-def run_in_server(log_path, fn_ref: str, *args, title: str, facts: dict | None = None, **kwargs) -> bool:
+def run_in_server(log_path, fn_ref: str, *args, title: str, facts: dict | None = None, _env: dict | None = None,
+                  **kwargs) -> bool:
     """Run the stage *fn_ref* as a job forked from the server, for a caller that must not end (a ``run:`` rule).
 
     True once the job has succeeded there; False if no server serves this process (run it
@@ -101,12 +107,43 @@ def run_in_server(log_path, fn_ref: str, *args, title: str, facts: dict | None =
     detail to its log).
     """
     status = _submit({"fn": fn_ref, "log": str(log_path), "args": plain(args), "kwargs": plain(kwargs),
-                      "title": title, "facts": plain(facts)})
+                      "title": title, "facts": plain(facts)}, _env)
     if status is None:
         return False
     if status != 0:
         raise RuntimeError(f"{title}: the job failed (exit status {status}); its log: {log_path}")
     return True
+
+
+_ADAPTER = threading.local()
+
+
+def run_adapter(path: str, snakemake, threads: int = 1) -> bool:
+    """Run the ``workflow/scripts`` adapter at *path* in this thread, its stage forked from the server.
+
+    What a ``script:`` job of a local run does instead of starting an interpreter for the
+    adapter (``workflow/rules/common.smk``): the adapter's code runs here, with *snakemake*
+    (the job's input, output, params, wildcards and log) in place of the object Snakemake
+    would pickle for it, up to its :func:`script_job` call, whose stage then runs as
+    :func:`run_in_server` runs it, with the thread variables Snakemake sets for a script job
+    of *threads* threads. True once the job has succeeded; False if no server serves this
+    process (then run the script as Snakemake would); a failed job raises RuntimeError.
+    """
+    if _server_address() is None:
+        return False
+    with open(path, encoding="utf-8") as source:
+        code = compile(source.read(), path, "exec")
+    calls: list = []
+    _ADAPTER.capture = calls
+    try:
+        exec(code, {"__name__": "__coatgear_adapter__", "__file__": path, "snakemake": snakemake})
+    finally:
+        _ADAPTER.capture = None
+    if len(calls) != 1:
+        raise RuntimeError(f"{path}: an adapter calls script_job once (here {len(calls)} times)")
+    log_path, fn_ref, args, kwargs = calls[0]
+    env = {k: str(threads) for k in THREAD_ENV}
+    return run_in_server(log_path, fn_ref, *args, _env=env, **kwargs)
 
 
 def _server_address() -> dict | None:
@@ -122,7 +159,7 @@ def _server_address() -> dict | None:
     return info if same else None
 
 
-def _submit(request: dict) -> int | None:
+def _submit(request: dict, env: dict | None = None) -> int | None:
     """The job's exit status from the server, or None if no server took it (then run it here)."""
     import pickle
 
@@ -130,7 +167,7 @@ def _submit(request: dict) -> int | None:
     if info is None or not hasattr(socket, "send_fds"):
         return None
     fds = [fd for fd in (0, 1, 2) if _is_open(fd)]
-    request = {**request, "cwd": os.getcwd(), "env": dict(os.environ), "path": list(sys.path),
+    request = {**request, "cwd": os.getcwd(), "env": {**os.environ, **(env or {})}, "path": list(sys.path),
                "fds": [fd for fd in (0, 1, 2) if fd in fds]}
     try:
         payload = pickle.dumps(request, protocol=pickle.HIGHEST_PROTOCOL)
