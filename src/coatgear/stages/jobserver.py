@@ -321,6 +321,8 @@ def _accept(conn: socket.socket, listener: socket.socket, stop_fd: int, children
         fn = header["fn"]  # "module:function": the stage
         module = fn.partition(":")[0]
         _preload(_static_imports(module) + list(HINTS.get(fn, ())) + learned.get(fn, []))
+        if fn in KERNEL_STAGES:
+            _load_kernels()
         report_r, report_w = os.pipe()
         pid = os.fork()
         if pid == 0:  # the job
@@ -406,6 +408,48 @@ HINTS = {
     "coatgear.stages.figures:run_sweep_figures": _FIGURE_SAVES,
     "coatgear.stages.continuation_figures:run_figures": _FIGURE_SAVES,
 }
+
+
+#: The stages whose jobs run the numba kernels, each after the warm-up job has compiled them into
+#: the cache: before the first of their jobs the server loads the kernels from it (0.1-0.3 CPU-s),
+#: so that no job loads them again: each is forked with them in memory.
+KERNEL_STAGES = {"coatgear.stages.dynamics:run_dynamics", "coatgear.stages.analysis:run_analysis",
+                 "coatgear.stages.sweep:run_batch"}
+_KERNELS_LOADED = []
+
+
+def _load_kernels() -> None:
+    """Load the main and the orbit kernel from the numba cache into the server, once; never compile them here.
+
+    They are loaded by running the warm-up's small system (coatgear.stages.dynamics), whose calls
+    have the jobs' types, only if the cache holds a compiled driver (else each job loads or
+    compiles what it needs, as without the server). A failure leaves that to the jobs too.
+    """
+    import contextlib
+    import glob
+    import warnings
+
+    if _KERNELS_LOADED:
+        return
+    _KERNELS_LOADED.append(True)
+    try:
+        from numba.core.config import CACHE_DIR
+
+        if not CACHE_DIR or not glob.glob(os.path.join(glob.escape(CACHE_DIR), "**", "driver.drive-*.nbi"),
+                                          recursive=True):
+            return
+        with open(os.devnull, "w") as quiet, contextlib.redirect_stdout(quiet), contextlib.redirect_stderr(quiet), \
+                warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            from coatgear.dynamics import SolverSettings, simulate
+            from coatgear.stages.dynamics import _warm_up_system, warm_orbit_kernel
+
+            geom, table = _warm_up_system()
+            simulate(table, geom, solver=SolverSettings(span_mesh_periods=4, samples_per_mesh_period=16),
+                     case="warm-up")
+            warm_orbit_kernel()
+    except Exception:
+        pass
 
 
 def _static_imports(module: str) -> list[str]:
