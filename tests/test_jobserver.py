@@ -175,3 +175,27 @@ def test_a_run_rule_hands_its_job_to_the_server_and_sees_its_failure(server, tmp
     monkeypatch.setenv(jobserver.DISABLE_ENV, "1")
     assert not jobserver.run_in_server("e.log", "demo_stages:write", "out3.txt", "x", title="gather z")
     assert not (tmp_path / "out3.txt").exists()  # not run: the caller runs it itself
+
+
+def test_a_script_adapter_runs_in_this_thread_and_its_stage_in_the_server(server, tmp_path, monkeypatch):
+    # what a script job of a local run does in Snakemake's job thread (workflow/rules/common.smk)
+    from types import SimpleNamespace
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    adapter = tmp_path / "adapter.py"
+    adapter.write_text("from coatgear.stages.jobserver import script_job\n"
+                       "sm = snakemake\n"
+                       "script_job(sm.log[0], 'demo_stages:write', sm.output[0], sm.params.text, title='adapter')\n")
+    job = SimpleNamespace(log=["a.log"], output=["out4.txt"], params=SimpleNamespace(text="from the adapter"))
+    assert jobserver.run_adapter(str(adapter), job)
+    assert (tmp_path / "out4.txt").read_text() == "from the adapter"
+    assert json.loads((tmp_path / "pids.json").read_text())["ppid"] == server.proc.pid
+    assert "wrote the table" in (tmp_path / "a.log").read_text()
+    job.params.text = None  # the stage fails: the job's failure is the caller's exception
+    with pytest.raises(RuntimeError, match="adapter: the job failed"):
+        jobserver.run_adapter(str(adapter), job)
+    monkeypatch.setenv(jobserver.DISABLE_ENV, "1")
+    job.output = ["out5.txt"]
+    assert not jobserver.run_adapter(str(adapter), job)  # no server: Snakemake runs the script itself
+    assert not (tmp_path / "out5.txt").exists()

@@ -605,3 +605,8 @@ def _run(req: dict) -> int:
 
 if __name__ == "__main__":
     serve(int(sys.argv[1]), int(sys.argv[2]))
+    # its jobs are reaped: the interpreter's teardown of what the server imported (numba and its
+    # compiled kernels, pandas, pyarrow, matplotlib) would cost CPU time and delay the end of the run
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(0)
