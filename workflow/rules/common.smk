@@ -144,7 +144,7 @@ def _script_or_server(path, basedir, input, output, params, wildcards, threads, 
 
         job = SimpleNamespace(input=input, output=output, params=params, wildcards=wildcards, threads=threads,
                               resources=resources, log=log, config=config, rule=rulename)
-        if run_adapter(adapter, job, threads):
+        if run_adapter(adapter, job, threads, resources.get("tmpdir")):
             return
     return _SNAKEMAKE_SCRIPT(path, basedir, input, output, params, wildcards, threads, resources, log, config,
                              rulename, conda_env, conda_base_path, container_img, singularity_args, env_modules,

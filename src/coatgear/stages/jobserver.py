@@ -118,7 +118,7 @@ def run_in_server(log_path, fn_ref: str, *args, title: str, facts: dict | None =
 _ADAPTER = threading.local()
 
 
-def run_adapter(path: str, snakemake, threads: int = 1) -> bool:
+def run_adapter(path: str, snakemake, threads: int = 1, tmpdir: str | None = None) -> bool:
     """Run the ``workflow/scripts`` adapter at *path* in this thread, its stage forked from the server.
 
     What a ``script:`` job of a local run does instead of starting an interpreter for the
@@ -126,7 +126,7 @@ def run_adapter(path: str, snakemake, threads: int = 1) -> bool:
     (the job's input, output, params, wildcards and log) in place of the object Snakemake
     would pickle for it, up to its :func:`script_job` call, whose stage then runs as
     :func:`run_in_server` runs it, with the thread variables Snakemake sets for a script job
-    of *threads* threads. True once the job has succeeded; False if no server serves this
+    of *threads* threads (and its ``tmpdir`` resource). True once the job has succeeded; False if no server serves this
     process (then run the script as Snakemake would); a failed job raises RuntimeError.
     """
     if _server_address() is None:
@@ -143,6 +143,8 @@ def run_adapter(path: str, snakemake, threads: int = 1) -> bool:
         raise RuntimeError(f"{path}: an adapter calls script_job once (here {len(calls)} times)")
     log_path, fn_ref, args, kwargs = calls[0]
     env = {k: str(threads) for k in THREAD_ENV}
+    if tmpdir:
+        env.update({k: str(tmpdir) for k in ("TMPDIR", "TMP", "TEMPDIR", "TEMP")})
     return run_in_server(log_path, fn_ref, *args, _env=env, **kwargs)
 
 
