@@ -39,6 +39,7 @@ import os
 import socket
 import struct
 import sys
+import threading
 
 ENV = "COATGEAR_JOB_SERVER"
 DISABLE_ENV = "COATGEAR_NO_JOB_SERVER"  # set (non-empty) to run every script job in its own cold process
@@ -81,6 +82,10 @@ def script_job(log_path, fn_ref: str, *args, title: str, facts: dict | None = No
     Through the job server when one serves this environment, else here (as
     :func:`coatgear.stages.job.run_script_job`); the exit status is the job's either way.
     """
+    capture = getattr(_ADAPTER, "capture", None)
+    if capture is not None:  # an adapter run in the Snakemake process (run_adapter): its stage is the server's
+        capture.append((log_path, fn_ref, args, dict(kwargs, title=title, facts=facts)))
+        return
     log_path, args, kwargs, facts = str(log_path), plain(args), plain(kwargs), plain(facts)
     status = _submit({"fn": fn_ref, "log": log_path, "args": args, "kwargs": kwargs, "title": title,
                       "facts": facts})
@@ -93,7 +98,8 @@ def script_job(log_path, fn_ref: str, *args, title: str, facts: dict | None = No
     os._exit(status)
 
 
-def run_in_server(log_path, fn_ref: str, *args, title: str, facts: dict | None = None, **kwargs) -> bool:
+def run_in_server(log_path, fn_ref: str, *args, title: str, facts: dict | None = None, _env: dict | None = None,
+                  **kwargs) -> bool:
     """Run the stage *fn_ref* as a job forked from the server, for a caller that must not end (a ``run:`` rule).
 
     True once the job has succeeded there; False if no server serves this process (run it
@@ -101,12 +107,45 @@ def run_in_server(log_path, fn_ref: str, *args, title: str, facts: dict | None =
     detail to its log).
     """
     status = _submit({"fn": fn_ref, "log": str(log_path), "args": plain(args), "kwargs": plain(kwargs),
-                      "title": title, "facts": plain(facts)})
+                      "title": title, "facts": plain(facts)}, _env)
     if status is None:
         return False
     if status != 0:
         raise RuntimeError(f"{title}: the job failed (exit status {status}); its log: {log_path}")
     return True
+
+
+_ADAPTER = threading.local()
+
+
+def run_adapter(path: str, snakemake, threads: int = 1, tmpdir: str | None = None) -> bool:
+    """Run the ``workflow/scripts`` adapter at *path* in this thread, its stage forked from the server.
+
+    What a ``script:`` job of a local run does instead of starting an interpreter for the
+    adapter (``workflow/rules/common.smk``): the adapter's code runs here, with *snakemake*
+    (the job's input, output, params, wildcards and log) in place of the object Snakemake
+    would pickle for it, up to its :func:`script_job` call, whose stage then runs as
+    :func:`run_in_server` runs it, with the thread variables Snakemake sets for a script job
+    of *threads* threads (and its ``tmpdir`` resource). True once the job has succeeded; False if no server serves this
+    process (then run the script as Snakemake would); a failed job raises RuntimeError.
+    """
+    if _server_address() is None:
+        return False
+    with open(path, encoding="utf-8") as source:
+        code = compile(source.read(), path, "exec")
+    calls: list = []
+    _ADAPTER.capture = calls
+    try:
+        exec(code, {"__name__": "__coatgear_adapter__", "__file__": path, "snakemake": snakemake})
+    finally:
+        _ADAPTER.capture = None
+    if len(calls) != 1:
+        raise RuntimeError(f"{path}: an adapter calls script_job once (here {len(calls)} times)")
+    log_path, fn_ref, args, kwargs = calls[0]
+    env = {k: str(threads) for k in THREAD_ENV}
+    if tmpdir:
+        env.update({k: str(tmpdir) for k in ("TMPDIR", "TMP", "TEMPDIR", "TEMP")})
+    return run_in_server(log_path, fn_ref, *args, _env=env, **kwargs)
 
 
 def _server_address() -> dict | None:
@@ -122,7 +161,7 @@ def _server_address() -> dict | None:
     return info if same else None
 
 
-def _submit(request: dict) -> int | None:
+def _submit(request: dict, env: dict | None = None) -> int | None:
     """The job's exit status from the server, or None if no server took it (then run it here)."""
     import pickle
 
@@ -130,7 +169,7 @@ def _submit(request: dict) -> int | None:
     if info is None or not hasattr(socket, "send_fds"):
         return None
     fds = [fd for fd in (0, 1, 2) if _is_open(fd)]
-    request = {**request, "cwd": os.getcwd(), "env": dict(os.environ), "path": list(sys.path),
+    request = {**request, "cwd": os.getcwd(), "env": {**os.environ, **(env or {})}, "path": list(sys.path),
                "fds": [fd for fd in (0, 1, 2) if fd in fds]}
     try:
         payload = pickle.dumps(request, protocol=pickle.HIGHEST_PROTOCOL)
@@ -284,6 +323,8 @@ def _accept(conn: socket.socket, listener: socket.socket, stop_fd: int, children
         fn = header["fn"]  # "module:function": the stage
         module = fn.partition(":")[0]
         _preload(_static_imports(module) + list(HINTS.get(fn, ())) + learned.get(fn, []))
+        if fn in KERNEL_STAGES:
+            _load_kernels()
         report_r, report_w = os.pipe()
         pid = os.fork()
         if pid == 0:  # the job
@@ -369,6 +410,48 @@ HINTS = {
     "coatgear.stages.figures:run_sweep_figures": _FIGURE_SAVES,
     "coatgear.stages.continuation_figures:run_figures": _FIGURE_SAVES,
 }
+
+
+#: The stages whose jobs run the numba kernels, each after the warm-up job has compiled them into
+#: the cache: before the first of their jobs the server loads the kernels from it (0.1-0.3 CPU-s),
+#: so that no job loads them again: each is forked with them in memory.
+KERNEL_STAGES = {"coatgear.stages.dynamics:run_dynamics", "coatgear.stages.analysis:run_analysis",
+                 "coatgear.stages.sweep:run_batch"}
+_KERNELS_LOADED = []
+
+
+def _load_kernels() -> None:
+    """Load the main and the orbit kernel from the numba cache into the server, once; never compile them here.
+
+    They are loaded by running the warm-up's small system (coatgear.stages.dynamics), whose calls
+    have the jobs' types, only if the cache holds a compiled driver (else each job loads or
+    compiles what it needs, as without the server). A failure leaves that to the jobs too.
+    """
+    import contextlib
+    import glob
+    import warnings
+
+    if _KERNELS_LOADED:
+        return
+    _KERNELS_LOADED.append(True)
+    try:
+        from numba.core.config import CACHE_DIR
+
+        if not CACHE_DIR or not glob.glob(os.path.join(glob.escape(CACHE_DIR), "**", "driver.drive-*.nbi"),
+                                          recursive=True):
+            return
+        with open(os.devnull, "w") as quiet, contextlib.redirect_stdout(quiet), contextlib.redirect_stderr(quiet), \
+                warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            from coatgear.dynamics import SolverSettings, simulate
+            from coatgear.stages.dynamics import _warm_up_system, warm_orbit_kernel
+
+            geom, table = _warm_up_system()
+            simulate(table, geom, solver=SolverSettings(span_mesh_periods=4, samples_per_mesh_period=16),
+                     case="warm-up")
+            warm_orbit_kernel()
+    except Exception:
+        pass
 
 
 def _static_imports(module: str) -> list[str]:
@@ -524,3 +607,8 @@ def _run(req: dict) -> int:
 
 if __name__ == "__main__":
     serve(int(sys.argv[1]), int(sys.argv[2]))
+    # its jobs are reaped: the interpreter's teardown of what the server imported (numba and its
+    # compiled kernels, pandas, pyarrow, matplotlib) would cost CPU time and delay the end of the run
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(0)
