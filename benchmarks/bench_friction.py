@@ -99,6 +99,8 @@ def main() -> None:
     ap.add_argument("--evaluations", type=int, default=2_000_000)
     ap.add_argument("--case-repeats", type=int, default=5, help="repeats of the per-case cost (0: skip it)")
     ap.add_argument("--kernel-only", action="store_true", help="per case: the kernel's simulation and orbit only")
+    ap.add_argument("--mesh-model", choices=("paper", "per_pair"), default="paper",
+                    help="per case: the mesh model (per_pair: unmodified flanks with the paper's sine STE per pair)")
     args = ap.parse_args()
     geom = mesh_geometry(GearPairSpec())
     omega, torque = 50.0 * math.pi, 60.0
@@ -144,7 +146,7 @@ def main() -> None:
         b = ns_per_evaluation(_loop_derivatives, c, inputs, args.evaluations) - empty
         print(f"{model:>16} mu {a:6.2f}   mu + derivatives {b:6.2f}")
     if args.case_repeats > 0:
-        case_cost(geom, eta, estar, args.case_repeats, not args.kernel_only)
+        case_cost(geom, eta, estar, args.case_repeats, not args.kernel_only, args.mesh_model)
 
 
 def _best(n, fn):
@@ -157,8 +159,9 @@ def _best(n, fn):
     return wall, cpu
 
 
-def case_cost(geom, eta, estar, repeats: int, whole_case: bool = True) -> None:
-    """Per-case wall and CPU seconds of the constant, Benedict–Kelley and Xu models in the kernel."""
+def case_cost(geom, eta, estar, repeats: int, whole_case: bool = True, mesh_model: str = "paper") -> None:
+    """Per-case wall and CPU seconds of the constant, Benedict–Kelley and Xu models in the kernel of ``mesh_model``
+    (per_pair: zero modifications and the paper's sine STE on every pair, the paper model's physics)."""
     from coatgear.dynamics import DynamicsParams, SolverSettings
     from coatgear.dynamics import orbits as ob
     from coatgear.dynamics.params import pack
@@ -173,7 +176,8 @@ def case_cost(geom, eta, estar, repeats: int, whole_case: bool = True) -> None:
     rows = {}
     load0 = os.getloadavg()
     for name, settings in models.items():
-        params = DynamicsParams(friction=settings, contact_modulus_Pa=estar if settings else 0.0)
+        params = DynamicsParams(friction=settings, contact_modulus_Pa=estar if settings else 0.0, mesh_model=mesh_model,
+                                per_pair_sine_ste=mesh_model == "per_pair")
         run(table, geom, params, SolverSettings(span_mesh_periods=4, samples_per_mesh_period=16))  # compile/load
         res = run(table, geom, params, solver, stats_from_period=400)
         y_end = np.asarray(res.meta["final_state"], dtype=float)
@@ -196,12 +200,14 @@ def case_cost(geom, eta, estar, repeats: int, whole_case: bool = True) -> None:
                                           "roughness_um": ROUGHNESS_M * 1e6}},
                 "solver": {"samples_per_mesh_period": 256},
                 "cases": {"uncoated": {"label": "uncoated", "coating": {"E_GPa": 210.0}}}}
+        per_pair = {"mesh_model": "per_pair", "per_pair_sine_ste": True} if mesh_model == "per_pair" else {}
         for name in models:
-            cfg = {**base, "dynamics": {"friction": {**base["dynamics"]["friction"], "model": name}}}
+            cfg = {**base, "dynamics": {"friction": {**base["dynamics"]["friction"], "model": name}, **per_pair}}
             api.run_case(cfg, "uncoated")  # compile/load
             whole[name] = _best(max(2, repeats // 2), lambda: api.run_case(cfg, "uncoated"))
     load1 = os.getloadavg()
-    print(f"cost per case (paper pair, 800 mesh periods, 256 samples per period, rtol {solver.rtol:g}; best of "
+    print(f"cost per case ({mesh_model} mesh model; paper pair, 800 mesh periods, 256 samples per period, "
+          f"rtol {solver.rtol:g}; best of "
           f"{repeats}; {os.cpu_count()} cores, load average {load0[0]:.2f} before, {load1[0]:.2f} after):")
     print(f"{'model':>16} {'simulate wall s':>16} {'CPU s':>8} {'RHS evals':>10} {'orbit wall s':>13} {'CPU s':>8}"
           f" {'case wall s':>12} {'CPU s':>8} {'x constant (wall, CPU)':>24}")

@@ -125,13 +125,18 @@ def stop_job_server():
 # its job object): coatgear.stages.jobserver.run_adapter. Anything else (no server, a software
 # environment, a shadow directory, a benchmark) runs as Snakemake runs any script.
 _SNAKEMAKE_SCRIPT = globals()["script"]
+# the adapter's snakemake object: the first nine arguments of Snakemake's script(), by these names
+_SCRIPT_JOB_FIELDS = ("input", "output", "params", "wildcards", "threads", "resources", "log", "config", "rule")
 
 
-def _script_or_server(path, basedir, input, output, params, wildcards, threads, resources, log, config, rulename,
-                      conda_env, conda_base_path, container_img, singularity_args, env_modules, bench_record,
-                      *rest, **kwargs):
+def _script_or_server(path, basedir, *args, **kwargs):
+    # Snakemake's script(path, basedir, input, output, params, wildcards, threads, resources, log, config,
+    # rulename, conda_env, conda_base_path, container_img, singularity_args, env_modules, bench_record, ...,
+    # shadow_dir, ...): positional, so that no argument takes the name of a Snakefile keyword (snakefmt)
+    conda_env, container_img, env_modules, bench_record = args[9], args[11], args[13], args[14]
     adapter = None
     if _JOB_SERVERS and not (conda_env or container_img or env_modules or bench_record is not None):
+        rest = args[15:]
         shadow_dir = rest[3] if len(rest) > 3 else kwargs.get("shadow_dir")
         folder = basedir.get_path_or_uri(secret_free=True) if hasattr(basedir, "get_path_or_uri") else None
         candidate = os.path.join(str(folder), str(path)) if folder else None
@@ -142,13 +147,10 @@ def _script_or_server(path, basedir, input, output, params, wildcards, threads, 
 
         from coatgear.stages.jobserver import run_adapter
 
-        job = SimpleNamespace(input=input, output=output, params=params, wildcards=wildcards, threads=threads,
-                              resources=resources, log=log, config=config, rule=rulename)
-        if run_adapter(adapter, job, threads, resources.get("tmpdir")):
+        job = SimpleNamespace(**dict(zip(_SCRIPT_JOB_FIELDS, args[:9])))
+        if run_adapter(adapter, job, args[4], args[5].get("tmpdir")):
             return
-    return _SNAKEMAKE_SCRIPT(path, basedir, input, output, params, wildcards, threads, resources, log, config,
-                             rulename, conda_env, conda_base_path, container_img, singularity_args, env_modules,
-                             bench_record, *rest, **kwargs)
+    return _SNAKEMAKE_SCRIPT(path, basedir, *args, **kwargs)
 
 
 globals()["script"] = _script_or_server
