@@ -16,7 +16,7 @@ RESPONSE_UNITS: dict[str, str] = {
     "W_N": "N", "W_pair0_N": "N", "W_pair1_N": "N", "F_fric_N": "N", "mu_pair0": "1", "mu_pair1": "1",
     "k_mesh_N_per_m": "N/m", "n_pairs": "1", "contact_state": "1",
     # the per-pair mesh model's (dynamics.simulate.PER_PAIR_UNITS)
-    "W_pairm1_N": "N", "g_pair0_m": "m", "g_pair1_m": "m", "g_pairm1_m": "m", "contact_pair0": "1",
+    "W_pairm1_N": "N", "mu_pairm1": "1", "g_pair0_m": "m", "g_pair1_m": "m", "g_pairm1_m": "m", "contact_pair0": "1",
     "contact_pair1": "1", "contact_pairm1": "1", "n_pairs_contact": "1",
 }
 
