@@ -145,3 +145,99 @@ def test_an_fe_effects_uncertainty_is_its_own_change_under_refinement():
     assert row["fe_effect_pct"] == pytest.approx(e_h, rel=1e-12)
     assert row["fe_effect_unc_pct"] == pytest.approx(abs(e_h2 - e_h) + 100 * 2e3 / 3.19e8, rel=1e-9)
     assert row["builtin_effect_unc_pct"] == pytest.approx(100 * 2 * (1e6 + 1e3) / 3.19e8, rel=1e-12)  # summed
+
+
+# --------------------------------------------------------------------------- the FE validation reads the twins' tables
+
+
+@pytest.fixture(scope="module")
+def fe_parts(cfg, plan):
+    from coatgear.stages.fe_validation import fe_validation_parts, twin_tables
+
+    return {p["thickness_um"]: p for p in twin_tables(fe_validation_parts(cfg["fe_validation"], plan.reference.resolved),
+                                                      plan.fe_twins)}
+
+
+def test_the_55um_part_reads_the_coated_twins_tables_and_no_fe_table_is_planned_twice(plan, fe_parts):
+    from coatgear.stages.fe_validation import twin_computes
+
+    keys = {n: t.stiffness_key for n, t in plan.fe_twins.items()}
+    assert fe_parts[55.0]["twin_tables"] == [{"E_GPa": 105.0, "stiffness_key": keys["soft@fe"]},
+                                             {"E_GPa": 420.0, "stiffness_key": keys["stiff@fe"]}]
+    assert all("twin_tables" not in p for t, p in fe_parts.items() if t != 55.0)
+    for p in fe_parts.values():  # what a part computes itself, no twin's stiffness job computes
+        read = {e["E_GPa"] for e in p.get("twin_tables", ())}
+        for E in p["moduli_GPa"]:
+            if E not in read:
+                assert not any(twin_computes(p, E, t.stiffness_params) for t in plan.fe_twins.values()), (p, E)
+    # E_c = E_s stays the part's own: the uncoated twin's layer is 55e-6 m, the part's 55.0 * 1e-6 m, one ulp
+    # apart, and gmsh meshes them differently (twin_computes)
+    assert 55.0 * 1e-6 != 55e-6
+    assert not twin_computes(fe_parts[55.0], 210.0, plan.fe_twins["uncoated@fe"].stiffness_params)
+
+
+@pytest.mark.parametrize("change", ["modified", "fe", "torque", "plane", "poisson", "thickness", "builtin", "ingested"])
+def test_a_twins_table_stands_in_only_for_the_same_computation(plan, fe_parts, change):
+    from coatgear.stages.fe_validation import twin_computes
+
+    part, sp = fe_parts[55.0], copy.deepcopy(plan.fe_twins["stiff@fe"].stiffness_params)
+    assert twin_computes(part, 420.0, sp) and not twin_computes(part, 300.0, sp)
+    if change == "modified":
+        sp["gear_pair"]["modifications"] = {"pinion": {"tip_rounding_radius_mm": 0.2}}
+    elif change == "fe":
+        sp["stiffness"]["fe"] = {**sp["stiffness"]["fe"], "contact_size_um": 10.0}
+    elif change == "torque":
+        sp["torque_pinion_Nm"] = 61.0
+    elif change == "plane":
+        sp["stiffness"]["plane"] = "stress"
+    elif change == "poisson":
+        sp["coating"]["poisson"] = 0.25
+    elif change == "thickness":
+        sp["coating"]["thickness_um"] = 54.0
+    elif change == "builtin":
+        sp["stiffness"]["model"] = "builtin"
+    else:
+        sp["table"] = {"spec": {"path": "k.csv"}}
+    assert not twin_computes(part, 420.0, sp)
+
+
+def test_a_part_refuses_a_table_that_is_not_the_planned_twins(tmp_path, plan, fe_parts):
+    from coatgear import io
+    from coatgear.stages.fe_validation import FEValidationError, _twin_table
+
+    twin = plan.fe_twins["stiff@fe"]
+    entry = {"E_GPa": 420.0, "stiffness_key": twin.stiffness_key}
+    table = pd.DataFrame({"mesh_phase": [0.0], "k_mesh_N_per_m": [1.0]})
+    good = {"key": twin.stiffness_key, "source": "fe", "params": twin.stiffness_params, "model": {"mesh": {}}}
+    io.write_table(table, tmp_path / "good.parquet", good)
+    assert _twin_table(fe_parts[55.0], entry, tmp_path / "good.parquet")[1] == {"mesh": {}}
+    soft = plan.fe_twins["soft@fe"]
+    for name, meta in {"stale": {**good, "key": "0" * 20},
+                       "other modulus": {**good, "params": soft.stiffness_params},
+                       "built-in": {**good, "source": "builtin"}}.items():
+        io.write_table(table, tmp_path / "bad.parquet", meta)
+        with pytest.raises(FEValidationError):
+            _twin_table(fe_parts[55.0], entry, tmp_path / "bad.parquet")
+
+
+def test_the_dag_has_the_55um_part_wait_for_the_twins_stiffness_jobs_and_no_extra_fe_job(plan, fe_parts):
+    """`snakemake --dag dot fe_validation`: the twins' stiffness jobs are the 55 um part's inputs, and the
+    stiffness jobs are the cases' and the twins', once each (the validation adds none)."""
+    import os
+    import re
+    import subprocess
+    import sys
+
+    from coatgear.config.keys import stage_key
+
+    out = subprocess.run([sys.executable, "-m", "snakemake", "--dag", "dot", "--", "fe_validation"],
+                         capture_output=True, text=True, env=dict(os.environ))
+    assert out.returncode == 0, out.stderr[-3000:]
+    nodes = {n: (rule, wc) for n, rule, wc in re.findall(r'^\s*(\d+)\[label = "(\w+)\\n\w+: (\w+)"', out.stdout, re.M)}
+    edges = set(re.findall(r"^\s*(\d+) -> (\d+)", out.stdout, re.M))
+    part = next(n for n, (r, wc) in nodes.items() if r == "fe_validation_part" and wc == stage_key("fe_validation",
+                                                                                                   fe_parts[55.0]))
+    feeds = {nodes[a][1] for a, b in edges if b == part and nodes.get(a, ("",))[0] == "stiffness"}
+    assert feeds == {e["stiffness_key"] for e in fe_parts[55.0]["twin_tables"]}
+    stiffness = [wc for r, wc in nodes.values() if r == "stiffness"]
+    assert sorted(stiffness) == sorted({p.stiffness_key for p in [*plan.cases.values(), *plan.fe_twins.values()]})

@@ -3,6 +3,8 @@
 
 
 rule fe_validation_part:
+    input:
+        twins=lambda wc: fe_part_twin_tables(wc.fkey),
     output:
         tvms=fe_part_file("{fkey}", "tvms"),
         stats=fe_part_file("{fkey}", "stats"),

@@ -6,13 +6,18 @@
 # inputs (see fe_report_inputs), so it can never show FE numbers of other code or config.
 from coatgear.config.keys import stage_key
 from coatgear.config.plan import check_fe_twins
-from coatgear.stages.fe_validation import check_fe_validation, fe_validation_parts
+from coatgear.stages.fe_validation import check_fe_validation, fe_validation_parts, twin_tables
 from coatgear.figures.catalog import FE_VALIDATION_FIGURES
 
 FE_SECTION = PLAN.config["fe_validation"]
-FE_PARTS = {stage_key("fe_validation", p): p for p in fe_validation_parts(FE_SECTION, PLAN.reference.resolved)}
-FE_REQUESTED = "fe_validation" in (getattr(getattr(workflow, "dag_settings", None), "targets", None) or ())
 FE_TWINS = PLAN.fe_twins  # the coating series on FE stiffness: the report's verdicts under both models
+# A part reads the FE tables the twins' stiffness jobs compute anyway (the same computation; their
+# keys are in its parameters, so in its content key, and their files are its inputs).
+FE_PARTS = {
+    stage_key("fe_validation", p): p
+    for p in twin_tables(fe_validation_parts(FE_SECTION, PLAN.reference.resolved), FE_TWINS)
+}
+FE_REQUESTED = "fe_validation" in (getattr(getattr(workflow, "dag_settings", None), "targets", None) or ())
 if FE_REQUESTED or FE_SECTION["report"]:  # plan-time check, only when the FE validation is planned to run
     _fe_problems = check_fe_validation(list(FE_PARTS.values())) + check_fe_twins(FE_TWINS)
     if _fe_problems:
@@ -25,6 +30,11 @@ FE_FIGURES = [f"results/figures/{f.stem}.{ext}" for f in FE_VALIDATION_FIGURES f
 
 def fe_part_file(key, what):
     return f"results/store/fe_validation/{key}/{what}.parquet"
+
+
+def fe_part_twin_tables(key):
+    """The FE twins' stiffness tables the part ``key`` reads, in the order of its ``twin_tables``."""
+    return [f"results/store/stiffness/{e['stiffness_key']}.parquet" for e in FE_PARTS[key].get("twin_tables", ())]
 
 
 def fe_validation_outputs():

@@ -6,6 +6,10 @@ one job per coating thickness (:func:`fe_validation_parts`, content-keyed like e
 stiffness stage), each computing the FE and built-in tables of its moduli, E_c = E_s (the
 reference of the coating effect, on the same FE mesh) included; :func:`run_fe_validation_gather`
 joins them into the comparison table and the TVMS table the figure and the report read.
+
+An FE table that an FE twin (``<case>@fe``, :func:`coatgear.config.plan.plan_fe_twins`) computes
+anyway as an ordinary keyed stiffness job is read from that job's table instead of computed
+again (:func:`twin_tables`): only where the two are the same computation, call for call.
 """
 
 from __future__ import annotations
@@ -44,6 +48,64 @@ def fe_validation_parts(section: Mapping, resolved: Mapping) -> list[dict]:
               "coating_poisson": resolved["coating"]["poisson"],
               "stiffness": {"plane": resolved["stiffness"]["plane"], "fe": resolved["stiffness"]["fe"]}}
     return [{**common, "thickness_um": t, "moduli_GPa": sorted(moduli[t] | {E_s})} for t in sorted(moduli)]
+
+
+def twin_computes(part: Mapping, E_GPa: float, stiffness_params: Mapping) -> bool:
+    """Whether the stiffness job of ``stiffness_params`` makes exactly the FE table this part would
+    compute for ``E_GPa``: the same call of :func:`coatgear.stiffness.fe.fe_stiffness_table` (pair,
+    substrate, torque, plane and FE settings, a sharp pair, and a coating of the part's thickness,
+    modulus and Poisson ratio), so that its table can stand in for the part's, bit for bit.
+
+    A job of an uncoated case never does: its layer is ``uncoated_layer_thickness_m`` (55e-6 m) while
+    the part's is ``thickness_um * 1e-6`` (5.4999999999999995e-05 m for 55 um), one ulp apart, and
+    gmsh meshes the two differently (41,749 and 41,709 pinion triangles on the paper's pair): the
+    same physics, not the same numbers. The part keeps computing its E_c = E_s reference."""
+    sp = stiffness_params
+    if sp.get("table") is not None or sp["stiffness"].get("model") != "fe":
+        return False
+    if sp["gear_pair"] != part["gear_pair"] or sp["gear_pair"].get("modifications"):
+        return False  # the part meshes the sharp pair: a modified twin's table is another computation
+    if sp["substrate"] != part["substrate"] or float(sp["torque_pinion_Nm"]) != float(part["torque_pinion_Nm"]):
+        return False
+    if sp["stiffness"].get("plane") != part["stiffness"]["plane"] or sp["stiffness"].get("fe") != part["stiffness"]["fe"]:
+        return False
+    c = sp.get("coating")
+    if c is None or set(c) - {"thickness_um", "E_GPa", "poisson"}:
+        return False
+    return (float(c["thickness_um"]) == float(part["thickness_um"]) and float(c["E_GPa"]) == float(E_GPa)
+            and float(c["poisson"]) == float(part["coating_poisson"]))
+
+
+def twin_tables(parts: Sequence[Mapping], twins: Mapping) -> list[dict]:
+    """The parts with ``twin_tables``: for each modulus whose FE table an FE twin's stiffness job
+    computes anyway (:func:`twin_computes`), that job's key (``twins``: twin name → CasePlan), so the
+    part reads the table instead of computing it again. The key is part of the part's parameters,
+    and so of its content key: a changed twin table (code or settings) rekeys the part."""
+    out = []
+    for part in parts:
+        reuse = []
+        for E in part["moduli_GPa"]:
+            for name in sorted(twins):
+                if twin_computes(part, E, twins[name].stiffness_params):
+                    reuse.append({"E_GPa": float(E), "stiffness_key": twins[name].stiffness_key})
+                    break
+        out.append({**part, "twin_tables": reuse} if reuse else dict(part))
+    return out
+
+
+class FEValidationError(ValueError):
+    """A twin's table given to a part is not the table the part would compute."""
+
+
+def _twin_table(params: Mapping, entry: Mapping, path: str | Path):
+    """The twin's FE table for ``entry`` (``{"E_GPa", "stiffness_key"}``) and its FE metadata, checked
+    against the job that wrote it: its key and its parameters (the same computation, :func:`twin_computes`)."""
+    table, meta = io.read_table(path)
+    if meta.get("key") != entry["stiffness_key"] or meta.get("source") != "fe" or \
+            not twin_computes(params, entry["E_GPa"], meta.get("params") or {}):
+        raise FEValidationError(f"{path}: not the FE table of stiffness key {entry['stiffness_key']} at "
+                                f"E_c = {entry['E_GPa']:g} GPa, t = {params['thickness_um']:g} um")
+    return table, meta["model"]
 
 
 def check_fe_validation(parts: Sequence[Mapping]) -> list[str]:
@@ -89,11 +151,14 @@ def table_statistics(table: pd.DataFrame) -> dict[str, float]:
             "single_max": float(table["k_pair0_N_per_m"].to_numpy()[single].max())}
 
 
-def run_fe_validation_part(spec: str | Mapping, key: str, tvms_path: str | Path, stats_path: str | Path) -> Path:
+def run_fe_validation_part(spec: str | Mapping, key: str, tvms_path: str | Path, stats_path: str | Path,
+                           twin_paths: Sequence[str | Path] = ()) -> Path:
     """FE and built-in tables of one thickness: the TVMS rows and their statistics.
 
     The built-in statistics are taken on the FE's phase grid (same positions, so peak-to-peak
-    values compare like with like); its TVMS curve is on its own 360-phase grid.
+    values compare like with like); its TVMS curve is on its own 360-phase grid. The FE table of
+    a modulus in ``params["twin_tables"]`` is read from the twin's stiffness table (``twin_paths``,
+    in that order) instead of computed: the same computation (:func:`twin_tables`).
     """
     from dataclasses import replace
 
@@ -105,10 +170,17 @@ def run_fe_validation_part(spec: str | Mapping, key: str, tvms_path: str | Path,
     params = as_params(spec)
     geom, substrate, fe, bset = _models(params)
     t = float(params["thickness_um"])
+    entries = list(params.get("twin_tables", ()))
+    if len(entries) != len(twin_paths):
+        raise FEValidationError(f"{len(entries)} twin tables planned, {len(twin_paths)} given")
+    from_twin = {float(e["E_GPa"]): (e, p) for e, p in zip(entries, twin_paths)}
     curves, stats = [], []
     for E in params["moduli_GPa"]:
         coat = _coating(params, t, E)
-        fe_table, meta = fe_stiffness_table(geom, substrate, coat, params["torque_pinion_Nm"], fe)
+        if float(E) in from_twin:
+            fe_table, meta = _twin_table(params, *from_twin[float(E)])
+        else:
+            fe_table, meta = fe_stiffness_table(geom, substrate, coat, params["torque_pinion_Nm"], fe)
         bi_grid, _ = builtin_stiffness_table(geom, substrate, coat, params["torque_pinion_Nm"],
                                              replace(bset, n_phase=fe.n_positions))
         bi_table, _ = builtin_stiffness_table(geom, substrate, coat, params["torque_pinion_Nm"], bset)
@@ -122,7 +194,8 @@ def run_fe_validation_part(spec: str | Mapping, key: str, tvms_path: str | Path,
         m = meta["mesh"]
         logger.info(f"  t = {t:g} um, E_c = {E:g} GPa: FE mean {row['fe_mean_N_per_m']:.5g} N/m, built-in "
                     f"{row['builtin_mean_N_per_m']:.5g} N/m; FE {m['pinion']['n_elements']}+{m['gear']['n_elements']} "
-                    f"triangles, {meta['timings']['total_wall_s']:.1f} s")
+                    f"triangles, " + (f"read from the FE twin's table {from_twin[float(E)][1]}" if float(E) in from_twin
+                                      else f"{meta['timings']['total_wall_s']:.1f} s"))
     meta = {"stage": "fe_validation", "key": key, "params": params}
     io.write_table(pd.concat(curves, ignore_index=True), tvms_path, meta)
     return io.write_table(pd.DataFrame(stats), stats_path, meta)
@@ -204,7 +277,8 @@ def run_fe_validation_gather(parts: Sequence[str | Mapping], section: str | Mapp
     worst = comp.loc[~np.isclose(comp["E_c_GPa"], E_s), "mean_effect_diff_over_fe_effect"].abs().max()
     logger.info(f"  {len(comp)} coating cases; largest |built-in − FE| on the mean effect: {worst:.2f} of the FE effect")
     meta = {"stage": "fe_validation", "fe_validation": section, "substrate_E_GPa": E_s,
-            "thickness_um": section["thickness_um"], "params": parts[0]}
+            "thickness_um": section["thickness_um"],
+            "params": {k: v for k, v in parts[0].items() if k != "twin_tables"}}
     io.write_table(tvms, tvms_out, meta)
     io.write_table(curves, curves_path, meta)
     return io.write_table(comp, comparison_path, meta)
