@@ -50,11 +50,15 @@ class ElasticBody:
         if loads.ndim == 1:
             return self.solve(loads[:, None])[:, 0]
         out = np.zeros_like(loads)
-        rhs = np.ascontiguousarray(loads[self.free_dofs])
+        out[self.free_dofs] = self.solve_free(loads[self.free_dofs])
+        return out
+
+    def solve_free(self, loads_free: np.ndarray) -> np.ndarray:
+        """Displacements of the free DOFs (n_free, m) for loads on them (n_free, m)."""
+        rhs = np.ascontiguousarray(loads_free, dtype=float)
         x = np.zeros_like(rhs)
         self.lu.solve(rhs, x)
-        out[self.free_dofs] = x
-        return out
+        return x
 
     def node_dofs(self, vertices: np.ndarray) -> np.ndarray:
         """(2, n) DOF indices (x, y) of mesh vertices."""
@@ -65,26 +69,57 @@ class ElasticBody:
         return self.basis.facet_dofs[:, facets] if self.basis.facet_dofs.shape[0] else None
 
 
-def elastic_body(trimesh: TriMesh, materials: dict[int, tuple[float, float]], plane: str, element_order: int,
-                 clamped) -> ElasticBody:
-    """Assemble and factorise. ``materials`` maps material id → (E, ν); ``clamped(x) -> bool mask`` selects
-    the boundary facets whose DOFs are fixed (evaluated at facet points, scikit-fem ``get_dofs``)."""
-    from skfem import Basis, ElementTriP1, ElementTriP2, ElementVector, MeshTri, asm
-    from skfem.models.elasticity import linear_elasticity
+#: The last meshes' (TriMesh, by identity, and element order) scikit-fem mesh, bases and the region
+#: matrices of the last body built on each: two, the pinion's and the gear's. The mesh of one thickness
+#: is shared by every coating modulus (model._cached_mesh) and only the layer's matrix changes with
+#: the modulus: the substrate's is assembled once per mesh, the same matrix, so K is the same sum, bit
+#: for bit. A body of another mesh (the refined one) pushes the oldest out, its memory with it.
+_MESH_BASES: list = []
+_MESH_BASES_KEPT = 2
 
+
+def _mesh_bases(trimesh: TriMesh, element_order: int):
+    """(mesh, basis, {material id: basis of its elements}, region-matrix cache) of ``trimesh``."""
+    from skfem import Basis, ElementTriP1, ElementTriP2, ElementVector, MeshTri
+
+    for i, (tm, order, entry) in enumerate(_MESH_BASES):
+        if tm is trimesh and order == element_order:
+            _MESH_BASES.append(_MESH_BASES.pop(i))
+            return entry
     mesh = MeshTri(np.ascontiguousarray(trimesh.nodes_m.T), np.ascontiguousarray(trimesh.triangles.T))
     elem = ElementVector(ElementTriP2() if element_order == 2 else ElementTriP1())
     intorder = 2 if element_order == 2 else 1  # exact for the P2 (P1) stiffness on straight triangles
     basis = Basis(mesh, elem, intorder=intorder)
-    K = None
+    subs = {int(m): Basis(mesh, elem, intorder=intorder, elements=np.flatnonzero(trimesh.material == m))
+            for m in np.unique(trimesh.material)}
+    entry = (mesh, basis, subs, {})
+    _MESH_BASES.append((trimesh, element_order, entry))
+    del _MESH_BASES[:-_MESH_BASES_KEPT]
+    return entry
+
+
+def elastic_body(trimesh: TriMesh, materials: dict[int, tuple[float, float]], plane: str, element_order: int,
+                 clamped) -> ElasticBody:
+    """Assemble and factorise. ``materials`` maps material id → (E, ν); ``clamped(x) -> bool mask`` selects
+    the boundary facets whose DOFs are fixed (evaluated at facet points, scikit-fem ``get_dofs``)."""
+    from skfem import asm
+    from skfem.models.elasticity import linear_elasticity
+
+    mesh, basis, subs, region_K = _mesh_bases(trimesh, element_order)
+    K, assembled = None, {}
     for mat_id in np.unique(trimesh.material):
         if int(mat_id) not in materials:
             raise FEModelError(f"material id {mat_id} has no (E, ν)")
         E, nu = materials[int(mat_id)]
         lam, mu = lame_parameters(E, nu, plane)
-        sub = Basis(mesh, elem, intorder=intorder, elements=np.flatnonzero(trimesh.material == mat_id))
-        Ki = asm(linear_elasticity(lam, mu), sub)
+        key = (int(mat_id), float(lam), float(mu))
+        Ki = region_K.get(key)
+        if Ki is None:
+            Ki = asm(linear_elasticity(lam, mu), subs[int(mat_id)])
+        assembled[key] = Ki
         K = Ki if K is None else K + Ki
+    region_K.clear()  # keep the last call's region matrices only (the substrate's is the same for every coating)
+    region_K.update(assembled)
     fixed = basis.get_dofs(clamped).all()
     if fixed.size == 0:
         raise FEModelError("no clamped DOFs found: the body would be free")

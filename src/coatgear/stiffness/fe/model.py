@@ -212,10 +212,12 @@ def _flank_compliance(body: ElasticBody, grids: dict[int, FlankGrid], ops: dict,
     G = sp.vstack([ops[k] for k in grids]).tocsr()
     n = G.shape[0]
     C = np.zeros((n, n))
-    GT = G.T.tocsc()
+    # on the free DOFs only: a clamped DOF's load is dropped and its displacement is zero, so the
+    # loads and G U are the same numbers without the body-sized arrays (docs/fe.md §5, cost)
+    Gf = G[:, body.free_dofs].tocsr()
+    GfT = Gf.T.tocsc()
     for c0 in range(0, n, chunk):
-        U = body.solve(GT[:, c0:c0 + chunk].toarray())
-        C[:, c0:c0 + chunk] = G @ U
+        C[:, c0:c0 + chunk] = Gf @ body.solve_free(GfT[:, c0:c0 + chunk].toarray())
     C = 0.5 * (C + C.T)
     m = np.concatenate([g.hat_integral_m for g in grids.values()])
     return C / m[:, None]
