@@ -206,3 +206,33 @@ def test_coarse_fe_table_with_rounded_tips(uncoated, paper_geometry):
     a_hertz = hertz_half_width_m(F0 / g.spec.face_width_m, 0.2e-3, rho_p, 210e9, 0.3, 210e9, 0.3)
     spacing = a_hertz / 2.0  # about the rounding's grid spacing (at the full load; this pair carries less)
     assert abs(a_fe - a_hertz) < 1.5 * spacing, (a_fe, a_hertz)  # the active zone's extent: ± a grid spacing
+
+
+def test_a_second_modulus_on_one_mesh_reuses_the_substrate_matrix_and_gives_the_same_bits():
+    """elastic_body keeps the mesh's bases and its region matrices (assemble._mesh_bases): a body of another
+    layer modulus on the same mesh reuses the substrate's matrix, and its solves are bit for bit those of a
+    body assembled from nothing; the compliance solve on the free DOFs equals the full one."""
+    from coatgear.stiffness.fe import assemble
+    from coatgear.stiffness.fe.mesh import LAYER, SUBSTRATE, TriMesh, mesh_outline
+
+    L, h = 20e-3, 4e-3
+    beam = mesh_outline("beam", [("line", (0.0, -h / 2), (L, -h / 2)), ("line", (L, -h / 2), (L, h / 2)),
+                                 ("line", (L, h / 2), (0.0, h / 2)), ("line", (0.0, h / 2), (0.0, -h / 2))],
+                        None, 1e-3, 1e-3, 1e-3, 0.3)
+    top = beam.nodes_m[beam.triangles].mean(axis=1)[:, 1] > h / 4
+    mesh = TriMesh(beam.nodes_m, beam.triangles, np.where(top, LAYER, SUBSTRATE))
+
+    def body(E_layer):
+        return assemble.elastic_body(mesh, {SUBSTRATE: (210e9, 0.3), LAYER: (E_layer, 0.3)}, "strain", 2,
+                                     clamped=lambda p: p[0] < 1e-12)
+
+    load = np.random.default_rng(1).standard_normal((body(105e9).n_dofs, 3))
+    sub_key = (SUBSTRATE, *map(float, assemble.lame_parameters(210e9, 0.3, "strain")))
+    sub_K = assemble._mesh_bases(mesh, 2)[3][sub_key]
+    u_reused = body(420e9).solve(load)
+    assert assemble._mesh_bases(mesh, 2)[3][sub_key] is sub_K  # the substrate's matrix was not assembled again
+    assemble._MESH_BASES.clear()
+    fresh = body(420e9)
+    assert np.array_equal(u_reused, fresh.solve(load))
+    assert np.array_equal(fresh.solve_free(load[fresh.free_dofs]), fresh.solve(load)[fresh.free_dofs])
+    assert not np.array_equal(u_reused, body(105e9).solve(load))  # the layer's modulus does count
