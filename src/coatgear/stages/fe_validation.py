@@ -269,6 +269,10 @@ def run_fe_validation_gather(parts: Sequence[str | Mapping], section: str | Mapp
 
     section = as_params(section)
     parts = [as_params(p) for p in parts]
+    # by thickness, not in the order given (the parts' content keys, which hash the code): the TVMS
+    # rows and the metadata do not move with an edit of the code
+    order = sorted(range(len(parts)), key=lambda i: float(parts[i]["thickness_um"]))
+    parts, tvms_paths, stats_paths = ([seq[i] for i in order] for seq in (parts, tvms_paths, stats_paths))
     E_s = float(parts[0]["substrate"]["E_GPa"])
     stats = pd.concat([io.read_table(p)[0] for p in stats_paths], ignore_index=True)
     comp = comparison_table(stats, E_s, section)
