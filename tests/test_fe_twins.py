@@ -241,3 +241,28 @@ def test_the_dag_has_the_55um_part_wait_for_the_twins_stiffness_jobs_and_no_extr
     assert feeds == {e["stiffness_key"] for e in fe_parts[55.0]["twin_tables"]}
     stiffness = [wc for r, wc in nodes.values() if r == "stiffness"]
     assert sorted(stiffness) == sorted({p.stiffness_key for p in [*plan.cases.values(), *plan.fe_twins.values()]})
+
+
+def test_the_gathered_tables_do_not_depend_on_the_order_of_the_parts_keys(tmp_path, fe_parts, cfg):
+    """The parts come to the gather in the order of their content keys, which hash the code: the TVMS
+    rows and the comparison must not follow that order (by thickness)."""
+    from coatgear import io
+    from coatgear.stages.fe_validation import run_fe_validation_gather
+
+    files = {}
+    for t in (55.0, 5.0):
+        stats = pd.DataFrame([{"thickness_um": t, "E_c_GPa": E, **{f"{m}_{s}_N_per_m": 3e8 * (1 + E / 1e4 + t / 1e5)
+                                                                   for m in ("fe", "builtin")
+                                                                   for s in ("mean", "p2p", "single_max")}}
+                              for E in (105.0, 210.0)])
+        tvms = pd.DataFrame({"mesh_phase": [0.0, 0.5], "k_mesh_N_per_m": [t, 2 * t], "thickness_um": t})
+        files[t] = (io.write_table(tvms, tmp_path / f"tvms{t:g}.parquet"), io.write_table(stats, tmp_path / f"s{t:g}.parquet"))
+    out = []
+    for order in ((55.0, 5.0), (5.0, 55.0)):
+        d = tmp_path / "-".join(f"{t:g}" for t in order)
+        d.mkdir()
+        run_fe_validation_gather([fe_parts[t] for t in order], cfg["fe_validation"], [files[t][0] for t in order],
+                                 [files[t][1] for t in order], d / "c.parquet", d / "t.parquet", d / "b.parquet")
+        out.append([io.read_table(d / f)[0] for f in ("c.parquet", "t.parquet")])
+    assert out[0][0].equals(out[1][0]) and out[0][1].equals(out[1][1])
+    assert out[0][1]["thickness_um"].tolist() == [5.0, 5.0, 55.0, 55.0]
