@@ -303,3 +303,21 @@ def test_per_pair_frictionless_limit_has_no_off_line_of_action_motion(paper_geom
     assert np.all(r0.response.F_fric_N == 0.0) and np.all(r0.response.x_g_m == 0.0)
     r1 = run(smooth_table, paper_geometry, _per_pair("xu2007", "contact", rounded_relieved()), solver)
     assert np.ptp(r1.response.x_p_m) > 1e-8
+
+
+@pytest.mark.extended  # the per-pair kernels with a lubricated model through the whole case (≈ 40 CPU-s cold)
+def test_a_lubricated_per_pair_case_runs_through_the_pipeline_with_every_column_in_its_unit():
+    """api.run_case of a per-pair xu2007 case: the stages write every response column with its unit (mu_pairm1
+    included), slot B's μ split by the pair it holds, and the metrics carry the friction power."""
+    from coatgear import api
+    from coatgear.analysis._common import column_unit
+
+    cfg = {"dynamics": {"mesh_model": "per_pair", "per_pair_sine_ste": True,
+                        "friction": {"model": "xu2007", "lubricant": {"viscosity_mPa_s": 23.2}, "roughness_um": 0.4}},
+           "solver": {"span_mesh_periods": 60},
+           "cases": {"uncoated": {"label": "uncoated", "coating": {"E_GPa": 210.0}}}}
+    r = api.run_case(cfg, "uncoated")
+    assert {"mu_pair0", "mu_pair1", "mu_pairm1"} <= set(r.response.columns)
+    [column_unit(c) for c in r.response.columns]  # a column without a unit raises
+    assert np.all(r.response["mu_pairm1"] == 0.0)  # unmodified flanks: pair −1 never touches
+    assert r.metrics["friction_power_W"].iloc[0] > 0.0
