@@ -10,3 +10,6 @@ force-use-threads: true
 # Every rule declares its own threads and resources (workflow/rules/*.smk). No
 # default-resources here: a workflow profile's default-resources would replace a cluster
 # profile's (its partition and account) instead of adding to them.
+# The greedy scheduler: the ILP scheduler starts its solver (cbc) at every scheduling round, about
+# 30 times in a cold `all`, for no shorter run on two cores.
+scheduler: greedy
