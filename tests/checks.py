@@ -54,3 +54,26 @@ def monodromy_errors(ob, p, curve, y0, bare: bool = True) -> tuple[float, float]
         m_bare = scaled(ob.flow(p, curve, y0, 1, saltation=False).monodromy)
         without = float(np.max(np.abs(m_bare - m_fd)) / norm)
     return float(np.max(np.abs(m_var - m_fd)) / norm), without
+
+
+#: The response columns two runs of one physics must share (the paper model against the per-pair model with
+#: zero modifications and the sine STE on every pair, tests/test_dynamics_per_pair.py, test_friction_per_pair.py).
+IDENTITY_COLUMNS = ("x_p_m", "y_p_m", "x_g_m", "y_g_m", "u_m", "x_p_dot_m_per_s", "y_p_dot_m_per_s", "u_dot_m_per_s",
+                    "delta_m", "f_delta_m", "W_N", "W_pair0_N", "W_pair1_N", "F_fric_N", "M_fric_pinion_Nm")
+
+
+def relative_difference(a, b) -> float:
+    """max |a − b| over max |a| (1e-300 for an all-zero a)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return float(np.max(np.abs(a - b)) / max(np.max(np.abs(a)), 1e-300))
+
+
+def assert_same_run(a, b, columns=IDENTITY_COLUMNS, rel: float = 1e-9) -> None:
+    """Two simulation results of one physics: the response ``columns``, the contact state, every exact per-period
+    statistic and the Poincaré section agree to ``rel``."""
+    for col in columns:
+        assert relative_difference(a.response[col], b.response[col]) < rel, col
+    assert np.array_equal(a.response["contact_state"], b.response["contact_state"])
+    for frame in ("periods", "section"):
+        for col in getattr(a, frame).columns:
+            assert relative_difference(getattr(a, frame)[col], getattr(b, frame)[col]) < rel, (frame, col)

@@ -12,7 +12,7 @@ run checks the per-pair force law at given states (the response tables' code), w
 
 import numpy as np
 import pytest
-from checks import monodromy_errors
+from checks import assert_same_run, monodromy_errors
 
 from coatgear.analysis import analyse
 from coatgear.dynamics import DynamicsParams, SolverSettings
@@ -49,11 +49,6 @@ def tables(paper_geometry):
     return {name: builtin_stiffness_table(paper_geometry, STEEL, c, 60.0)[0] for name, c in PAPER_COATINGS.items()}
 
 
-def _rel(a, b):
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    return np.max(np.abs(a - b)) / max(np.max(np.abs(a)), 1e-300)
-
-
 # --- the identity: zero modifications and the paper's STE written for every pair -----------------
 
 # the metrics compared: physical quantities (the settle and periodicity diagnostics are differences of
@@ -78,14 +73,7 @@ def test_identity_with_the_paper_model(paper_geometry, tables, case, mesh_freque
                                                   per_pair_sine_ste=True), solver)
     if mesh_frequency_Hz > 1000:
         assert a.meta["stats"]["backlash_events"] > 100  # the check covers events
-    for col in ("x_p_m", "y_p_m", "x_g_m", "y_g_m", "u_m", "x_p_dot_m_per_s", "y_p_dot_m_per_s", "u_dot_m_per_s",
-                "delta_m", "f_delta_m", "W_N", "W_pair0_N", "W_pair1_N", "F_fric_N", "M_fric_pinion_Nm"):
-        assert _rel(a.response[col], b.response[col]) < 1e-9, col
-    assert np.array_equal(a.response["contact_state"], b.response["contact_state"])
-    for col in a.periods.columns:
-        assert _rel(a.periods[col], b.periods[col]) < 1e-9, col
-    for col in a.section.columns:
-        assert _rel(a.section[col], b.section[col]) < 1e-9, col
+    assert_same_run(a, b)
     ma, mb = analyse(a, 20), analyse(b, 20)
     for key in METRICS:
         assert mb[key] == pytest.approx(ma[key], rel=1e-9, abs=1e-15), key

@@ -11,7 +11,7 @@ model (≈ 40 CPU-s each for the plain and the orbit kernels) and runs in CI's e
 
 import numpy as np
 import pytest
-from checks import mesh_period_column_error, monodromy_errors
+from checks import IDENTITY_COLUMNS, assert_same_run, mesh_period_column_error, monodromy_errors
 
 from coatgear.dynamics import DynamicsParams, SolverSettings
 from coatgear.dynamics import friction as fric
@@ -189,11 +189,6 @@ def _orbit(geom, table, params, rtol=1e-12, settle=100):
     return _ORBITS[key]
 
 
-def _rel(a, b):
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    return np.max(np.abs(a - b)) / max(np.max(np.abs(a)), 1e-300)
-
-
 @pytest.mark.extended  # the per-pair integrator with a lubricated model (≈ 40 CPU-s cold)
 @pytest.mark.parametrize("model,speed", [("xu2007", "impacting"), ("benedict_kelley", "contact"),
                                          ("xu2007_coated", "paper")])
@@ -207,15 +202,7 @@ def test_identity_with_the_paper_model_lubricated(paper_geometry, smooth_table, 
     if speed == "impacting":
         assert a.meta["stats"]["backlash_events"] > 100 and (a.response["contact_state"] == -1).any()
     assert np.ptp(a.response["mu_pair0"]) > 0.01
-    for col in ("x_p_m", "y_p_m", "x_g_m", "y_g_m", "u_m", "x_p_dot_m_per_s", "y_p_dot_m_per_s", "u_dot_m_per_s",
-                "delta_m", "f_delta_m", "W_N", "W_pair0_N", "W_pair1_N", "F_fric_N", "M_fric_pinion_Nm",
-                "M_fric_gear_Nm", "mu_pair0", "mu_pair1"):
-        assert _rel(a.response[col], b.response[col]) < 1e-9, col
-    assert np.array_equal(a.response["contact_state"], b.response["contact_state"])
-    for col in a.periods.columns:
-        assert _rel(a.periods[col], b.periods[col]) < 1e-9, col
-    for col in a.section.columns:
-        assert _rel(a.section[col], b.section[col]) < 1e-9, col
+    assert_same_run(a, b, IDENTITY_COLUMNS + ("M_fric_gear_Nm", "mu_pair0", "mu_pair1"))
 
 
 @pytest.mark.extended  # the per-pair integrator with a lubricated model (≈ 40 CPU-s cold)

@@ -319,13 +319,8 @@ def mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, out):
         f0 = lam0 * (p[P_MU] * max(mode * w0, 0.0))
         f1 = lam1 * (p[P_MU] * max(mode * w1, 0.0))
     else:  # μ_j of each pair from its load and nominal kinematics (pair 1 carries nothing out of contact)
-        c = P_FR_C
-        model = int(fr[c + fric.F_MODEL])
-        if model == fric.MODEL_XU2007:
-            c0, c1, c2 = fr[c + fric.F_XU_LNK], fr[c + fric.F_XU_LGNU], fr[c + fric.F_XU_LNE]
-        else:
-            c0, c1, c2 = fr[c + fric.F_VISCOSITY_PA_S], fr[c + fric.F_BK_CR], fr[c + fric.F_BK_SCALE]
-        factor, om_p, om_g, inv_b, loa = fr[c + fric.F_FACTOR], fr[P_FR_OMEGA_P], fr[P_FR_OMEGA_G], fr[P_FR_INV_B], p[P_LOA]
+        model, factor, c0, c1, c2, om_p, om_g, inv_b = _friction_constants(fr)
+        loa = p[P_LOA]
         (f0, out[W_DFDN0], out[W_MU0], out[W_DFDT0], f1, out[W_DFDN1], out[W_MU1],
          out[W_DFDT1]) = lubricated_friction(model, factor, c0, c1, c2, om_p, om_g, inv_b, loa,
                                              max(mode * w0, 0.0), s0, max(mode * w1, 0.0), s1)
