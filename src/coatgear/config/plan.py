@@ -503,8 +503,7 @@ def plan_sweeps(cfg: dict, plans: dict, section: str = "sweeps") -> SweepPlan:
         if is_continuation(spec):
             try:
                 full = with_defaults(name, spec, section, cfg.get("limits"))
-                unknown = [c for c in full["cases"] if c not in plans]
-                friction = [] if unknown else sweep_friction_problems(f"{section}.{name}", full, plans)
+                friction = sweep_friction_problems(f"{section}.{name}", full, plans)
                 if friction:
                     problems += friction
                     continue
@@ -523,8 +522,7 @@ def plan_sweeps(cfg: dict, plans: dict, section: str = "sweeps") -> SweepPlan:
             continue
         try:
             full = with_defaults(name, spec, section, cfg.get("limits"))
-            unknown = [c for c in full["cases"] if c not in plans]
-            friction = [] if unknown else sweep_friction_problems(f"{section}.{name}", full, plans)
+            friction = sweep_friction_problems(f"{section}.{name}", full, plans)
             if friction:
                 problems += friction
                 continue
@@ -609,6 +607,8 @@ def sweep_friction_problems(where: str, spec: dict, plans: dict) -> list[str]:
     sweep stage computes once, and a base-section model must not refuse the shipped sweeps.)"""
     from .sweep_spec import FRICTION_BLOCK_PARAMETERS
 
+    if any(c not in plans for c in spec["cases"]):
+        return []  # the sweep's planner names the unknown case
     block = spec.get("friction")
     out = []
     if block is not None:
