@@ -73,7 +73,7 @@ def dp_step(w_stage, var_args, t, Y, h, f0, p, curve, pp, fr, nper, in1, lam0, l
                 acc += DP_A[s, j] * k_st[j, i]
             Ytmp[i] = Y[i] + h * acc
         if w_stage is not None:
-            rhs(t + DP_C[s] * h, Ytmp, p, curve, pp, fr, nper, in1, lam0, lam1, mode, work, k_st, s)
+            rhs(t + DP_C[s] * h, Ytmp, p, curve, pp, fr, nper, in1, lam0, lam1, mode, work, k_st, s, True)
             w_stage[s] = work[4] + work[5]
         if var_args is not None:
             var.rhs_aug(t + DP_C[s] * h, Ytmp, p, curve, pp, fr, nper, in1, lam0, lam1, mode, n_aug, var_args[0], work,

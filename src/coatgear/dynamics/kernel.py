@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import numpy as np
 from numba import njit
+from numba.extending import overload
 
 from .lanes import (
     add_rows4, dense_coefficients_intrinsic, dense_sample_intrinsic, lane, lanes4, search_bits4, signal_terms_intrinsic,
@@ -165,10 +166,11 @@ def dead_zone(delta_m, b_m, mode):
     return 0.0
 
 
-# The lubricated models inlined into :func:`lubricated_friction`, which is itself a call: code inlined into
-# the right-hand side would be type-inferred in the constant model's specialisation too before its branch is
-# pruned (measured: +30 % JIT for the plain kernels, +70 % for the orbit's), while a call in a pruned branch
-# is never compiled there.
+# The lubricated models inlined into :func:`lubricated_friction`, which the right-hand side inlines after
+# typing (:func:`lubricated_friction_inline`): code inlined with ``inline="always"`` into the right-hand side
+# itself would be processed in the constant model's specialisation too before its branch is pruned
+# (measured: +30 % JIT for the plain kernels, +70 % for the orbit's), while a typed inline in a pruned
+# branch is never compiled there.
 _xu2007_inline = njit(cache=True, error_model="numpy", inline="always")(fric.xu2007_from_constants.py_func)
 _benedict_kelley_inline = njit(cache=True, error_model="numpy", inline="always")(
     fric.benedict_kelley_derivatives.py_func)
@@ -206,12 +208,37 @@ def lubricated_friction(model, factor, c0, c1, c2, omega_p, omega_g, inv_b, loa,
     μ_s is continuous through the pitch point (both models vanish there). The state enters only
     through N_j: ∂F_j/∂N_j = −(μ_s + w ∂μ_s/∂w). V_s, V_e ∝ ω_p ∝ 1/T_m, so at fixed τ
     T_m ∂F_j/∂T_m = N_j (V_s ∂μ_s/∂V_s + V_e ∂μ_s/∂V_e) (the mesh-period column of the continuation).
-    One call per right-hand side, scalars only (the model's packed constants c0…c2 read by
-    :func:`mesh_state`): no reference counting in the call.
+    Scalars only (the model's packed constants c0…c2 read by :func:`mesh_state`); the kernels inline it
+    (:func:`lubricated_friction_inline`).
     """
     f0, d0, m0, t0 = _lubricated_pair(model, factor, c0, c1, c2, omega_p, omega_g, inv_b, loa, n0_N, s0_m)
     f1, d1, m1, t1 = _lubricated_pair(model, factor, c0, c1, c2, omega_p, omega_g, inv_b, loa, n1_N, s1_m)
     return f0, d0, m0, t0, f1, d1, m1, t1
+
+
+def lubricated_friction_inline(model, factor, c0, c1, c2, omega_p, omega_g, inv_b, loa, n0_N, s0_m, n1_N, s1_m):
+    """:func:`lubricated_friction`, inlined after typing where the right-hand side calls it.
+
+    As a call it cost the lubricated kernels 2.4x the constant μ's per right-hand side, and not for
+    its arithmetic: a call can fail, and its error exit keeps numba's reference-count pruning from
+    removing the atomic incref/decref pair of every array argument of the function around it
+    (:func:`.driver.dp_step`: 9 arrays at entry, 6 more per stage). Typed inlining leaves no call,
+    and, unlike ``inline="always"``, happens after numba has pruned the constant model's
+    ``fr is None`` branch, so that model's kernels never see this code (see
+    :func:`.pair_kernel.mesh_state_inline`). Only the plain integrator's stages inline it (``hot`` of
+    :func:`mesh_state`): each copy costs compile time (the per-pair plain kernel +12 CPU-s), and the orbit
+    kernel's right-hand side, which keeps refcounts of its own, gains little from it.
+    """
+    return lubricated_friction(model, factor, c0, c1, c2, omega_p, omega_g, inv_b, loa, n0_N, s0_m, n1_N, s1_m)
+
+
+@overload(lubricated_friction_inline, inline="always", jit_options={"error_model": "numpy"})
+def _lubricated_friction_inline(model, factor, c0, c1, c2, omega_p, omega_g, inv_b, loa, n0_N, s0_m, n1_N, s1_m):
+    return lubricated_friction.py_func
+
+
+# its body inlined before typing, into per_pair_friction (itself inlined after typing: one typed inline, not two)
+_lubricated_friction_body = njit(cache=True, error_model="numpy", inline="always")(lubricated_friction.py_func)
 
 
 @njit(cache=True, error_model="numpy")
@@ -258,7 +285,8 @@ def per_pair_friction(pp, fr, phase, mode, out):
     N_j = max(σ_j W_j, 0) and the nominal kinematics at s_j (:func:`lubricated_friction`, as the paper
     model's pairs); F_j = −μ_s N_j has the direction λ_j of the interval (sgn μ_s = sgn V_s = −λ_j).
     Overwrites the friction force, its term of ü and its moments (out[6], out[8:11]) and fills the
-    slots W_DFDN*, W_MU*, W_DFDT* (j = 0 slot A, 1 slot B). A call: the constant model's right-hand
+    slots W_DFDN*, W_MU*, W_DFDT* (j = 0 slot A, 1 slot B). A call, or inlined after typing
+    (:func:`per_pair_friction_inline`; :func:`mesh_state`'s ``hot``): the constant model's right-hand
     side, whose ``fr is None`` prunes it, never compiles it.
     """
     model, factor, c0, c1, c2, om_p, om_g, inv_b = _friction_constants(fr)
@@ -268,7 +296,8 @@ def per_pair_friction(pp, fr, phase, mode, out):
     n_a = max(pk._side(mode & 3) * out[4], 0.0)  # σ = 0 apart (and for an empty slot B)
     n_b = max(pk._side((mode >> 2) & 3) * out[5], 0.0)
     (f_a, out[W_DFDN0], out[W_MU0], out[W_DFDT0], f_b, out[W_DFDN1], out[W_MU1],
-     out[W_DFDT1]) = lubricated_friction(model, factor, c0, c1, c2, om_p, om_g, inv_b, loa, n_a, s_a, n_b, s_b)
+     out[W_DFDT1]) = _lubricated_friction_body(model, factor, c0, c1, c2, om_p, om_g, inv_b, loa, n_a, s_a, n_b,
+                                               s_b)
     moment_p = f_a * s_a + f_b * s_b
     moment_g = -(f_a * (loa - s_a) + f_b * (loa - s_b))
     out[6] = f_a + f_b
@@ -277,8 +306,19 @@ def per_pair_friction(pp, fr, phase, mode, out):
     out[10] = moment_g
 
 
+def per_pair_friction_inline(pp, fr, phase, mode, out):
+    """:func:`per_pair_friction`, inlined after typing where the right-hand side calls it (as
+    :func:`lubricated_friction_inline`, and for the same reason: a call keeps the refcounts)."""
+    per_pair_friction(pp, fr, phase, mode, out)
+
+
+@overload(per_pair_friction_inline, inline="always", jit_options={"error_model": "numpy"})
+def _per_pair_friction_inline(pp, fr, phase, mode, out):
+    return per_pair_friction.py_func
+
+
 @njit(cache=True, error_model="numpy", inline="always")
-def mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, out):
+def mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, out, hot=None):
     """Mesh quantities at time t: fills out[0:11] (the per-pair model out[0:N_WORK]).
 
     out = (δ, δ̇, f(δ), e, W0, W1, F_friction, k_mesh, friction term of ü,
@@ -290,12 +330,18 @@ def mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, out):
     :func:`.pair_kernel.mesh_state`, for which ``mode`` encodes every pair. With ``fr`` (the packed
     parameters of a lubricated friction model, slots P_FR_*; None for the constant μ, whose
     specialisation then has none of its code) μ_j is evaluated per pair (:func:`lubricated_friction`;
-    per-pair :func:`per_pair_friction`) and out[18:24] get its slots W_DFDN*, W_MU*, W_DFDT*.
+    per-pair :func:`per_pair_friction`) and out[18:24] get its slots W_DFDN*, W_MU*, W_DFDT*. The
+    lubricated friction is a call, or, with ``hot`` not None (the plain integrator's every stage), inlined
+    after typing: the call costs the refcounts of the function around it (:func:`lubricated_friction_inline`),
+    each inlined copy its compile time.
     """
     if pp is not None:
         pk.mesh_state_inline(t, y, pp, curve, phase, mode, out)
         if fr is not None:
-            per_pair_friction(pp, fr, phase, mode, out)
+            if hot is None:
+                per_pair_friction(pp, fr, phase, mode, out)
+            else:
+                per_pair_friction_inline(pp, fr, phase, mode, out)
         return
     e = p[P_EA] * np.sin(p[P_WE] * t + p[P_PHE])
     delta = y[1] - y[3] + y[4]
@@ -321,9 +367,14 @@ def mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, out):
     else:  # μ_j of each pair from its load and nominal kinematics (pair 1 carries nothing out of contact)
         model, factor, c0, c1, c2, om_p, om_g, inv_b = _friction_constants(fr)
         loa = p[P_LOA]
-        (f0, out[W_DFDN0], out[W_MU0], out[W_DFDT0], f1, out[W_DFDN1], out[W_MU1],
-         out[W_DFDT1]) = lubricated_friction(model, factor, c0, c1, c2, om_p, om_g, inv_b, loa,
-                                             max(mode * w0, 0.0), s0, max(mode * w1, 0.0), s1)
+        n0, n1 = max(mode * w0, 0.0), max(mode * w1, 0.0)
+        if hot is None:
+            (f0, out[W_DFDN0], out[W_MU0], out[W_DFDT0], f1, out[W_DFDN1], out[W_MU1],
+             out[W_DFDT1]) = lubricated_friction(model, factor, c0, c1, c2, om_p, om_g, inv_b, loa, n0, s0, n1, s1)
+        else:
+            (f0, out[W_DFDN0], out[W_MU0], out[W_DFDT0], f1, out[W_DFDN1], out[W_MU1],
+             out[W_DFDT1]) = lubricated_friction_inline(model, factor, c0, c1, c2, om_p, om_g, inv_b, loa, n0, s0,
+                                                        n1, s1)
     friction = f0 + f1
     # Friction moments in each gear's sense of rotation: arms s_j on the pinion,
     # N_pN_g − s_j on the gear (docs/model.md, Eq. M5).
@@ -343,13 +394,13 @@ def mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, out):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def rhs(t, y, p, curve, pp, fr, period_index, in1, lam0, lam1, mode, work, dydt, row):
+def rhs(t, y, p, curve, pp, fr, period_index, in1, lam0, lam1, mode, work, dydt, row, hot=None):
     """dy/dt of the 10-state model (docs/model.md, Eqs. M1–M5) into dydt[row].
 
-    y = (x_p, y_p, x_g, y_g, v, ẋ_p, ẏ_p, ẋ_g, ẏ_g, v̇), v = u − e(t).
+    y = (x_p, y_p, x_g, y_g, v, ẋ_p, ẏ_p, ẋ_g, ẏ_g, v̇), v = u − e(t). ``hot``: see :func:`mesh_state`.
     """
     phase = p[P_PHI0] + t / p[P_TMESH] - period_index
-    mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, work)
+    mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, work, hot)
     w_total = work[4] + work[5]
     friction = work[6]
     kb, cb = p[P_KB], p[P_CB]
