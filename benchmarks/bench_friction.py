@@ -29,11 +29,15 @@ import math
 import os
 import time
 
-import numpy as np
-from numba import njit
+# One BLAS thread, as Snakemake gives every coatgear job (threads: 1): OpenBLAS's worker threads, which
+# spin for a while after the small solves of a case, would otherwise add their CPU time to the timings.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-from coatgear.dynamics import friction as F
-from coatgear.geometry import GearPairSpec, mesh_geometry
+import numpy as np  # noqa: E402
+from numba import njit  # noqa: E402
+
+from coatgear.dynamics import friction as F  # noqa: E402
+from coatgear.geometry import GearPairSpec, mesh_geometry  # noqa: E402
 
 DLC_FACTOR = 0.7  # illustrative: within the 0.5-0.9 reported for DLC in boundary/mixed lubrication (docs/friction.md)
 ROUGHNESS_M = 0.4e-6
@@ -201,10 +205,17 @@ def case_cost(geom, eta, estar, repeats: int, whole_case: bool = True, mesh_mode
                 "solver": {"samples_per_mesh_period": 256},
                 "cases": {"uncoated": {"label": "uncoated", "coating": {"E_GPa": 210.0}}}}
         per_pair = {"mesh_model": "per_pair", "per_pair_sine_ste": True} if mesh_model == "per_pair" else {}
-        for name in models:
-            cfg = {**base, "dynamics": {"friction": {**base["dynamics"]["friction"], "model": name}, **per_pair}}
+        cfgs = {name: {**base, "dynamics": {"friction": {**base["dynamics"]["friction"], "model": name}, **per_pair}}
+                for name in models}
+        for cfg in cfgs.values():
             api.run_case(cfg, "uncoated")  # compile/load
-            whole[name] = _best(max(2, repeats // 2), lambda: api.run_case(cfg, "uncoated"))
+        # the models in turn, repeat by repeat: a drift of the machine's speed (a whole case's I/O and
+        # allocations vary by ±15 % from run to run) then falls on all of them alike
+        whole = {name: (math.inf, math.inf) for name in models}
+        for _ in range(repeats):
+            for name, cfg in cfgs.items():
+                w, c = _best(1, lambda: api.run_case(cfg, "uncoated"))
+                whole[name] = (min(whole[name][0], w), min(whole[name][1], c))
     load1 = os.getloadavg()
     print(f"cost per case ({mesh_model} mesh model; paper pair, 800 mesh periods, 256 samples per period, "
           f"rtol {solver.rtol:g}; best of "
@@ -219,7 +230,7 @@ def case_cost(geom, eta, estar, repeats: int, whole_case: bool = True, mesh_mode
               f" {rw:11.3f} {rc:11.3f}")
     if whole:
         print(f"the whole case through api.run_case (stiffness, simulation, orbit at three tolerances, analysis, "
-              f"tables; best of {max(2, repeats // 2)}):")
+              f"tables; the models in turn, best of {repeats}):")
         for name, (w, c) in whole.items():
             print(f"{name:>16} wall {w:7.3f} s  CPU {c:7.3f} s  x constant {w / whole['constant'][0]:6.3f} (wall), "
                   f"{c / whole['constant'][1]:6.3f} (CPU)")

@@ -65,7 +65,7 @@ MODEL_CONSTANT, MODEL_BENEDICT_KELLEY, MODEL_XU2007 = 0, 1, 2
 
 # packed slots of one pair's friction model (:func:`pack`)
 F_MODEL, F_MU0, F_FACTOR, F_VISCOSITY_PA_S, F_ROUGHNESS_M, F_ESTAR_PA, F_BK_SCALE, F_BK_CR = range(8)
-F_XU_LNK, F_XU_LGNU, F_XU_LNE = 8, 9, 10  # xu2007_case_constants, computed once by pack
+F_XU_LNK, F_XU_LGNU, F_XU_CP = 8, 9, 10  # xu2007_case_constants, computed once by pack
 N_FRICTION = 11
 
 _LN10 = math.log(10.0)
@@ -138,20 +138,23 @@ def hertz_pressure_Pa(load_N_per_m, radius_m, estar_Pa):
 
 @njit(cache=True, error_model="numpy")
 def xu2007_case_constants(viscosity_Pa_s, roughness_m, estar_Pa):
-    """The factors of Xu's μ that are fixed for a case: (ln(e^(b1 + b9 e^S) ν₀^b7), log10 ν₀, ln(E*/π)),
-    ν₀ in mPa s, S in µm (the regression's units), E* in Pa."""
+    """The factors of Xu's μ that are fixed for a case: (ln K, log10 ν₀, c_P), ν₀ in mPa s, S in µm (the
+    regression's units), E* in Pa: K = e^(b1 + b9 e^S) ν₀^b7 c_P^b2 collects them, c_P = √(E*/π)·1e-9 is
+    P_h's constant factor, P_h = c_P √(w/R) in GPa."""
     nu = viscosity_Pa_s * 1e3  # mPa s
-    b1, b7, b9 = XU_B[0], XU_B[6], XU_B[8]
-    return b1 + b9 * math.exp(roughness_m * 1e6) + b7 * math.log(nu), math.log10(nu), math.log(estar_Pa / math.pi)
+    b1, b2, b7, b9 = XU_B[0], XU_B[1], XU_B[6], XU_B[8]
+    ln_c_p = 0.5 * math.log(estar_Pa / math.pi) - 9.0 * _LN10
+    return (b1 + b9 * math.exp(roughness_m * 1e6) + b7 * math.log(nu) + b2 * ln_c_p, math.log10(nu),
+            math.sqrt(estar_Pa / math.pi) * 1e-9)
 
 
 @njit(cache=True, error_model="numpy")
-def xu2007_from_constants(load_N_per_m, sliding_m_per_s, entraining_m_per_s, radius_m, ln_k, lg_nu, ln_estar_pi):
+def xu2007_from_constants(load_N_per_m, sliding_m_per_s, entraining_m_per_s, radius_m, ln_k, lg_nu, c_p):
     """Xu's (μ_s, ∂μ_s/∂w, ∂μ_s/∂V_s, ∂μ_s/∂V_e) from :func:`xu2007_case_constants`.
 
-    The product of powers is summed as logarithms, μ = exp(ln K + b4 q + b5 e^(−q) + b2 ln P_h
-    + b3 ln abs(SR) + b6 ln V_e + b8 ln R), q = abs(SR) P_h log10 ν₀: four logarithms, two
-    exponentials and a square root per evaluation instead of five powers.
+    The product of powers is summed as logarithms, μ = exp(ln K + b4 q + b5 e^(−q) + (b2/2) ln(w/R)
+    + b3 ln abs(SR) + b6 ln V_e + b8 ln R), q = abs(SR) P_h log10 ν₀, P_h = c_P √(w/R): four logarithms,
+    two exponentials and a square root per evaluation instead of five powers.
     """
     ve = entraining_m_per_s
     a = abs(sliding_m_per_s)
@@ -160,12 +163,12 @@ def xu2007_from_constants(load_N_per_m, sliding_m_per_s, entraining_m_per_s, rad
     b2, b3, b4, b5, b6, b8 = XU_B[1], XU_B[2], XU_B[3], XU_B[4], XU_B[5], XU_B[7]
     ln_ve, ln_r = math.log(ve), math.log(radius_m)
     ln_x = math.log(a) - ln_ve
-    ln_p = 0.5 * (math.log(load_N_per_m) + ln_estar_pi - ln_r) - 9.0 * _LN10  # P_h in GPa
+    ln_w_r = math.log(load_N_per_m) - ln_r
     x = a / ve
-    p = math.exp(ln_p)
+    p = c_p * math.sqrt(load_N_per_m / radius_m)  # P_h in GPa
     q = x * p * lg_nu
     e = math.exp(-q)
-    mu = math.exp(ln_k + b4 * q + b5 * e + b2 * ln_p + b3 * ln_x + b6 * ln_ve + b8 * ln_r)
+    mu = math.exp(ln_k + b4 * q + b5 * e + 0.5 * b2 * ln_w_r + b3 * ln_x + b6 * ln_ve + b8 * ln_r)
     s = math.copysign(1.0, sliding_m_per_s)
     g = (b4 - b5 * e) * q  # q ∂(b4 q + b5 e^(−q))/∂q
     d_w = s * mu * (g + b2) / (2.0 * load_N_per_m)  # ∂/∂ln w through ln P_h = ½ ln w + …
@@ -187,9 +190,8 @@ def xu2007_derivatives(load_N_per_m, sliding_m_per_s, entraining_m_per_s, radius
     no regularisation; none is added. ∂μ_s/∂w ∝ w^(b2/2 − 1) is unbounded as w → 0; the
     friction force μ w and its derivative are not (returned 0 at w = 0).
     """
-    ln_k, lg_nu, ln_estar_pi = xu2007_case_constants(viscosity_Pa_s, roughness_m, estar_Pa)
-    return xu2007_from_constants(load_N_per_m, sliding_m_per_s, entraining_m_per_s, radius_m, ln_k, lg_nu,
-                                 ln_estar_pi)
+    ln_k, lg_nu, c_p = xu2007_case_constants(viscosity_Pa_s, roughness_m, estar_Pa)
+    return xu2007_from_constants(load_N_per_m, sliding_m_per_s, entraining_m_per_s, radius_m, ln_k, lg_nu, c_p)
 
 
 @njit(cache=True, error_model="numpy", inline="always")  # a thin wrapper: no call of its own
@@ -210,7 +212,7 @@ def pair_mu_derivatives(c, load_N_per_m, sliding_m_per_s, entraining_m_per_s, ra
                                                        c[F_VISCOSITY_PA_S], c[F_BK_CR], c[F_BK_SCALE])
     elif model == MODEL_XU2007:
         mu, dw, dvs, dve = xu2007_from_constants(load_N_per_m, sliding_m_per_s, entraining_m_per_s, radius_m,
-                                                 c[F_XU_LNK], c[F_XU_LGNU], c[F_XU_LNE])
+                                                 c[F_XU_LNK], c[F_XU_LGNU], c[F_XU_CP])
     else:
         mu, dw, dvs, dve = constant_mu(c[F_MU0], sliding_m_per_s), 0.0, 0.0, 0.0
     return k * mu, k * dw, k * dvs, k * dve
@@ -257,7 +259,7 @@ def pack(settings: FrictionSettings, estar_Pa: float) -> np.ndarray:
                              f"0 <= S < {BK_ROUGHNESS_LIMIT_M} m (50 µin)")
         c[F_BK_CR] = BK_ROUGHNESS_LIMIT_M / (BK_ROUGHNESS_LIMIT_M - settings.roughness_m)
     if settings.model == "xu2007":
-        c[F_XU_LNK], c[F_XU_LGNU], c[F_XU_LNE] = xu2007_case_constants(settings.viscosity_Pa_s, settings.roughness_m,
+        c[F_XU_LNK], c[F_XU_LGNU], c[F_XU_CP] = xu2007_case_constants(settings.viscosity_Pa_s, settings.roughness_m,
                                                                       estar_Pa)
     return c
 

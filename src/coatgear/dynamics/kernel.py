@@ -270,7 +270,7 @@ def _friction_constants(fr):
     c = P_FR_C
     model = int(fr[c + fric.F_MODEL])
     if model == fric.MODEL_XU2007:
-        c0, c1, c2 = fr[c + fric.F_XU_LNK], fr[c + fric.F_XU_LGNU], fr[c + fric.F_XU_LNE]
+        c0, c1, c2 = fr[c + fric.F_XU_LNK], fr[c + fric.F_XU_LGNU], fr[c + fric.F_XU_CP]
     else:
         c0, c1, c2 = fr[c + fric.F_VISCOSITY_PA_S], fr[c + fric.F_BK_CR], fr[c + fric.F_BK_SCALE]
     return model, fr[c + fric.F_FACTOR], c0, c1, c2, fr[P_FR_OMEGA_P], fr[P_FR_OMEGA_G], fr[P_FR_INV_B]
