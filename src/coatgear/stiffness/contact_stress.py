@@ -211,30 +211,40 @@ def _quadrature(lam, xi_max, E_s, nu_s, E_c, nu_c, refine=1):
     return s, w * j1(s) / s, coef
 
 
+def _basis_rows(sign, w, e):
+    """(f, f′, f″) of the basis (α + β w) e^{sign·w}, e = e^{sign·w}, each as its pair of rows (α, β):
+    :func:`_stress_rows` without the stacking (the same products, so the same bits)."""
+    return (e, w * e), (sign * e, (1.0 + sign * w) * e), (e, (2.0 * sign + w) * e)
+
+
 def _depth_kernels(s, zeta, lam, coef, subtract=True):
     """Kernels (f, f′, f″) for normal and shear load at depths ζ (rows) and nodes s (columns); shape (nz, ns).
 
     Returns dict with 'N' and 'T' → (f, f1, f2), homogeneous kernels subtracted when ``subtract``.
+    A depth in the layer (ζ ≤ t/a; the interface itself on the layer side, σ_z and τ_xz being
+    continuous) needs the layer's two bases, one below it the substrate's: each row gets only its own
+    (the exponentials are most of the cost), and the homogeneous kernel is the layer's first basis.
     """
-    zeta = np.asarray(zeta, dtype=float)[:, None]
-    w = s[None, :] * zeta
+    zeta = np.asarray(zeta, dtype=float)
+    in_layer = zeta <= lam
+    w = s[None, :] * zeta[:, None]
     tau = (s * lam)[None, :]
-    layer = zeta <= lam  # the interface itself is evaluated on the layer side (σ_z, τ_xz continuous)
+    rows_a = _basis_rows(-1.0, w, np.exp(-w))  # also the homogeneous (1 + w) e^{−w} (N) and w e^{−w} (T)
+    w_l = w[in_layer]
+    w_c = np.minimum(w_l - tau, 0.0)
+    rows_c = _basis_rows(+1.0, w_c, np.exp(w_c))
+    w_s = np.maximum(w[~in_layer] - tau, 0.0)
+    rows_s = _basis_rows(-1.0, w_s, np.exp(-w_s))
     out = {}
-    rows_a = _stress_rows(-1.0, w)
-    rows_c = _stress_rows(+1.0, np.minimum(w - tau, 0.0))
-    rows_s = _stress_rows(-1.0, np.maximum(w - tau, 0.0))
-    hom_N = _stress_rows(-1.0, w)  # (1 + w) e^{−w}: coefficients (1, 1);  shear w e^{−w}: (0, 1)
     for j, key in enumerate(("N", "T")):
-        cA, cC, cS = coef[None, :, 0:2, j], coef[None, :, 2:4, j], coef[None, :, 4:6, j]
-        hom_c = np.array([1.0, 1.0]) if key == "N" else np.array([0.0, 1.0])
+        (a0, a1), (c0, c1), (s0, s1) = (coef[None, :, k:k + 2, j].transpose(2, 0, 1) for k in (0, 2, 4))
         ks = []
-        for ra, rc, rs, rh in zip(rows_a, rows_c, rows_s, hom_N):
-            lay = np.sum(ra * cA, -1) + np.sum(rc * cC, -1)
-            sub = np.sum(rs * cS, -1)
-            val = np.where(layer, lay, sub)
-            if subtract:
-                val = val - rh @ hom_c
+        for ra, rc, rs in zip(rows_a, rows_c, rows_s):
+            val = np.empty_like(w)
+            val[in_layer] = (ra[0][in_layer] * a0 + ra[1][in_layer] * a1) + (rc[0] * c0 + rc[1] * c1)
+            val[~in_layer] = rs[0] * s0 + rs[1] * s1
+            if subtract:  # minus the homogeneous kernel, coefficients (1, 1) for N, (0, 1) for T
+                val = val - (ra[0] + ra[1] if key == "N" else ra[1])
             ks.append(val)
         out[key] = ks
     return out
@@ -245,6 +255,17 @@ def _check_inputs(a_m, t_m):
         raise ValueError(f"contact half-width must be positive, got {a_m!r}")
     if not (np.isfinite(t_m) and t_m > 0):
         raise ValueError(f"layer thickness must be positive, got {t_m!r} (use mcewen_stress for no coating)")
+
+
+def _trig_weights(s, wj, xi):
+    """w_k cos(s_k ξ) and w_k sin(s_k ξ), shape (ns, nx), from the cosines and sines at the distinct |ξ|
+    only: the grids are mostly symmetric about x = 0 (cos is even and sin odd to the bit, also numpy's)."""
+    xi_abs, inv = np.unique(np.abs(xi), return_inverse=True)
+    if xi_abs.size == xi.size:  # nothing to share
+        arg = np.outer(s, xi)
+        return wj[:, None] * np.cos(arg), wj[:, None] * np.sin(arg)
+    arg = np.outer(s, xi_abs)
+    return wj[:, None] * np.cos(arg)[:, inv], wj[:, None] * (np.sin(arg)[:, inv] * np.sign(xi))
 
 
 def layered_stress_grid(x_m, depth_m, a_m, p0_Pa, mu, E_s, nu_s, E_c, nu_c, t_m, refine=1, subtract=True) -> Stresses:
@@ -270,8 +291,7 @@ def layered_stress_grid(x_m, depth_m, a_m, p0_Pa, mu, E_s, nu_s, E_c, nu_c, t_m,
         s, wj, _ = _quadrature_full(xi_max, float(np.min(zeta[zeta > 0])) if np.any(zeta > 0) else 1.0, int(refine))
         coef = _layer_coefficients(s * lam, float(E_s), float(nu_s), float(E_c), float(nu_c))
     K = _depth_kernels(s, zeta, lam, coef, subtract)
-    C = wj[:, None] * np.cos(np.outer(s, xi))
-    S = wj[:, None] * np.sin(np.outer(s, xi))
+    C, S = _trig_weights(s, wj, xi)
     (f, f1, f2), (g, g1, g2) = K["N"], K["T"]
     sz = -(f @ C) - mu * (g @ S)
     sx = f2 @ C + mu * (g2 @ S)
