@@ -16,6 +16,10 @@ import tempfile
 import time
 from pathlib import Path
 
+# one BLAS thread, as Snakemake gives every coatgear job (threads: 1); numpy is imported in main()
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
 
 def clock():
     r = resource.getrusage(resource.RUSAGE_SELF)
