@@ -138,12 +138,6 @@ def hertz_axis_stress(depth_m, a_m, p0_Pa):
 # --------------------------------------------------------------------------- (2) layered half-plane
 
 
-def _stress_rows(sign, w):
-    """Rows of f, f′, f″ (d/dw) for the basis (α + β w) e^{sign·w} (from coating._airy_rows with ν′ = 0, E′ = 1)."""
-    f, f1, f2, _ = _airy_rows(sign, 0.0, 1.0, w)
-    return f, f1, f2
-
-
 def _layer_coefficients(tau, E_s, nu_s, E_c, nu_c):
     """Coefficients (n, 6, 2) for τ = kt: columns normal (f(0)=1, f′(0)=0) and shear (f(0)=0, f′(0)=1) loads.
 
@@ -212,8 +206,8 @@ def _quadrature(lam, xi_max, E_s, nu_s, E_c, nu_c, refine=1):
 
 
 def _basis_rows(sign, w, e):
-    """(f, f′, f″) of the basis (α + β w) e^{sign·w}, e = e^{sign·w}, each as its pair of rows (α, β):
-    :func:`_stress_rows` without the stacking (the same products, so the same bits)."""
+    """(f, f′, f″) (d/dw) of the basis (α + β w) e^{sign·w}, e = e^{sign·w}, each as its pair of rows (α, β):
+    the rows of coating._airy_rows with ν′ = 0, E′ = 1, unstacked (the same products, so the same bits)."""
     return (e, w * e), (sign * e, (1.0 + sign * w) * e), (e, (2.0 * sign + w) * e)
 
 
