@@ -24,16 +24,20 @@ import argparse
 import os
 import time
 
-import numpy as np
-from numba import njit
+# one BLAS thread, as Snakemake gives every coatgear job (threads: 1): OpenBLAS's workers spin after the
+# packing's small solves and would add their CPU time to run()'s
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-from coatgear.dynamics import DynamicsParams, SolverSettings
-from coatgear.dynamics import kernel as K
-from coatgear.dynamics.driver import dp_step
-from coatgear.dynamics.params import P_B, P_H0, P_TMESH, N_STATE, pack
-from coatgear.dynamics.simulate import run, static_initial_state
-from coatgear.geometry import GearPairSpec, mesh_geometry
-from coatgear.stiffness.builtin import BuiltinStiffnessSettings, Material, builtin_stiffness_table
+import numpy as np  # noqa: E402
+from numba import njit  # noqa: E402
+
+from coatgear.dynamics import DynamicsParams, SolverSettings  # noqa: E402
+from coatgear.dynamics import kernel as K  # noqa: E402
+from coatgear.dynamics.driver import dp_step  # noqa: E402
+from coatgear.dynamics.params import P_B, P_H0, P_TMESH, N_STATE, pack  # noqa: E402
+from coatgear.dynamics.simulate import run, static_initial_state  # noqa: E402
+from coatgear.geometry import GearPairSpec, mesh_geometry  # noqa: E402
+from coatgear.stiffness.builtin import BuiltinStiffnessSettings, Material, builtin_stiffness_table  # noqa: E402
 
 
 @njit(cache=True, error_model="numpy")
@@ -133,14 +137,21 @@ def main():
 
     minimal_dp5(p, curve, y0_kernel, 2, counters)  # compile or load
     run(table, geom, params, SolverSettings(span_mesh_periods=2, samples_per_mesh_period=4))
-    w_min, c_min, y_min = best(args.repeats, lambda: minimal_dp5(p, curve, y0_kernel, args.periods, counters))
-    n_min = int(counters[0])
-    w_prod, c_prod, res = best(args.repeats, lambda: run(table, geom, params, solver, stats_from_period=0))
-    n_prod = res.meta["stats"]["rhs_evaluations"]
-    # the production time includes packing, the static state and the response table; the kernel alone:
     from coatgear.dynamics.simulate import run_kernel_stats
-    w_kern, c_kern, out = best(args.repeats, lambda: run_kernel_stats(p, curve, y0, args.periods, args.samples,
-                                                                      solver.max_steps, 0))
+    # the three in turn, repeat by repeat, so that a drift of the machine's speed falls on all of them alike
+    # (run one after the other, the floor's best varied by 20 % between runs of this benchmark); the
+    # production time includes packing, the static state and the response table, the kernel is the rest
+    parts = {"floor": lambda: minimal_dp5(p, curve, y0_kernel, args.periods, counters),
+             "run": lambda: run(table, geom, params, solver, stats_from_period=0),
+             "kernel": lambda: run_kernel_stats(p, curve, y0, args.periods, args.samples, solver.max_steps, 0)}
+    timed = {name: (np.inf, np.inf, None) for name in parts}
+    for _ in range(args.repeats):
+        for name, fn in parts.items():
+            w, c, out = best(1, fn)
+            timed[name] = (min(timed[name][0], w), min(timed[name][1], c), out)
+    (w_min, c_min, y_min), (w_prod, c_prod, res), (w_kern, c_kern, out) = timed.values()
+    n_min = int(counters[0])
+    n_prod = res.meta["stats"]["rhs_evaluations"]
     y_prod = out[1][-1].copy()
     y_min_u = y_min.reshape(1, -1).copy()
     K.from_kernel_state(p, np.array([args.periods * p[P_TMESH]]), y_min_u)
@@ -149,7 +160,7 @@ def main():
 
     print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f}; "
           f"{args.periods} mesh periods, {args.samples} samples per period, rtol {solver.rtol:g}; "
-          f"best of {args.repeats}")
+          f"in turn, best of {args.repeats}")
     print(f"{'':40s}{'wall [s]':>10s}{'CPU [s]':>10s}{'RHS evals':>12s}{'ns/eval wall':>14s}{'ns/eval CPU':>13s}")
     rows = (("floor: minimal DP5, same equations", w_min, c_min, n_min),
             ("production kernel: stats, section, samples", w_kern, c_kern, n_prod),
