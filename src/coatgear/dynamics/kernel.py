@@ -225,9 +225,9 @@ def lubricated_friction_inline(model, factor, c0, c1, c2, omega_p, omega_g, inv_
     (:func:`.driver.dp_step`: 9 arrays at entry, 6 more per stage). Typed inlining leaves no call,
     and, unlike ``inline="always"``, happens after numba has pruned the constant model's
     ``fr is None`` branch, so that model's kernels never see this code (see
-    :func:`.pair_kernel.mesh_state_inline`). Only the plain integrator's stages inline it (``hot`` of
-    :func:`mesh_state`): each copy costs compile time (the per-pair plain kernel +12 CPU-s), and the orbit
-    kernel's right-hand side, which keeps refcounts of its own, gains little from it.
+    :func:`.pair_kernel.mesh_state_inline`). Only the plain integrator's stages inline it
+    (``inline_friction`` of :func:`mesh_state`): each copy costs compile time (the per-pair plain kernel
+    +12 CPU-s), and the orbit kernel's right-hand side, which keeps refcounts of its own, gains little.
     """
     return lubricated_friction(model, factor, c0, c1, c2, omega_p, omega_g, inv_b, loa, n0_N, s0_m, n1_N, s1_m)
 
@@ -286,8 +286,8 @@ def per_pair_friction(pp, fr, phase, mode, out):
     model's pairs); F_j = −μ_s N_j has the direction λ_j of the interval (sgn μ_s = sgn V_s = −λ_j).
     Overwrites the friction force, its term of ü and its moments (out[6], out[8:11]) and fills the
     slots W_DFDN*, W_MU*, W_DFDT* (j = 0 slot A, 1 slot B). A call, or inlined after typing
-    (:func:`per_pair_friction_inline`; :func:`mesh_state`'s ``hot``): the constant model's right-hand
-    side, whose ``fr is None`` prunes it, never compiles it.
+    (:func:`per_pair_friction_inline`; :func:`mesh_state`'s ``inline_friction``): the constant model's
+    right-hand side, whose ``fr is None`` prunes it, never compiles it.
     """
     model, factor, c0, c1, c2, om_p, om_g, inv_b = _friction_constants(fr)
     loa = pp[P_LOA]
@@ -318,7 +318,7 @@ def _per_pair_friction_inline(pp, fr, phase, mode, out):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, out, hot=None):
+def mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, out, inline_friction=None):
     """Mesh quantities at time t: fills out[0:11] (the per-pair model out[0:N_WORK]).
 
     out = (δ, δ̇, f(δ), e, W0, W1, F_friction, k_mesh, friction term of ü,
@@ -331,14 +331,14 @@ def mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, out, hot=No
     parameters of a lubricated friction model, slots P_FR_*; None for the constant μ, whose
     specialisation then has none of its code) μ_j is evaluated per pair (:func:`lubricated_friction`;
     per-pair :func:`per_pair_friction`) and out[18:24] get its slots W_DFDN*, W_MU*, W_DFDT*. The
-    lubricated friction is a call, or, with ``hot`` not None (the plain integrator's every stage), inlined
-    after typing: the call costs the refcounts of the function around it (:func:`lubricated_friction_inline`),
-    each inlined copy its compile time.
+    lubricated friction is a call, or, with ``inline_friction`` not None (the plain integrator's every
+    stage), inlined after typing: the call costs the refcounts of the function around it
+    (:func:`lubricated_friction_inline`), each inlined copy its compile time.
     """
     if pp is not None:
         pk.mesh_state_inline(t, y, pp, curve, phase, mode, out)
         if fr is not None:
-            if hot is None:
+            if inline_friction is None:
                 per_pair_friction(pp, fr, phase, mode, out)
             else:
                 per_pair_friction_inline(pp, fr, phase, mode, out)
@@ -368,7 +368,7 @@ def mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, out, hot=No
         model, factor, c0, c1, c2, om_p, om_g, inv_b = _friction_constants(fr)
         loa = p[P_LOA]
         n0, n1 = max(mode * w0, 0.0), max(mode * w1, 0.0)
-        if hot is None:
+        if inline_friction is None:
             (f0, out[W_DFDN0], out[W_MU0], out[W_DFDT0], f1, out[W_DFDN1], out[W_MU1],
              out[W_DFDT1]) = lubricated_friction(model, factor, c0, c1, c2, om_p, om_g, inv_b, loa, n0, s0, n1, s1)
         else:
@@ -394,13 +394,14 @@ def mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, out, hot=No
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def rhs(t, y, p, curve, pp, fr, period_index, in1, lam0, lam1, mode, work, dydt, row, hot=None):
+def rhs(t, y, p, curve, pp, fr, period_index, in1, lam0, lam1, mode, work, dydt, row, inline_friction=None):
     """dy/dt of the 10-state model (docs/model.md, Eqs. M1–M5) into dydt[row].
 
-    y = (x_p, y_p, x_g, y_g, v, ẋ_p, ẏ_p, ẋ_g, ẏ_g, v̇), v = u − e(t). ``hot``: see :func:`mesh_state`.
+    y = (x_p, y_p, x_g, y_g, v, ẋ_p, ẏ_p, ẋ_g, ẏ_g, v̇), v = u − e(t). ``inline_friction``: see
+    :func:`mesh_state`.
     """
     phase = p[P_PHI0] + t / p[P_TMESH] - period_index
-    mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, work, hot)
+    mesh_state(t, y, p, curve, pp, fr, phase, in1, lam0, lam1, mode, work, inline_friction)
     w_total = work[4] + work[5]
     friction = work[6]
     kb, cb = p[P_KB], p[P_CB]
