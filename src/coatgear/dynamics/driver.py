@@ -42,6 +42,7 @@ from .params import (
     MODEL_PAPER, N_PARAMS, N_PARAMS_FRICTION, N_PARAMS_PER_PAIR, N_STATE, P_B, P_DMAX, P_H0, P_MODEL, P_PHI0, P_TMESH,
 )
 from . import variational as var
+from .borrow import borrowed
 
 # counters written by drive
 D_ACCEPTED, D_REJECTED, D_RHS, D_EVENTS, D_T, D_MIN_EVENT_SPEED, D_N_REC, D_DIPS, D_N_OUT = range(9)
@@ -165,16 +166,16 @@ def drive(p, curve, pp, fr, Y0, n_aug, t_end, t_stop, max_steps, counters, plain
     (:func:`.pair_kernel.summary_mode`).
     """
     n = Y0.shape[0]
-    Y = Y0.copy()
-    Y_new = np.empty(n)
-    Ytmp = np.empty(n)
-    yout = np.empty(N_STATE)
-    f0 = np.empty((1, n))
-    work = np.empty(N_WORK)
-    bvec = np.zeros(N_STATE)
-    gvec = np.zeros(N_STATE)
-    k_st = np.empty((7, n))
-    w_stage = np.zeros(7)
+    Y_own, Y_new_own, Ytmp_own, yout_own = Y0.copy(), np.empty(n), np.empty(n), np.empty(N_STATE)
+    f0_own, work_own, bvec_own, gvec_own = np.empty((1, n)), np.empty(N_WORK), np.zeros(N_STATE), np.zeros(N_STATE)
+    k_st_own, w_stage_own = np.empty((7, n)), np.zeros(7)
+    # from here on, views without reference counting (.borrow): the *_own arrays (kept to the end, below)
+    # and the arguments outlive them, and no array leaves this function
+    Y, Y_new, Ytmp, yout, f0 = borrowed(Y_own), borrowed(Y_new_own), borrowed(Ytmp_own), borrowed(yout_own), \
+        borrowed(f0_own)
+    work, bvec, gvec, k_st, w_stage = borrowed(work_own), borrowed(bvec_own), borrowed(gvec_own), \
+        borrowed(k_st_own), borrowed(w_stage_own)
+    p, curve, counters = borrowed(p), borrowed(curve), borrowed(counters)
     # the integrated width: a constant for the plain state, so its loops unroll as the floor's do
     if plain is not None:
         step_w, step_var, width = w_stage, None, N_STATE
@@ -421,6 +422,10 @@ def drive(p, curve, pp, fr, Y0, n_aug, t_end, t_stop, max_steps, counters, plain
     counters[D_N_REC] = n_rec
     counters[D_DIPS] = n_dips
     counters[D_N_OUT] = i_out
+    # the arrays the views borrow, used here so that numba releases them only now (after its last use of
+    # a variable it frees the array: the views would point into freed memory)
+    Y_own.shape, Y_new_own.shape, Ytmp_own.shape, yout_own.shape, f0_own.shape, work_own.shape
+    bvec_own.shape, gvec_own.shape, k_st_own.shape, w_stage_own.shape
     return status
 
 
