@@ -221,22 +221,23 @@ def _depth_kernels(s, zeta, lam, coef, subtract=True):
     """
     zeta = np.asarray(zeta, dtype=float)
     in_layer = zeta <= lam
+    in_substrate = ~in_layer
     w = s[None, :] * zeta[:, None]
     tau = (s * lam)[None, :]
     rows_a = _basis_rows(-1.0, w, np.exp(-w))  # also the homogeneous (1 + w) e^{−w} (N) and w e^{−w} (T)
-    w_l = w[in_layer]
-    w_c = np.minimum(w_l - tau, 0.0)
+    rows_a_layer = [(r0[in_layer], r1[in_layer]) for r0, r1 in rows_a]
+    w_c = np.minimum(w[in_layer] - tau, 0.0)
     rows_c = _basis_rows(+1.0, w_c, np.exp(w_c))
-    w_s = np.maximum(w[~in_layer] - tau, 0.0)
+    w_s = np.maximum(w[in_substrate] - tau, 0.0)
     rows_s = _basis_rows(-1.0, w_s, np.exp(-w_s))
     out = {}
     for j, key in enumerate(("N", "T")):
         (a0, a1), (c0, c1), (s0, s1) = (coef[None, :, k:k + 2, j].transpose(2, 0, 1) for k in (0, 2, 4))
         ks = []
-        for ra, rc, rs in zip(rows_a, rows_c, rows_s):
+        for ra, ral, rc, rs in zip(rows_a, rows_a_layer, rows_c, rows_s):
             val = np.empty_like(w)
-            val[in_layer] = (ra[0][in_layer] * a0 + ra[1][in_layer] * a1) + (rc[0] * c0 + rc[1] * c1)
-            val[~in_layer] = rs[0] * s0 + rs[1] * s1
+            val[in_layer] = (ral[0] * a0 + ral[1] * a1) + (rc[0] * c0 + rc[1] * c1)
+            val[in_substrate] = rs[0] * s0 + rs[1] * s1
             if subtract:  # minus the homogeneous kernel, coefficients (1, 1) for N, (0, 1) for T
                 val = val - (ra[0] + ra[1] if key == "N" else ra[1])
             ks.append(val)
