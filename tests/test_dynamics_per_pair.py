@@ -390,3 +390,26 @@ def test_per_pair_force_law_at_given_states(paper_geometry, tables):
     assert np.array_equal(r["contact_pair0"], bits0) and np.array_equal(r["contact_pair1"], bits1)
     sharp = k_mesh * (delta_m - b)  # the unmodified pair at this δ
     assert np.all(r["W_N"] <= sharp * (1 + 1e-9)) and np.any(r["W_N"] < 0.9 * sharp)  # relief only unloads
+
+
+def test_per_pair_packs_the_pairs_own_stiffness_where_the_table_has_it(paper_geometry, smooth_table):
+    """A table with each pair's own stiffness (an FE table of a modified pair, stiffness.table.OWN_COLUMNS):
+    the per-pair model packs those columns, with the mesh damping of their mean; the paper model packs the
+    table's k_pair, which hold the separations, unchanged."""
+    from coatgear.dynamics.params import P_CM, pair_curve_from_table
+    from coatgear.stiffness.table import own_stiffness_table, with_own_stiffness
+
+    g, solver = paper_geometry, SolverSettings()
+    k0, k1 = smooth_table["k_pair0_N_per_m"].to_numpy(), smooth_table["k_pair1_N_per_m"].to_numpy()
+    table = with_own_stiffness(smooth_table, 1.3 * k0, 1.1 * k1)
+    own = own_stiffness_table(table)
+    assert own["k_mesh_N_per_m"].to_numpy() == pytest.approx(1.3 * k0 + 1.1 * np.where(smooth_table["n_pairs"] > 1, k1, 0))
+    per_pair = DynamicsParams(mesh_model="per_pair", modifications=rounded_relieved())
+    p_pp, curve_pp = pack(g, per_pair, solver, table)
+    ref_pp, ref_curve = pack(g, per_pair, solver, own)
+    np.testing.assert_array_equal(p_pp, ref_pp)
+    np.testing.assert_array_equal(curve_pp, ref_curve)
+    assert p_pp[P_CM] > pack(g, per_pair, solver, smooth_table)[0][P_CM]
+    p_paper, curve_paper = pack(g, DynamicsParams(), solver, table)
+    np.testing.assert_array_equal(curve_paper[:3], pair_curve_from_table(smooth_table, g)[0])
+    np.testing.assert_array_equal(p_paper, pack(g, DynamicsParams(), solver, smooth_table)[0])

@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
+from scipy.optimize import brentq
 import pytest
 
 from coatgear.stiffness.builtin import Coating, Material
@@ -206,6 +207,17 @@ def test_coarse_fe_table_with_rounded_tips(uncoated, paper_geometry):
     a_hertz = hertz_half_width_m(F0 / g.spec.face_width_m, 0.2e-3, rho_p, 210e9, 0.3, 210e9, 0.3)
     spacing = a_hertz / 2.0  # about the rounding's grid spacing (at the full load; this pair carries less)
     assert abs(a_fe - a_hertz) < 1.5 * spacing, (a_fe, a_hertz)  # the active zone's extent: ± a grid spacing
+    # each pair's own stiffness (the per-pair model's, docs/fe.md §1): the pair's secant without its separation.
+    # Where no pair has a gap it is the table's own k_pair; at phase 0 the entering pair's 1.05 um gap is taken
+    # out, so it is stiffer there; and linear springs of these stiffnesses closing the FE's own touching gaps
+    # carry the torque at the FE's rigid approach
+    own = table[["k_pair0_own_N_per_m", "k_pair1_own_N_per_m"]].to_numpy()
+    np.testing.assert_allclose(own[mid], table[["k_pair0_N_per_m", "k_pair1_N_per_m"]].to_numpy()[mid], rtol=1e-5)
+    assert own[0, 0] > 1.2 * k0[0]
+    for i, theta in enumerate(meta["per_position"]["theta_p_rad"]):
+        gaps = np.array([t[2] for t in meta["touching"][i]] + [0.0])[:2]
+        delta = brentq(lambda d: np.sum(own[i] * np.maximum(d - gaps, 0.0)) - W, 0.0, 1e-3)
+        assert delta == pytest.approx(g.base_radius_pinion_m * theta, rel=2e-3), i
 
 
 def test_a_second_modulus_on_one_mesh_reuses_the_substrate_matrix_and_gives_the_same_bits():

@@ -108,12 +108,14 @@ def test_modifications_the_per_pair_model_cannot_carry_are_refused_at_plan_time(
     _plan(lambda c: c["cases"]["soft"].update(gear_pair={"modifications": mods}))
 
 
-def test_per_pair_with_the_fe_stiffness_of_a_modified_pair_is_refused_for_now():
-    """The FE table's per-pair stiffness of a modified pair already holds the pair's separation."""
+def test_per_pair_with_the_fe_stiffness_of_a_modified_pair_is_planned():
+    """The FE table of a modified pair carries each pair's own stiffness (docs/fe.md §1), so the per-pair
+    dynamics may take it; planning says which table and which separation enter."""
     def change(c):
         _per_pair("soft")(c)
         c["cases"]["soft"]["gear_pair"] = {"modifications": {"pinion": RELIEVED, "gear": RELIEVED}}
         c["cases"]["soft"]["stiffness"] = {"model": "fe"}
-    with pytest.raises(ConfigError, match=r"cases\.soft\.gear_pair\.modifications with dynamics\.mesh_model=per_pair "
-                                          r"and stiffness\.model=fe: .* not supported yet"):
-        _plan(change)
+    plan = _plan(change)
+    assert plan.cases["soft"].stiffness_params["stiffness"]["model"] == "fe"
+    assert any(w.startswith("cases.soft.gear_pair.modifications: the FE table carries each pair's own stiffness")
+               for w in plan.warnings), plan.warnings

@@ -390,13 +390,10 @@ def _check_buildable(plans: dict[str, CasePlan], cfg: dict, base_dir: Path) -> t
             if problem is None and per_pair:
                 problem = check_per_pair(where, gp, geom)
             fe_table = plan.stiffness_params["stiffness"]["model"] == "fe" and not plan.ingested
-            if problem is None and per_pair and fe_table:
-                problem = (f"{where}.modifications with dynamics.mesh_model=per_pair and stiffness.model=fe: the FE "
-                           "table's per-pair stiffness is each pair's load over the rigid approach, which already "
-                           "holds the pair's separation, while the per-pair dynamics needs each pair's own stiffness "
-                           "(docs/model.md section 7); not supported yet: use the built-in stiffness")
             line = problem or (
-                f"{where}.modifications: the built-in stiffness table is the sharp pair's; the per-pair dynamics "
+                f"{where}.modifications: the FE table carries each pair's own stiffness on the flanks as made; the "
+                "per-pair dynamics takes the modifications as each pair's no-load separation" if per_pair and fe_table
+                else f"{where}.modifications: the built-in stiffness table is the sharp pair's; the per-pair dynamics "
                 "takes them as each pair's no-load separation" if per_pair else
                 f"{where}.modifications: in this version they enter the loaded tooth contact analysis (snakemake -j2 "
                 "ltca) and the FE stiffness table (stiffness.model = fe); the built-in stiffness table is the sharp "

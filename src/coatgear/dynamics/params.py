@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 
 from ..geometry import MeshGeometry
+from ..stiffness.table import own_stiffness_table
 from . import friction as fric
 from ..tooth_modifications import SEPARATION_MAX_KINKS, PairModifications
 
@@ -271,9 +272,13 @@ def pack(geom: MeshGeometry, params: DynamicsParams, solver: SolverSettings, tab
     ``params.mesh_model == "per_pair"`` appends the per-pair slots (PP_*) and curve zones
     (:func:`.per_pair.pack_per_pair`); the first N_PARAMS slots mean the same in both models.
     ``pair_curve``: :func:`pair_curve_from_table` of this table and geometry, already built (read only), for a
-    caller that packs many operating points of one table (its splines are most of the cost of a pack).
+    caller that packs many operating points of one table (its splines are most of the cost of a pack). With
+    ``per_pair`` the pairs' own stiffness columns replace the table's where it has them
+    (:func:`coatgear.stiffness.table.own_stiffness_table`); a ``pair_curve`` must then be built from that.
     """
     check_torque_balance(geom, params)
+    if params.mesh_model == "per_pair":
+        table = own_stiffness_table(table)  # the pairs' own stiffness: the kernel adds their separations
     k_mean = float(table["k_mesh_N_per_m"].mean())
     t_mesh = mesh_period_s(geom, params)
     n_phase = len(table)

@@ -26,6 +26,7 @@ import numpy as np
 
 from .. import io
 from .._version import __version__
+from ..stiffness.table import OWN_COLUMNS
 from ._spec import as_params
 from .job import logger
 
@@ -36,7 +37,8 @@ class FETwinError(ValueError):
 
 def refined_table(table, meta: Mapping):
     """The FE table on its 2× refined mesh, from the stiffness job's metadata: k_mesh replaced by
-    the refined values, each pair's share of it kept (the paper's mesh model reads k_mesh only)."""
+    the refined values, each pair's share of it kept (the paper's mesh model reads k_mesh only), and
+    the pairs' own stiffness (the per-pair model's, a modified pair's table) by their refined values."""
     try:
         k_fine = np.asarray(meta["resolution_per_position"]["refined"]["k_mesh_N_per_m"], dtype=float)
     except (KeyError, TypeError):
@@ -47,8 +49,11 @@ def refined_table(table, meta: Mapping):
         raise FETwinError(f"the refined FE values have {k_fine.size} positions, the table {k.size}")
     ratio = k_fine / k
     fine = table.copy()
+    refined = meta["resolution_per_position"]["refined"]
     for col in [c for c in fine.columns if c.startswith("k_pair") and c.endswith("_N_per_m")]:
-        fine[col] = fine[col].to_numpy(dtype=float) * ratio
+        # the pairs' own stiffness (a modified pair's FE table) is refined values of its own
+        fine[col] = (np.asarray(refined[col], dtype=float) if col in OWN_COLUMNS
+                     else fine[col].to_numpy(dtype=float) * ratio)
     fine["k_mesh_N_per_m"] = k_fine
     return fine
 

@@ -180,6 +180,7 @@ def run_sweep_stresses(spec: str | Mapping, points_path: str | Path, stiffness_p
     from ..config.keys import content_hash
     from ..config.stiffness_models import stiffness_table
     from ..dynamics.params import pair_curve_from_table
+    from ..stiffness.table import OWN_COLUMNS
     from ..geometry import mesh_geometry
     from ..stiffness.flank_stresses import safety_factors, sweep_flank_peaks
     from .ltca import _inputs
@@ -215,7 +216,9 @@ def run_sweep_stresses(spec: str | Mapping, points_path: str | Path, stiffness_p
             else:
                 table = stiffness_table(stiff, base_dir)[0]
             dgeom = mesh_geometry(gear_pair_spec(gspec["gear_pair"]))
-            curve = pair_curve_from_table(table, dgeom)  # the group's points share the table: its splines once
+            # the group's points share the table: its splines once (a per-pair point of a table with the pairs'
+            # own stiffness has its curve built by pack from those columns)
+            curve = None if set(OWN_COLUMNS) & set(table.columns) else pair_curve_from_table(table, dgeom)
             forces = []
             for i in members:
                 r = sel.iloc[i]

@@ -40,6 +40,35 @@ TABLE_UNITS = {
 }
 
 
+#: Optional columns: each pair's own stiffness, without its no-load separation, where the table's
+#: ``k_pair*`` include it (an FE table of a modified pair: a relieved pair's load over the rigid approach
+#: is lowered by the relief it has to close first). The per-pair mesh model, which adds every pair's
+#: separation itself (docs/model.md §7), reads these; the paper's mesh model reads ``k_mesh``.
+OWN_COLUMNS = ("k_pair0_own_N_per_m", "k_pair1_own_N_per_m")
+TABLE_UNITS.update({c: "N/m (without the pair's no-load separation)" for c in OWN_COLUMNS})
+
+
+def with_own_stiffness(table: pd.DataFrame, k_pair0_own, k_pair1_own) -> pd.DataFrame:
+    """``table`` with each pair's own stiffness (:data:`OWN_COLUMNS`); pair 1's is zero where it is out of contact."""
+    out = table.copy()
+    out[OWN_COLUMNS[0]] = np.asarray(k_pair0_own, dtype=float)
+    out[OWN_COLUMNS[1]] = np.where(table["n_pairs"].to_numpy() >= 2, np.asarray(k_pair1_own, dtype=float), 0.0)
+    return out
+
+
+def own_stiffness_table(table: pd.DataFrame) -> pd.DataFrame:
+    """The table the per-pair mesh model integrates: ``k_pair*`` and ``k_mesh`` replaced by the pairs' own
+    stiffness where the table carries it (:data:`OWN_COLUMNS`), else the table itself (a sharp pair's
+    table, or the built-in one, whose pairs have no separation)."""
+    if not all(c in table.columns for c in OWN_COLUMNS):
+        return table
+    out = table.drop(columns=list(OWN_COLUMNS))
+    out["k_pair0_N_per_m"] = table[OWN_COLUMNS[0]].to_numpy(dtype=float)
+    out["k_pair1_N_per_m"] = table[OWN_COLUMNS[1]].to_numpy(dtype=float)
+    out["k_mesh_N_per_m"] = out["k_pair0_N_per_m"].to_numpy() + out["k_pair1_N_per_m"].to_numpy()
+    return out
+
+
 class StiffnessTableError(ValueError):
     """A stiffness table that cannot be used (message names file, column, row, value)."""
 
@@ -118,7 +147,7 @@ def validate_table(df: pd.DataFrame, source: str = "stiffness table", geom: Mesh
     if off_grid.size:
         raise StiffnessTableError(f"{source}: mesh_phase row {off_grid[0]} is {phase[off_grid[0]]!r}, not on the "
                                   f"uniform grid k/{len(phase)} (resample with table_from_pairs)")
-    for col in ("k_pair0_N_per_m", "k_pair1_N_per_m", "k_mesh_N_per_m"):
+    for col in ("k_pair0_N_per_m", "k_pair1_N_per_m", "k_mesh_N_per_m") + tuple(c for c in OWN_COLUMNS if c in df):
         v = df[col].to_numpy()
         bad = np.flatnonzero(~np.isfinite(v) | (v < 0))
         if bad.size:

@@ -30,7 +30,7 @@ from ...geometry import MeshGeometry
 from ...tooth_modifications import FlankModifications, FlankOutline, ModificationError, PairModifications, flank_outline
 from ...tooth_profile import ToothOutline, pair_outlines
 from ..materials import Coating, Material, check_model_inputs
-from ..table import model_summary, pair_positions_m, phase_grid, table_from_pairs
+from ..table import OWN_COLUMNS, model_summary, pair_positions_m, phase_grid, table_from_pairs, with_own_stiffness
 from .assemble import ElasticBody, elastic_body, facet_traction_operator
 from .contact import interpolation_matrix, solve_contact
 from .mesh import LAYER, SUBSTRATE, SectorMeshSizes, TriMesh, mesh_sector
@@ -676,6 +676,7 @@ class PositionResult:
     peak_pressure_Pa: tuple
     iterations: int
     touching: tuple = ()  # modified pair: per pair (ℓ pinion, ℓ gear, unloaded gap) of the touching point
+    own_stiffness_N_per_m: tuple = ()  # modified pair: per pair, its stiffness without its separation (below)
 
 
 def _window_side_flank(bm: BodyModel, tooth: int, roll_nominal: float, ell_c: float, half_window_m: float,
@@ -780,6 +781,18 @@ def solve_position(geom: MeshGeometry, pin: BodyModel, gear: BodyModel, s_pairs_
     w = b * np.concatenate([bk[0].weight_m for bk in blocks])
     sol = solve_contact(C, gap0, arm, w, torque_Nm)
     r_bp = geom.base_radius_pinion_m
+    own = ()
+    if pin.flank is not None:
+        # Each pair's own stiffness, for the per-pair mesh model (docs/model.md §7), which adds every pair's
+        # separation itself: the same contact problem with each pair's gap lowered by its unloaded gap at the
+        # touching point (the separation the dynamics adds back), so that every pair touches at zero load, as
+        # on the sharp pair; k_j = F_j/(r_bp θ). The flanks' shape across the contact (the rounding's
+        # curvature) stays. (Not the smallest nodal gap: on conjugate flanks that is the surface mesh's
+        # 10 nm scatter, not a separation.)
+        shift = np.concatenate([np.full(len(bk[2]), t[2]) for bk, t in zip(blocks, touch)])
+        free = solve_contact(C, gap0 - shift, arm, w, torque_Nm)
+        own = tuple(float(np.sum(free.pressure_Pa[o[i]:o[i + 1]] * w[o[i]:o[i + 1]] * arm[o[i]:o[i + 1]])
+                          / r_bp / (r_bp * free.rigid)) for i in range(len(blocks)))
     forces, widths, peaks = [], [], []
     for i, bk in enumerate(blocks):
         sl = slice(o[i], o[i + 1])
@@ -791,7 +804,7 @@ def solve_position(geom: MeshGeometry, pin: BodyModel, gear: BodyModel, s_pairs_
         xi = bk[0].xi_m[act]
         widths.append(float(0.5 * (xi.max() - xi.min())) if xi.size else 0.0)
         peaks.append(float(sol.pressure_Pa[sl].max()))
-    return PositionResult(sol.rigid, tuple(forces), tuple(widths), tuple(peaks), sol.iterations, tuple(touch))
+    return PositionResult(sol.rigid, tuple(forces), tuple(widths), tuple(peaks), sol.iterations, tuple(touch), own)
 
 
 # --------------------------------------------------------------------------- public API
@@ -858,6 +871,10 @@ def fe_stiffness_table(geom: MeshGeometry, substrate: Material, coating: Coating
         results.append(res)
     t2 = time.perf_counter()
     table = table_from_pairs(geom, phase, k0, k1)
+    if pin.flank is not None:
+        own = [[r.own_stiffness_N_per_m[j] if j < len(r.own_stiffness_N_per_m) else 0.0 for r in results]
+               for j in range(2)]
+        table = with_own_stiffness(table, own[0], own[1])
     meta = _metadata(geom, substrate, coating, torque_pinion_Nm, settings, table, pin, gear, results,
                      {"total_wall_s": t2 - t0, "total_cpu_s": time.process_time() - c0, "bodies_s": t1 - t0,
                       "positions_s": t2 - t1, "per_position_s": (t2 - t1) / len(phase)},
@@ -932,4 +949,5 @@ def fe_refinement_uncertainty(table: pd.DataFrame, geom: MeshGeometry, substrate
     return {"per_position_N_per_m": [float(v) for v in np.abs(k - kf)],
             "statistics": {f"{key}_unc": float(abs(coarse_st[key] - fine_st[key])) for key in coarse_st},
             "refined": {"factor": float(factor), "settings": asdict(fine_settings), "mesh": fine_meta["mesh"],
-                        "timings": fine_meta["timings"], "k_mesh_N_per_m": [float(v) for v in kf]}}
+                        "timings": fine_meta["timings"], "k_mesh_N_per_m": [float(v) for v in kf],
+                        **{c: [float(v) for v in fine[c]] for c in OWN_COLUMNS if c in fine}}}
