@@ -56,6 +56,29 @@ cases:
   stiff:
     label: "E_c = 420 GPa"
     coating: {E_GPa: 420.0}
+  # Beyond the paper: the same pair as manufactured, with 0.2 mm tip roundings and 10 um of linear tip
+  # relief over the last 3 mm of the path on both gears, and each tooth pair's own contact, separation and
+  # friction (the per-pair mesh force, docs/model.md section 7): the excitation comes from the geometry.
+  modified_soft:
+    label: "modified, E_c = 105 GPa"
+    coating: {E_GPa: 105.0}
+    gear_pair: &modified_pair
+      modifications:
+        pinion: &modified_flank
+          tip_rounding_radius_mm: 0.2
+          tip_relief: {amount_um: 10.0, shape: linear, start: {length_mm: 3.0}}
+        gear: *modified_flank
+    dynamics: &per_pair {mesh_model: per_pair}
+  modified_uncoated:
+    label: "modified, E_c = E_s = 210 GPa"
+    coating: {E_GPa: 210.0}
+    gear_pair: *modified_pair
+    dynamics: *per_pair
+  modified_stiff:
+    label: "modified, E_c = 420 GPa"
+    coating: {E_GPa: 420.0}
+    gear_pair: *modified_pair
+    dynamics: *per_pair
   # A case of your own names only what differs from the parameters above, e.g. a 650 GPa
   # coating 30 um thick (uncomment, then `coatgear run hard_thin`):
   # hard_thin:

@@ -123,7 +123,7 @@ def test_a_failed_snakemake_run_exits_1_and_the_overlay_adds_only_the_derived_ca
 # --------------------------------------------------------------------------- check
 def test_check_accepts_the_paper_config(capsys):
     assert cli.main(["check", str(REPO / "config" / "config.yaml")]) == 0
-    assert "valid; 3 cases (soft, stiff, uncoated)" in capsys.readouterr().out
+    assert "valid; 6 cases (modified_soft, modified_stiff, modified_uncoated, soft, stiff, uncoated)" in capsys.readouterr().out
 
 
 def test_check_takes_the_configfile_as_every_command_does(tmp_path, capsys):
@@ -131,7 +131,7 @@ def test_check_takes_the_configfile_as_every_command_does(tmp_path, capsys):
     assert cli.main(["check", "--configfile", str(path)]) == 2
     assert capsys.readouterr().err.startswith(f"coatgear: {path}: cases.uncoated.coating.E_GPa")
     assert cli.main(["check", "--configfile", str(REPO / "config" / "config.yaml")]) == 0
-    assert "valid; 3 cases" in capsys.readouterr().out
+    assert "valid; 6 cases" in capsys.readouterr().out
     assert cli.main(["check", str(path), "--configfile", str(REPO / "config" / "config.yaml")]) == 2
     assert "two configurations given" in capsys.readouterr().err
 

@@ -19,10 +19,15 @@ def cfg():
 def test_paper_config_resolves_with_defaults(cfg):
     assert cfg["dynamics"]["mass_pinion_kg"] == 0.676  # filled from the schema
     plans = plan_cases(cfg)
-    assert sorted(plans) == ["soft", "stiff", "uncoated"]
+    assert sorted(plans) == ["modified_soft", "modified_stiff", "modified_uncoated", "soft", "stiff", "uncoated"]
     assert plans["soft"].resolved["coating"]["E_GPa"] == 105.0
     assert plans["soft"].resolved["operating"] == plans["stiff"].resolved["operating"]
-    assert len({p.dynamics_key for p in plans.values()}) == 3
+    assert len({p.dynamics_key for p in plans.values()}) == 6
+    # the pair as made: the paper's pair with tip roundings and relief, in the per-pair mesh model
+    made = plans["modified_stiff"].resolved
+    assert made["dynamics"]["mesh_model"] == "per_pair" and "mesh_model" not in plans["stiff"].resolved["dynamics"]
+    assert made["gear_pair"]["modifications"]["pinion"]["tip_rounding_radius_mm"] == 0.2
+    assert {k: v for k, v in made["gear_pair"].items() if k != "modifications"} == plans["stiff"].resolved["gear_pair"]
 
 
 def test_keys_ignore_names_and_irrelevant_parameters(cfg):

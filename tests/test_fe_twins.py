@@ -27,7 +27,8 @@ def plan(cfg):
 
 
 def test_each_member_of_the_coating_series_gets_an_fe_twin_that_differs_only_in_its_stiffness(plan):
-    series = plan.coating_series()["cases"]
+    series = plan.coating_series()["cases"] + [c for s in plan.further_series().values() for c in s["cases"]]
+    assert len(series) == 6  # the paper's three cases and the pair as made's three
     assert sorted(plan.fe_twins) == sorted(f"{c}{FE_TWIN_SUFFIX}" for c in series)
     for name, twin in plan.fe_twins.items():
         case = plan.cases[name.removesuffix(FE_TWIN_SUFFIX)]

@@ -95,7 +95,8 @@ def test_a_lubricated_model_is_planned_with_the_coating_factor_where_it_applies(
         friction = case.dynamics_params["dynamics"]["friction"]
         assert friction["model"] == model and friction["contact_modulus_GPa"] == pytest.approx(estar, rel=1e-15)
         # the factor only on the coated pairs: the uncoated case's block is the steel pair's
-        assert friction.get("coating_factor") == (None if name == "uncoated" else 0.7)
+        uncoated = case.resolved["coating"]["E_GPa"] == case.resolved["substrate"]["E_GPa"]
+        assert friction.get("coating_factor") == (None if uncoated else 0.7), name
     before = all_keys(plan_workflow(validate_config(copy.deepcopy(raw))))
     assert all(all_keys(plan)[n][1] != before[n][1] for n in plan.cases)  # a new physics: new dynamics keys
     assert all(all_keys(plan)[n][0] == before[n][0] for n in plan.cases)  # the same stiffness

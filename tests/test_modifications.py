@@ -218,7 +218,9 @@ def test_paper_cases_carry_no_modifications_and_a_modified_case_converts_to_SI()
     from coatgear.config.convert_modifications import pair_modifications
 
     base = _plan(lambda c: None)
-    assert all("modifications" not in p.resolved["gear_pair"] for p in base.cases.values())  # keys as before
+    paper = {n: p for n, p in base.cases.items() if not n.startswith("modified_")}  # the pair as made has them
+    assert sorted(paper) == ["soft", "stiff", "uncoated"]
+    assert all("modifications" not in p.resolved["gear_pair"] for p in paper.values())  # keys as before
     plans = _plan(lambda c: c["cases"]["soft"].update(gear_pair={"modifications": GOOD}))
     soft = plans.cases["soft"]
     assert soft.stiffness_key != base.cases["soft"].stiffness_key

@@ -61,17 +61,19 @@ def test_init_writes_a_project_that_checks_and_plans_the_papers_cases(tmp_path, 
         ["README.md", "config/README.md", "config/config.yaml"]
     config = (project / "config" / "config.yaml").read_text()
     assert config == (REPO / "config" / "config.yaml").read_text()
-    assert yaml.safe_load(config)["cases"].keys() == {"soft", "uncoated", "stiff"}
+    assert yaml.safe_load(config)["cases"].keys() == {"soft", "uncoated", "stiff", "modified_soft", "modified_uncoated",
+                                                      "modified_stiff"}
     readme = (project / "README.md").read_text()
     assert str(cli.packaged_snakefile()) in readme and "coatgear run soft" in readme
     monkeypatch.chdir(project)
     assert cli.main(["check"]) == 0
-    assert "3 cases (soft, stiff, uncoated)" in capsys.readouterr().out
+    assert "6 cases (modified_soft, modified_stiff, modified_uncoated, soft, stiff, uncoated)" in capsys.readouterr().out
     # the commented example case is a valid case once uncommented
     example = config.replace("  # hard_thin:", "  hard_thin:").replace("  #   ", "    ")
     (project / "config" / "config.yaml").write_text(example)
     assert cli.main(["check"]) == 0
-    assert "4 cases (hard_thin, soft, stiff, uncoated)" in capsys.readouterr().out
+    assert "7 cases (hard_thin, modified_soft, modified_stiff, modified_uncoated, soft, stiff, uncoated)" in \
+        capsys.readouterr().out
 
 
 def test_init_overwrites_nothing(tmp_path, capsys):

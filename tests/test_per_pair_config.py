@@ -33,9 +33,11 @@ def _per_pair(case, **dyn):
 def test_the_paper_cases_keep_their_keys():
     """Absent, or written as paper, the mesh model leaves the dynamics parameters (hence the keys) as they were."""
     base = _plan(lambda c: None)
-    assert all("mesh_model" not in p.dynamics_params["dynamics"] for p in base.cases.values())
+    paper = {n: p for n, p in base.cases.items() if not n.startswith("modified_")}  # the pair as made is per_pair
+    assert sorted(paper) == ["soft", "stiff", "uncoated"]
+    assert all("mesh_model" not in p.dynamics_params["dynamics"] for p in paper.values())
     explicit = _plan(lambda c: c["dynamics"].update(mesh_model="paper", per_pair_sine_ste=True))
-    for name, plan in base.cases.items():
+    for name, plan in paper.items():
         assert explicit.cases[name].dynamics_key == plan.dynamics_key
         assert explicit.cases[name].analysis_key == plan.analysis_key
     assert any("per_pair_sine_ste=true: applies only with dynamics.mesh_model=per_pair" in w for w in explicit.warnings)

@@ -60,7 +60,12 @@ def fe_twin_report_reference():
     from coatgear.config.plan import FE_TWIN_SUFFIX, coating_series
 
     name = PLAN.reference.name + FE_TWIN_SUFFIX
-    return {"name": name, "series": coating_series(FE_TWINS, name)}
+    further = {  # each further series' twins (the pair as made): its reference and cases
+        ref: {"reference": ref + FE_TWIN_SUFFIX, "cases": [c + FE_TWIN_SUFFIX for c in s["cases"]]}
+        for ref, s in PLAN.further_series().items()
+        if ref + FE_TWIN_SUFFIX in FE_TWINS
+    }
+    return {"name": name, "series": coating_series(FE_TWINS, name), "further_series": further}
 
 
 def fe_report_inputs():

@@ -1,6 +1,6 @@
 rule figures:
     input:
-        tables=[store_path(c, w) for c in CASES for w in ("stiffness", "steady", "poincare", "spectrum")],
+        tables=[store_path(c, w) for c in PAPER_GROUP for w in ("stiffness", "steady", "poincare", "spectrum")],
         summary="results/summary.parquet",
     output:
         case_figure_outputs(),
@@ -11,15 +11,46 @@ rule figures:
         "../envs/figures.yaml"
     threads: 1
     resources:
-        mem_mb=lambda wc: 1000 + 100 * len(CASES),
+        mem_mb=lambda wc: 1000 + 100 * len(PAPER_GROUP),
         disk_mb=100,
         runtime=15,
     params:
         code=source_hash("figures"),  # library code Snakemake cannot see
         cases=canonical(case_figure_inputs()),
         reference=PLAN.reference.name,
+        series=None,
     message:
-        "figures of {} cases".format(len(CASES))
+        "figures of {} cases".format(len(PAPER_GROUP))
+    script:
+        "../scripts/figures.py"
+
+
+rule series_figures:
+    input:
+        tables=lambda wc: [store_path(c, w) for c in FURTHER_SERIES[wc.series]["cases"]
+                           for w in ("stiffness", "steady", "poincare", "spectrum")],
+        summary="results/summary.parquet",
+    output:
+        series_figure_outputs(),
+    log:
+        "results/logs/series_figures_{series}.log",
+    wildcard_constraints:
+        series="|".join(FURTHER_SERIES) or "^$",
+    priority: 2
+    conda:
+        "../envs/figures.yaml"
+    threads: 1
+    resources:
+        mem_mb=lambda wc: 1000 + 100 * len(FURTHER_SERIES[wc.series]["cases"]),
+        disk_mb=100,
+        runtime=15,
+    params:
+        code=source_hash("figures"),
+        cases=lambda wc: canonical(case_figure_inputs(FURTHER_SERIES[wc.series]["cases"])),
+        reference=lambda wc: wc.series,
+        series=lambda wc: wc.series,
+    message:
+        "figures of coating series {wildcards.series}"
     script:
         "../scripts/figures.py"
 

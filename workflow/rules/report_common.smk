@@ -1,9 +1,25 @@
 # Helpers of report.smk: the case figures and the report's inputs.
-from coatgear.figures.catalog import CASE_FIGURES, FRICTION_PARAMETERS
+from coatgear.figures.catalog import CASE_FIGURES, FRICTION_PARAMETERS, SERIES_FIGURES, series_figure_stem
+
+PAPER_GROUP = PLAN.paper_group()  # the cases the paper's figures draw
+FURTHER_SERIES = PLAN.further_series()  # reference case -> its coating series (the pair as made)
 
 
 def case_figure_files():
-    return [f"results/figures/{f.stem}.{ext}" for f in CASE_FIGURES for ext in FIGURE_FORMATS]
+    return [f"results/figures/{f.stem}.{ext}" for f in CASE_FIGURES for ext in FIGURE_FORMATS] + [
+        f"results/figures/{series_figure_stem(r, f)}.{ext}"
+        for r in FURTHER_SERIES for f in SERIES_FIGURES for ext in FIGURE_FORMATS
+    ]
+
+
+def series_figure_outputs():
+    """The figures of one further coating series (wildcard ``series``: its reference case)."""
+    return [
+        report_figure(f"results/figures/series_{{series}}_{f.stem}.{ext}", "figures", f"series_{f.stem}",
+                      f.title.split(": ", 1)[1], "Figures", "Coating series")
+        for f in SERIES_FIGURES
+        for ext in FIGURE_FORMATS
+    ]
 
 
 def case_figure_outputs():
@@ -14,20 +30,23 @@ def case_figure_outputs():
     ]
 
 
-def case_figure_inputs():
+def case_figure_inputs(names=None):
     return {
         name: {
-            "label": p.label,
-            "ingested": p.ingested,
-            "stiffness_params": p.stiffness_params,
+            "label": CASES[name].label,
+            "ingested": CASES[name].ingested,
+            "stiffness_params": CASES[name].stiffness_params,
             **{w: store_path(name, w) for w in ("stiffness", "steady", "poincare", "spectrum")},
         }
-        for name, p in CASES.items()
+        for name in (PAPER_GROUP if names is None else names)
     }
 
 
 def report_figures():
     figs = [(f"results/figures/{f.stem}.png", f.title) for f in CASE_FIGURES]
+    for ref in FURTHER_SERIES:
+        figs += [(f"results/figures/{series_figure_stem(ref, f)}.png", f.title.format(series=ref))
+                 for f in SERIES_FIGURES]
     for specs in (SWEEPS.specs, SWEEPS.continuation):  # brute-force and continuation sweeps of `all`
         for name in sorted(specs):
             figs += [(f"results/figures/{stem}.png", title) for _, stem, title in sweep_figures(name, specs[name])]
@@ -41,6 +60,7 @@ def reference_inputs():
         "support_stiffness_N_per_m": dyn["support_stiffness_N_per_m"],
         "friction_coefficient": dyn["friction_coefficient"],
         "series": PLAN.coating_series(),
+        "further_series": {ref: s["cases"] for ref, s in FURTHER_SERIES.items()},
     }
 
 

@@ -720,6 +720,15 @@ class WorkflowPlan:
         """
         return coating_series(self.cases, self.config["reference_case"])
 
+    def further_series(self) -> dict:
+        """Coating series beside the paper's (:func:`further_series`): reference name -> series."""
+        return further_series(self.cases, self.config["reference_case"])
+
+    def paper_group(self) -> list[str]:
+        """The cases the paper's figures draw: every case but the members of a further series."""
+        members = {n for series in self.further_series().values() for n in series["cases"]}
+        return [n for n in self.cases if n not in members]
+
 
 def _without_modulus(resolved: dict) -> str:
     rest = {k: v for k, v in resolved.items() if k != "coating"}
@@ -747,12 +756,41 @@ def coating_series(cases: dict, reference: str) -> dict:
     return {"cases": [members[e] for e in order], "E_c_GPa": order, "left_out": left_out}
 
 
+def further_series(cases: dict, reference: str) -> dict:
+    """Coating series beside the paper's: each group of cases that differ from one another only in the
+    coating modulus, have a built-in stiffness, are not the reference case's group, and hold an uncoated
+    case (E_c = E_s) and at least one coated one. The shipped config has one, the pair as made
+    (``modified_*``: tip roundings, tip relief and the per-pair mesh force). Its uncoated case is its
+    reference: the coating's effect is judged against the same pair uncoated, never against the paper's.
+    Returns ``{reference: {"cases": [names by E_c], "E_c_GPa": [...]}}``, sorted by reference name."""
+    paper = _without_modulus(cases[reference].resolved)
+    groups: dict[str, list[str]] = {}
+    for name in sorted(cases):
+        p = cases[name]
+        if p.ingested or p.resolved["stiffness"]["model"] != "builtin":
+            continue
+        key = _without_modulus(p.resolved)
+        if key != paper:
+            groups.setdefault(key, []).append(name)
+    out = {}
+    for names in groups.values():
+        e_s = cases[names[0]].resolved["substrate"]["E_GPa"]
+        uncoated = [n for n in names if cases[n].resolved["coating"]["E_GPa"] == e_s]
+        if not uncoated:
+            continue
+        series = coating_series({n: cases[n] for n in names}, uncoated[0])
+        if len(series["cases"]) >= 2:
+            out[uncoated[0]] = {"cases": series["cases"], "E_c_GPa": series["E_c_GPa"]}
+    return dict(sorted(out.items()))
+
+
 #: Suffix of an FE twin's name: the case with ``stiffness.model: fe`` (:func:`plan_fe_twins`).
 FE_TWIN_SUFFIX = "@fe"
 
 
 def plan_fe_twins(cfg: dict, cases: dict, reference: str, base_dir: Path = Path(".")) -> dict[str, CasePlan]:
-    """The coating series again with the FE stiffness model: one twin per member, ``<name>@fe``.
+    """The coating series again with the FE stiffness model: one twin per member, ``<name>@fe``, of the paper's
+    series and of every further series (:func:`further_series`).
 
     Computed only by ``snakemake -j2 fe_validation``, so that the report can judge every claim under
     both stiffness models (report/claims.py :func:`~coatgear.report.claims.merge_model_verdicts`).
@@ -763,7 +801,9 @@ def plan_fe_twins(cfg: dict, cases: dict, reference: str, base_dir: Path = Path(
     """
     series = coating_series(cases, reference)["cases"]
     if len(series) < 2 or any(cases[n].resolved["stiffness"]["model"] == "fe" for n in series):
-        return {}
+        series = []
+    # and each further series (the pair as made): the comparison of the two stiffness models on real tips
+    series += [n for s in further_series(cases, reference).values() for n in s["cases"]]
     twins = {}
     for name in series:
         twin = f"{name}{FE_TWIN_SUFFIX}"

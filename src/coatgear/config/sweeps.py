@@ -180,3 +180,40 @@ def brute_force_defaults(name: str, spec: dict, props: dict, where: str = "sweep
                           f"limits.max_sweep_points={budget}; use a coarser {axis} or a narrower range, or raise "
                           f"the limit")
     return out
+
+
+#: The speeds of the two stiffness models' comparison on a further coating series (the pair as made),
+#: when the config has no brute-force sweep ``speed`` over the mesh frequency to take them from.
+SERIES_SPEED_SWEEP = {"parameter": "mesh_frequency_Hz", "start": 500.0, "step": 250.0, "stop": 10000.0,
+                      "span_mesh_periods": 200, "transient_mesh_periods": 120, "samples_per_mesh_period": 256,
+                      "rtol": 1e-6, "lyapunov": False, "lyapunov_periods": 100}
+
+
+def series_speed_points(plans: dict, cases: list[str], sweep: dict | None) -> dict:
+    """The speed points of the FE-against-built-in comparison on a further coating series
+    (:mod:`coatgear.stages.series_speeds`): the mesh frequencies of ``sweep`` (the config's brute-force
+    ``speed`` sweep, or :data:`SERIES_SPEED_SWEEP`), each case at each of them as a sweep point runs it
+    (``point_case``, the sweep's solver and analysis settings). Returns ``{"mesh_frequency_Hz": [...],
+    "cases": {case: [point, ...]}}``; a point is ``{"key", "dynamics", "settings"}``; the job pairs it with
+    each stiffness table itself."""
+    spec = dict(SERIES_SPEED_SWEEP)
+    if sweep is not None and sweep.get("parameter") == "mesh_frequency_Hz" and "parameter_y" not in sweep:
+        spec.update({k: sweep[k] for k in ("start", "step", "stop", "values", "span_mesh_periods",
+                                           "transient_mesh_periods", "samples_per_mesh_period", "rtol")
+                     if k in sweep})
+        if "values" in sweep:
+            spec.pop("start"), spec.pop("step"), spec.pop("stop")
+    spec["lyapunov"] = False  # the comparison reads amplitudes; no exponent
+    xs = sweep_values(spec)
+    settings = {k: spec[k] for k in SWEEP_ANALYSIS_KEYS}
+    out = {}
+    for case in cases:
+        points = []
+        for x in xs:
+            resolved = point_case(plans[case].resolved, plans[case].friction_source, [("mesh_frequency_Hz", x)], None)
+            resolved["solver"] = point_solver(resolved, spec)
+            dyn = dynamics_params_of(resolved, None)
+            points.append({"key": content_hash({"dynamics": dyn, "settings": settings}), "dynamics": dyn,
+                           "settings": settings})
+        out[case] = points
+    return {"mesh_frequency_Hz": xs, "cases": out}

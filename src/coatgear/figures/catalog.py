@@ -145,6 +145,20 @@ CASE_FIGURES = (
     CaseFigure("fig14_metrics_by_case", "Summary: vibration metrics across coating cases", _fig14),
 )
 
+#: The cross-case figures again for each further coating series (config/plan.py ``further_series``: the
+#: pair as made), with the differences from that series' own uncoated case. File stem
+#: ``series_{reference}_{stem}``; ``{series}`` in the title is the series' name (its reference case).
+SERIES_FIGURES = (
+    CaseFigure("delta_by_case", "Coating series {series}: DTE across its coating cases", _overlay("delta_m", r"DTE $\delta$")),
+    CaseFigure("mesh_force_by_case", "Coating series {series}: dynamic mesh force across its coating cases",
+               _overlay("W_N", "Mesh force $W$")),
+    CaseFigure("metrics_by_case", "Coating series {series}: vibration metrics across its coating cases", _fig14),
+)
+
+
+def series_figure_stem(reference: str, figure: CaseFigure) -> str:
+    return f"series_{reference}_{figure.stem}"
+
 
 @dataclass(frozen=True)
 class SweepFigureContext:

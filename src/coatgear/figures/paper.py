@@ -309,8 +309,16 @@ def short_case_label(label: str, width: int = 12) -> str:
 def short_case_labels(labels: Sequence[str], width: int = 12) -> list[str]:
     """Tick labels of several cases: the parts (", "-separated) all labels share are left out, so the
     ticks show what differs ('uncoated' and 'uncoated, 3000 rpm' -> 'uncoated', '3000 rpm');
-    then :func:`short_case_label`."""
-    parts = [[q.strip() for q in str(label).split(",")] for label in labels]
+    then :func:`short_case_label`. The typeset uncoated label 'uncoated (a, b)' counts as the parts
+    'uncoated', 'a', 'b' ('modified, 105 GPa' and 'uncoated (modified, 210 GPa)' -> '105 GPa', 'uncoated')."""
+    def split(label: str) -> list[str]:
+        m = re.fullmatch(r"uncoated \((.*)\)", label)
+        if m is None:
+            return [q.strip() for q in label.split(",")]
+        inner = [q.strip() for q in m.group(1).split(",")]
+        return ["uncoated"] + [q for q in inner if not _UNCOATED_LABEL.match(q)]  # E_c = E_s is 'uncoated'
+
+    parts = [split(str(label)) for label in labels]
     common = set(parts[0]).intersection(*parts[1:]) if len(parts) > 1 else set()
     out = []
     for label, ps in zip(labels, parts):

@@ -302,7 +302,8 @@ def render_report(claims: pd.DataFrame, figures: Sequence[tuple[str, bytes]],
                   summary: pd.DataFrame | None = None,
                   sweeps: Sequence[tuple[SweepSummary, Sequence[tuple[str, str]]]] = (),
                   run: Mapping | None = None, fe_section: str | None = None,
-                  stress_section: str | None = None, friction_section: str | None = None) -> str:
+                  stress_section: str | None = None, friction_section: str | None = None,
+                  series_section: str | None = None) -> str:
     """The report as one HTML string.
 
     ``claims``: output of :func:`.claims.paper_claims`; ``figures``: (title, PNG bytes) in
@@ -312,7 +313,8 @@ def render_report(claims: pd.DataFrame, figures: Sequence[tuple[str, bytes]],
     table (scalars) and JSON blocks (mappings and lists, e.g. the case keys and the
     resolved config; see :func:`provenance_info`); ``run``: the run-dependent details
     (:func:`run_html`), the only part that is not a function of the inputs; ``fe_section`` and
-    ``stress_section``, ``friction_section``: sections rendered by their own modules. Everything is HTML-escaped.
+    ``stress_section``, ``friction_section``, ``series_section`` (the coating on the pair as made,
+    report/series.py): sections rendered by their own modules. Everything is HTML-escaped.
     """
     missing = [c for c in CLAIM_COLUMNS if c not in claims.columns]
     if missing:
@@ -331,6 +333,8 @@ def render_report(claims: pd.DataFrame, figures: Sequence[tuple[str, bytes]],
     ]
     if summary is not None:
         parts += ['<h2 id="cases">Cases</h2>', cases_html(summary)]
+    if series_section:
+        parts.append(series_section)
     if sweeps:
         parts += ['<h2 id="sweeps">Sweeps</h2>', sweeps_html(sweeps)]
     if friction_section:  # modulus or friction (report/friction.py), only when a friction sweep was computed

@@ -38,7 +38,7 @@ def _row(summary: pd.DataFrame, case: str) -> pd.Series:
     return summary[summary["case"] == case].iloc[0]
 
 
-def _effect(summary: pd.DataFrame, case: str, reference: str, column: str) -> tuple[float, float]:
+def effect(summary: pd.DataFrame, case: str, reference: str, column: str) -> tuple[float, float]:
     """(change in %, its uncertainty in %) of ``column`` of ``case`` against ``reference``.
 
     With the values on the refined FE table (``<column>_refined``, stages/fe_twins.py) the FE mesh's
@@ -92,8 +92,8 @@ def model_effects(builtin: pd.DataFrame, builtin_series: Sequence[str], builtin_
             e = float(_row(builtin, case)["E_c_GPa"])
             if e == e_ref or e not in fe_by_modulus:
                 continue
-            b, ub = _effect(builtin, case, builtin_reference, column)
-            f, uf = _effect(fe, fe_by_modulus[e], fe_reference, column)
+            b, ub = effect(builtin, case, builtin_reference, column)
+            f, uf = effect(fe, fe_by_modulus[e], fe_reference, column)
             rows.append({"quantity": what, "column": column, "E_c_GPa": e, "builtin_effect_pct": b,
                          "builtin_effect_unc_pct": ub, "fe_effect_pct": f, "fe_effect_unc_pct": uf,
                          "difference_over_fe_effect": (b - f) / abs(f) if f else math.nan,
@@ -101,27 +101,39 @@ def model_effects(builtin: pd.DataFrame, builtin_series: Sequence[str], builtin_
     return pd.DataFrame(rows, columns=list(EFFECT_COLUMNS))
 
 
-def _effect_text(pct: float, unc: float) -> str:
+def effect_text(pct: float, unc: float) -> str:
     """A signed effect in % with its uncertainty, under the one digits rule."""
     text = format_uncertain(pct, unc if math.isfinite(unc) and unc > 0 else None)
     return f"{'+' if pct > 0 else ''}{text} %"
 
 
-def model_effects_html(effects: pd.DataFrame) -> str:
-    """The table of :func:`model_effects` with its reading, for the report's FE section."""
+def model_effects_html(effects: pd.DataFrame, series: str | None = None) -> str:
+    """The table of :func:`model_effects` with its reading, for the report's FE section: of the paper's
+    coating series, or of the further series whose reference case is ``series`` (the pair as made)."""
     from .html import _e
 
     body = []
     for r in effects.itertuples(index=False):
         ratio = "—" if not math.isfinite(r.difference_over_fe_effect) else f"{r.difference_over_fe_effect:+.2f}"
         body.append(f"<tr><td>{_e(r.quantity)}</td><td class=\"num\">{r.E_c_GPa:g}</td>"
-                    f"<td class=\"num\">{_e(_effect_text(r.builtin_effect_pct, r.builtin_effect_unc_pct))}</td>"
-                    f"<td class=\"num\">{_e(_effect_text(r.fe_effect_pct, r.fe_effect_unc_pct))}</td>"
+                    f"<td class=\"num\">{_e(effect_text(r.builtin_effect_pct, r.builtin_effect_unc_pct))}</td>"
+                    f"<td class=\"num\">{_e(effect_text(r.fe_effect_pct, r.fe_effect_unc_pct))}</td>"
                     f"<td class=\"num\">{_e(ratio)}</td><td>{_e(r.agreement)}</td></tr>")
     counts = effects["agreement"].value_counts()
     summary = ", ".join(f"{n} {v}" for v, n in counts.sort_index().items())
     head = "".join(f"<th>{h}</th>" for h in ("Quantity", "E<sub>c</sub> (GPa)", "Effect, built-in stiffness",
                                                "Effect, FE stiffness", "(built-in − FE) / |FE|", "Models"))
+    if series is not None:
+        return "\n".join([
+            f'<h3 id="model-dependence-{_e(series)}">The coating\'s effect on the pair as made (series '
+            f'<code>{_e(series)}</code>) under both stiffness models</h3>',
+            "<p>The series' cases again with the FE stiffness table of the flanks as made (tip roundings and "
+            "relief meshed; each pair's own stiffness, docs/fe.md §1), all else equal, in the per-pair mesh "
+            "model, at the paper's operating point. Resolution and criterion as above: the models agree when "
+            f"their effects differ by at most {AGREEMENT:g} of the FE effect, beyond {RESOLUTION_FACTOR:g}× the "
+            f"summed resolutions. Here: {_e(summary)}.</p>",
+            f'<div class="scroll"><table><thead><tr>{head}</tr></thead><tbody>', *body, "</tbody></table></div>",
+        ])
     return "\n".join([
         '<h3 id="model-dependence">The coating\'s effect on the vibration under both stiffness models</h3>',
         "<p>The paper's three cases again with the FE stiffness table (same pair, coating, load and dynamics), "

@@ -12,8 +12,10 @@ from .summary import iso_reference
 
 
 def run_case_figures(cases: str | Mapping, reference_case: str, summary_path: str | Path,
-                     out_dir: str | Path) -> list[Path]:
-    """Every figure of :data:`coatgear.figures.catalog.CASE_FIGURES` for the configured cases.
+                     out_dir: str | Path, series: str | None = None) -> list[Path]:
+    """Every figure of :data:`coatgear.figures.catalog.CASE_FIGURES` for the configured cases, or with
+    ``series`` (a further coating series' reference case) those of
+    :data:`~coatgear.figures.catalog.SERIES_FIGURES` for its cases (``series_{series}_{stem}``).
 
     ``cases[name]`` holds ``label``, ``ingested``, ``stiffness_params`` and the paths of its
     ``stiffness``, ``steady``, ``poincare`` and ``spectrum`` tables. The cases are drawn in
@@ -21,7 +23,8 @@ def run_case_figures(cases: str | Mapping, reference_case: str, summary_path: st
     :func:`coatgear.figures.style.case_label`; the cross-case figures draw their differences
     from the uncoated case (:func:`coatgear.figures.catalog.difference_reference`).
     """
-    from ..figures.catalog import CASE_FIGURES, CaseFigureInputs, difference_reference, order_cases
+    from ..figures.catalog import (CASE_FIGURES, SERIES_FIGURES, CaseFigureInputs, difference_reference, order_cases,
+                                   series_figure_stem)
     from ..figures.style import case_label
 
     cases = as_params(cases)
@@ -48,9 +51,10 @@ def run_case_figures(cases: str | Mapping, reference_case: str, summary_path: st
     logger.info(f"  cases in order: {', '.join(order)}; differences from {diff_ref!r}"
                 + ("" if uncoated else " (no case is uncoated: the configured reference_case)"))
     paths = []
-    for fig in CASE_FIGURES:
-        paths += fig.draw(inputs, str(Path(out_dir) / fig.stem))
-        logger.info(f"  {fig.stem}")
+    for fig in CASE_FIGURES if series is None else SERIES_FIGURES:
+        stem = fig.stem if series is None else series_figure_stem(series, fig)
+        paths += fig.draw(inputs, str(Path(out_dir) / stem))
+        logger.info(f"  {stem}")
     return paths
 
 

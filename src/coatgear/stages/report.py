@@ -106,6 +106,12 @@ def run_report(summary_path: str | Path, figures: Sequence[tuple[str, str]], swe
         tables = [Path(path), Path(path).with_name("poincare.parquet")]
         links = [(t.name, os.path.relpath(t, html_path.parent).replace(os.sep, "/")) for t in tables if t.exists()]
         sweeps.append((sweep_summary(name, points, labels, (sweep_references or {}).get(name)), links))
+    series_section = None
+    if ref.get("further_series"):
+        from ..report.series import series_effects, series_html
+
+        effects = series_effects(summary, {ref["name"]: ref["series"]["cases"], **ref["further_series"]})
+        series_section = series_html(effects, ref["name"], labels)
     fe_section = None
     if fe_comparison is not None:
         from ..report.html import fe_validation_html
@@ -118,6 +124,10 @@ def run_report(summary_path: str | Path, figures: Sequence[tuple[str, str]], swe
             effects = model_effects(summary, ref["series"]["cases"], ref["name"], fe_twins,
                                     fe_ref["series"]["cases"], fe_ref["name"])
             fe_section += "\n" + model_effects_html(effects)
+            for further, twins in fe_ref.get("further_series", {}).items():  # the pair as made
+                effects = model_effects(summary, ref["further_series"][further], further, fe_twins, twins["cases"],
+                                        twins["reference"])
+                fe_section += "\n" + model_effects_html(effects, series=further)
     stress_section = None
     if stresses:
         from ..report.stresses import stresses_html
@@ -158,5 +168,6 @@ def run_report(summary_path: str | Path, figures: Sequence[tuple[str, str]], swe
                                                    fr["case_mu"][fr["reference"]], figures=figs))
     text = render_report(claims, pngs, provenance_info(prov["case_keys"], prov["config"]), summary=summary,
                          sweeps=sweeps, run=run_details(html_path), fe_section=fe_section,
-                         stress_section=stress_section, friction_section="\n".join(friction_sections) or None)
+                         stress_section=stress_section, friction_section="\n".join(friction_sections) or None,
+                         series_section=series_section)
     return io.write_text(text, html_path)

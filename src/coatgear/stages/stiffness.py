@@ -48,7 +48,8 @@ def run_stiffness(spec: str | Mapping, key: str, out_path: str | Path, base_dir:
         meta["resolution_per_position"] = {"k_mesh_N_per_m_unc": fe["per_position_N_per_m"],
                                            "method": "|k_h - k_h/2|, settings.refined(2)", "refined": fe["refined"]}
     resolution = phase_resolution(params, table, base_dir, fe)
-    meta.update({"stage": "stiffness", "key": key, "params": params, "units": TABLE_UNITS, "resolution": resolution})
+    units = {c: u for c, u in TABLE_UNITS.items() if c in table.columns}  # the optional own columns where present
+    meta.update({"stage": "stiffness", "key": key, "params": params, "units": units, "resolution": resolution})
     st = mesh_stiffness_statistics(table)
     logger.info(f"  source: {meta['source']}, {len(table)} phases; k_mesh mean {st['k_mesh_mean_N_per_m']:.6g} "
                 f"± {resolution['k_mesh_mean_N_per_m_unc']:.2g} N/m, min {st['k_mesh_min_N_per_m']:.6g}, "
