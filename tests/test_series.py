@@ -68,3 +68,46 @@ def test_tick_labels_of_a_series_drop_what_its_labels_share():
     assert short_case_labels(paper) == ["105 GPa", "uncoated", "420 GPa"]
     speeds = [case_label(x) for x in ("E_c = E_s = 210 GPa", "E_c = E_s = 210 GPa, 3000 rpm")]
     assert short_case_labels(speeds) == ["uncoated", "3000 rpm"]
+
+
+def _branches(p2p_up, p2p_down, periodicity=None):
+    """Synthetic branches of one case and table: δ p2p per grid index up and down."""
+    from coatgear.stages.series_speeds import QUANTITIES
+
+    rows = []
+    for direction, values in (("up", p2p_up), ("down", p2p_down)):
+        for i, v in enumerate(values):
+            rows.append({"direction": direction, "index": i, "mesh_frequency_Hz": 500.0 * (i + 1),
+                         **{c: v for c, _ in QUANTITIES}, "settle_spread": 0.0,
+                         "periodicity": (periodicity or {}).get((direction, i), "period-1")})
+    return pd.DataFrame(rows)
+
+
+def test_speeds_away_from_the_folds_have_one_period_1_branch_there_and_at_both_neighbours():
+    from coatgear.stages.series_speeds import fold_free_indices, pick_evenly
+
+    up = [1.0, 1.0, 1.0, 2.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+    down = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]  # index 3: the sweeps disagree (a jump)
+    b = pd.concat([_branches(up, down).assign(case="a", table="fe"),
+                   _branches(down, down, {("up", 6): "period-2"}).assign(case="b", table="builtin")])
+    # 3 has two branches, 6 is period-2 on one sweep: they and their neighbours are out; the ends never count
+    assert fold_free_indices(b) == [1]
+    assert pick_evenly(list(range(1, 38)), 10) == [1, 5, 9, 13, 17, 21, 25, 29, 33, 37]
+    assert pick_evenly([1, 2], 10) == [1, 2]
+
+
+def test_speed_effects_add_the_fe_mesh_change_to_the_fe_resolution():
+    from coatgear.stages.series_speeds import speed_effects
+
+    parts = []
+    for case, scale in (("ref", 1.0), ("hard", 1.02)):
+        for table, extra in (("builtin", 1.0), ("fe", 1.0), ("fe_refined", 1.01)):
+            v = [scale * (extra if case == "hard" else 1.0)] * 3
+            parts.append(_branches(v, v).assign(case=case, table=table))
+    effects = speed_effects(pd.concat(parts), "ref", {"ref": 210.0, "hard": 420.0}, [1], rtol=1e-6)
+    row = effects[effects["column"] == "delta_m_p2p"].iloc[0]
+    assert row["builtin_effect_pct"] == pytest.approx(2.0) and row["fe_effect_pct"] == pytest.approx(2.0)
+    # + |E_h − E_h/2|: the refined FE effect is 1.02 · 1.01 − 1 = 3.02 %
+    assert row["fe_effect_unc_pct"] == pytest.approx(100 * (1e-6 * 2.02) + 1.02, rel=1e-6)
+    assert row["agreement"] == "FE effect not resolved"  # equal effects, but 3 × 1.02 % of FE mesh change exceeds it
+    assert row["mesh_frequency_Hz"] == 1000.0

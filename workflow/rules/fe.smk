@@ -78,6 +78,61 @@ rule fe_twin_summary:
         "../scripts/fe_twin_summary.py"
 
 
+rule series_branches:
+    # One case of a further series (the pair as made) swept up and down on its built-in, FE and refined FE
+    # tables (stages/series_speeds.py).
+    input:
+        builtin=lambda wc: SERIES_SPEEDS[wc.series]["cases"][wc.case]["tables"]["builtin"],
+        fe=lambda wc: SERIES_SPEEDS[wc.series]["cases"][wc.case]["tables"]["fe"],
+    output:
+        "results/fe_validation/series_{series}/{case}_branches.parquet",
+    log:
+        "results/logs/fe_validation/series_{series}_{case}.log",
+    wildcard_constraints:
+        series="|".join(SERIES_SPEEDS) or "^$",
+    conda:
+        "../envs/compute.yaml"
+    threads: 1
+    resources:
+        mem_mb=1500,
+        disk_mb=50,
+        runtime=30,
+    params:
+        code=source_hash("series_speeds"),
+        spec=lambda wc: canonical(SERIES_SPEEDS[wc.series]["cases"][wc.case]),
+    message:
+        "FE validation: the pair as made ({wildcards.series}), {wildcards.case} across speed"
+    script:
+        "../scripts/series_branches.py"
+
+
+rule series_speeds:
+    input:
+        lambda wc: [f"results/fe_validation/series_{wc.series}/{c}_branches.parquet"
+                    for c in SERIES_SPEEDS[wc.series]["cases"]],
+    output:
+        speeds="results/fe_validation/series_{series}_speeds.parquet",
+        branches="results/fe_validation/series_{series}_branches.parquet",
+    log:
+        "results/logs/fe_validation/series_{series}_speeds.log",
+    wildcard_constraints:
+        series="|".join(SERIES_SPEEDS) or "^$",
+    conda:
+        "../envs/compute.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        disk_mb=50,
+        runtime=10,
+    params:
+        code=source_hash("series_speeds"),
+        spec=lambda wc: canonical({k: v for k, v in SERIES_SPEEDS[wc.series].items() if k != "cases"}),
+    message:
+        "FE validation: the pair as made ({wildcards.series}), the coating's effect across speed"
+    script:
+        "../scripts/series_speeds.py"
+
+
 rule fe_validation_figures:
     input:
         **FE_GATHERED,

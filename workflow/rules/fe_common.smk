@@ -5,7 +5,7 @@
 # then a gather job and the figure. The report shows the validation only with these files as its
 # inputs (see fe_report_inputs), so it can never show FE numbers of other code or config.
 from coatgear.config.keys import stage_key
-from coatgear.config.plan import check_fe_twins
+from coatgear.config.plan import FE_TWIN_SUFFIX, check_fe_twins
 from coatgear.stages.fe_validation import check_fe_validation, fe_validation_parts, twin_tables
 from coatgear.figures.catalog import FE_VALIDATION_FIGURES
 
@@ -24,6 +24,38 @@ if FE_REQUESTED or FE_SECTION["report"]:  # plan-time check, only when the FE va
         sys.stderr.write("coatgear: invalid configuration:\n  " + "\n  ".join(_fe_problems) + "\n")
         sys.exit(1)
 FE_GATHERED = {w: f"results/fe_validation/{w}.parquet" for w in ("comparison", "tvms", "builtin_curves")}
+
+
+def _series_speeds():
+    """Each further series with FE twins (the pair as made): its speed comparison's spec
+    (stages/series_speeds.py; the speeds of the config's brute-force sweep ``speed``)."""
+    from coatgear.config.sweeps import series_speed_points
+
+    out = {}
+    for ref, series in PLAN.further_series().items():
+        cases = series["cases"]
+        if not all(c + FE_TWIN_SUFFIX in FE_TWINS for c in cases):
+            continue
+        pts = series_speed_points(CASES, cases, PLAN.config.get("sweeps", {}).get("speed"))
+        out[ref] = {
+            "reference": ref,
+            "moduli": {c: CASES[c].resolved["coating"]["E_GPa"] for c in cases},
+            "mesh_frequency_Hz": pts["mesh_frequency_Hz"],
+            "rtol": pts["cases"][cases[0]][0]["dynamics"]["solver"]["rtol"],
+            "cases": {
+                c: {
+                    "case": c,
+                    "points": pts["cases"][c],
+                    "mesh_frequency_Hz": pts["mesh_frequency_Hz"],
+                    "tables": {"builtin": store_path(c, "stiffness"), "fe": store_path(c + FE_TWIN_SUFFIX, "stiffness")},
+                }
+                for c in cases
+            },
+        }
+    return out
+
+
+SERIES_SPEEDS = _series_speeds()
 FE_TWIN_SUMMARY = "results/fe_validation/summary.parquet" if FE_TWINS else None
 FE_FIGURES = [f"results/figures/{f.stem}.{ext}" for f in FE_VALIDATION_FIGURES for ext in FIGURE_FORMATS]
 
@@ -37,8 +69,13 @@ def fe_part_twin_tables(key):
     return [f"results/store/stiffness/{e['stiffness_key']}.parquet" for e in FE_PARTS[key].get("twin_tables", ())]
 
 
+def series_speed_files(ref):
+    return {w: f"results/fe_validation/series_{ref}_{w}.parquet" for w in ("speeds", "branches")}
+
+
 def fe_validation_outputs():
-    return list(FE_GATHERED.values()) + FE_FIGURES + ([FE_TWIN_SUMMARY] if FE_TWINS else [])
+    return (list(FE_GATHERED.values()) + FE_FIGURES + ([FE_TWIN_SUMMARY] if FE_TWINS else [])
+            + [f for ref in SERIES_SPEEDS for f in series_speed_files(ref).values()])
 
 
 def fe_twin_inputs():
@@ -74,11 +111,12 @@ def fe_report_inputs():
     by an earlier `snakemake -j2 fe_validation`); else nothing."""
     have = all(os.path.exists(fe_part_file(k, "stats")) for k in FE_PARTS) and all(
         os.path.exists(store_path(t, "metrics")) for t in FE_TWINS
-    )
+    ) and all(os.path.exists(series_speed_files(ref)["speeds"]) for ref in SERIES_SPEEDS)
     if not (FE_SECTION["report"] or FE_REQUESTED or have):
         return {}
     return {
         "fe_comparison": FE_GATHERED["comparison"],
         "fe_figures": [f"results/figures/{f.stem}.png" for f in FE_VALIDATION_FIGURES],
         **({"fe_summary": FE_TWIN_SUMMARY} if FE_TWINS else {}),
+        **({"series_speeds": [series_speed_files(ref)["speeds"] for ref in SERIES_SPEEDS]} if SERIES_SPEEDS else {}),
     }

@@ -131,7 +131,9 @@ def model_effects_html(effects: pd.DataFrame, series: str | None = None) -> str:
             "relief meshed; each pair's own stiffness, docs/fe.md §1), all else equal, in the per-pair mesh "
             "model, at the paper's operating point. Resolution and criterion as above: the models agree when "
             f"their effects differ by at most {AGREEMENT:g} of the FE effect, beyond {RESOLUTION_FACTOR:g}× the "
-            f"summed resolutions. Here: {_e(summary)}.</p>",
+            f"summed resolutions. Here: {_e(summary)}. The stiffness rows set the built-in table (the sharp "
+            "pair's: the per-pair model adds the separations) beside the FE table of the flanks as made, whose "
+            "k_mesh holds the relief; their peak-to-peak values are different quantities.</p>",
             f'<div class="scroll"><table><thead><tr>{head}</tr></thead><tbody>', *body, "</tbody></table></div>",
         ])
     return "\n".join([
@@ -146,5 +148,40 @@ def model_effects_html(effects: pd.DataFrame, series: str | None = None) -> str:
         f"Here: {_e(summary)}. An FE effect is not resolved when it moves by more than a third of itself "
         "under the 2× refinement; on a sharp-tipped pair the singular contact at the tip corner does that "
         "(docs/fe.md §4 and §5.4).</p>",
+        f'<div class="scroll"><table><thead><tr>{head}</tr></thead><tbody>', *body, "</tbody></table></div>",
+    ])
+
+
+def speed_effects_html(effects: pd.DataFrame, series: str, fold_free_Hz: Sequence[float]) -> str:
+    """The comparison across speed of a further series (stages/series_speeds.py): counts per quantity and
+    modulus, then every row."""
+    from .html import _e
+
+    lines = []
+    for (what, e), g in effects.groupby(["quantity", "E_c_GPa"], sort=False):
+        counts = g["agreement"].value_counts().sort_index()
+        lines.append(f"<li>{_e(what)}, {e:g} GPa: " + _e(", ".join(f"{n} {v}" for v, n in counts.items())) + "</li>")
+    body = []
+    for r in effects.itertuples(index=False):
+        ratio = "—" if not math.isfinite(r.difference_over_fe_effect) else f"{r.difference_over_fe_effect:+.2f}"
+        body.append(f"<tr><td class=\"num\">{r.mesh_frequency_Hz:g}</td><td>{_e(r.quantity)}</td>"
+                    f"<td class=\"num\">{r.E_c_GPa:g}</td>"
+                    f"<td class=\"num\">{_e(effect_text(r.builtin_effect_pct, r.builtin_effect_unc_pct))}</td>"
+                    f"<td class=\"num\">{_e(effect_text(r.fe_effect_pct, r.fe_effect_unc_pct))}</td>"
+                    f"<td class=\"num\">{_e(ratio)}</td><td>{_e(r.agreement)}</td></tr>")
+    head = "".join(f"<th>{h}</th>" for h in ("Mesh frequency (Hz)", "Quantity", "E<sub>c</sub> (GPa)",
+                                               "Effect, built-in", "Effect, FE", "(built-in − FE) / |FE|", "Models"))
+    speeds = sorted(set(effects["mesh_frequency_Hz"]))
+    return "\n".join([
+        f'<h3 id="model-dependence-speed-{_e(series)}">… and across speed</h3>',
+        f"<p>Every case of series <code>{_e(series)}</code> swept up and down the speed sweep's mesh frequencies "
+        "on the built-in, the FE and the 2× refined FE table, each point from the previous one's final state. "
+        f"{len(fold_free_Hz)} speeds are away from the folds (one period-1 branch there and at both neighbours, "
+        "for every case and table); the effects are compared at "
+        f"{len(speeds)} of them, evenly spread: {_e(', '.join(f'{f:g}' for f in speeds))} Hz. A point's "
+        "resolution is rtol plus its distance from settled; the FE effect adds its change under refinement. "
+        f"Criterion as above ({AGREEMENT:g} of the FE effect beyond {RESOLUTION_FACTOR:g}× the summed "
+        "resolutions).</p>",
+        "<ul>", *lines, "</ul>",
         f'<div class="scroll"><table><thead><tr>{head}</tr></thead><tbody>', *body, "</tbody></table></div>",
     ])

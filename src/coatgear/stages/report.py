@@ -55,7 +55,8 @@ def run_report(summary_path: str | Path, figures: Sequence[tuple[str, str]], swe
                claims_path: str | Path, fe_comparison: str | Path | None = None,
                fe_figures: Sequence[tuple[str, str]] = (), sweep_references: Mapping[str, str] | None = None,
                stresses: str | Mapping | None = None, friction: str | Mapping | None = None,
-               fe_summary: str | Path | None = None, fe_reference: str | Mapping | None = None) -> Path:
+               fe_summary: str | Path | None = None, fe_reference: str | Mapping | None = None,
+               series_speeds: Sequence[str | Path] = ()) -> Path:
     """Judge the paper's claims on the summary; write them (Parquet) and the report (HTML).
 
     ``figures``: (PNG path, title) in the order shown; ``sweep_points``: sweep name ->
@@ -75,7 +76,8 @@ def run_report(summary_path: str | Path, figures: Sequence[tuple[str, str]], swe
     summary (the coating series on FE stiffness, stages/fe_twins.py) and ``fe_reference`` its
     reference case ``name`` and ``series``, or None: with them every claim is judged under both
     stiffness models (:func:`coatgear.report.claims.merge_model_verdicts`) and the FE section
-    compares the coating's effect under the two (:mod:`coatgear.report.models`).
+    compares the coating's effect under the two (:mod:`coatgear.report.models`). ``series_speeds``: each
+    further series' comparison of the two across speed (stages/series_speeds.py), shown in the FE section.
     """
     from ..report.claims import claims_from_summary
     from ..report.html import provenance_info, render_report
@@ -128,6 +130,11 @@ def run_report(summary_path: str | Path, figures: Sequence[tuple[str, str]], swe
                 effects = model_effects(summary, ref["further_series"][further], further, fe_twins, twins["cases"],
                                         twins["reference"])
                 fe_section += "\n" + model_effects_html(effects, series=further)
+        for path in series_speeds:
+            from ..report.models import speed_effects_html
+
+            table, meta = io.read_table(path)
+            fe_section += "\n" + speed_effects_html(table, meta["reference"], meta["fold_free_mesh_frequency_Hz"])
     stress_section = None
     if stresses:
         from ..report.stresses import stresses_html

@@ -120,28 +120,37 @@ def speed_effects(branches: pd.DataFrame, reference: str, moduli: Mapping[str, f
     return pd.DataFrame(rows, columns=list(EFFECT_COLUMNS))
 
 
-def run_series_speeds(spec: str | Mapping, effects_path: str | Path, branches_path: str | Path) -> Path:
-    """Sweep every case of one further series on its three tables, pick the speeds away from the folds,
-    and write the effects there (``effects_path``) and every run (``branches_path``).
+def run_series_branches(spec: str | Mapping, out_path: str | Path) -> Path:
+    """One case of a further series swept up and down on its three tables (one job per case).
 
-    ``spec``: ``reference`` (the series' uncoated case), ``moduli`` (case -> E_c in GPa), ``points``
-    (:func:`coatgear.config.sweeps.series_speed_points`), ``rtol``, and ``tables``: case ->
-    ``{"builtin": path, "fe": path}`` (the FE path an FE twin's stiffness table, with its refined values)."""
+    ``spec``: ``case``, ``points`` (the case's, :func:`coatgear.config.sweeps.series_speed_points`),
+    ``mesh_frequency_Hz``, and ``tables``: ``{"builtin": path, "fe": path}`` (the FE path an FE twin's
+    stiffness table, with its refined values)."""
     from .fe_twins import refined_table
 
     spec = as_params(spec)
-    speeds = spec["points"]["mesh_frequency_Hz"]
+    fe, fe_meta = io.read_table(spec["tables"]["fe"])
+    tables = {"builtin": io.read_table(spec["tables"]["builtin"])[0], "fe": fe, "fe_refined": refined_table(fe, fe_meta)}
     parts = []
-    for case in spec["moduli"]:
-        fe, fe_meta = io.read_table(spec["tables"][case]["fe"])
-        tables = {"builtin": io.read_table(spec["tables"][case]["builtin"])[0], "fe": fe,
-                  "fe_refined": refined_table(fe, fe_meta)}
-        for name in TABLES:
-            b = sweep_branches(tables[name], spec["points"]["cases"][case], speeds)
-            parts.append(b.assign(case=case, table=name))
-            logger.info(f"  {case}, {name} table: {len(b)} runs, δ p2p {b['delta_m_p2p'].min():.4g}–"
-                        f"{b['delta_m_p2p'].max():.4g} m")
-    branches = pd.concat(parts, ignore_index=True)
+    for name in TABLES:
+        b = sweep_branches(tables[name], spec["points"], spec["mesh_frequency_Hz"])
+        parts.append(b.assign(case=spec["case"], table=name))
+        logger.info(f"  {spec['case']}, {name} table: {len(b)} runs, δ p2p {b['delta_m_p2p'].min():.4g}–"
+                    f"{b['delta_m_p2p'].max():.4g} m")
+    return io.write_table(pd.concat(parts, ignore_index=True), out_path,
+                          {"stage": "series_branches", "case": spec["case"], "coatgear_version": __version__})
+
+
+def run_series_speeds(spec: str | Mapping, branch_paths: list, effects_path: str | Path,
+                      branches_path: str | Path) -> Path:
+    """Pick the speeds away from the folds from the series' branches (:func:`run_series_branches`, one file
+    per case) and write the effects there (``effects_path``) and every run (``branches_path``).
+
+    ``spec``: ``reference`` (the series' uncoated case), ``moduli`` (case -> E_c in GPa), ``mesh_frequency_Hz``
+    and ``rtol``."""
+    spec = as_params(spec)
+    speeds = spec["mesh_frequency_Hz"]
+    branches = pd.concat([io.read_table(p)[0] for p in branch_paths], ignore_index=True)
     free = fold_free_indices(branches)
     picks = pick_evenly(free)
     logger.info(f"  {len(free)} of {len(speeds)} speeds away from the folds; compared at "
@@ -150,6 +159,7 @@ def run_series_speeds(spec: str | Mapping, effects_path: str | Path, branches_pa
     counts = effects["agreement"].value_counts().sort_index()
     logger.info("  models: " + ", ".join(f"{v} {n}" for v, n in counts.items()))
     meta = {"stage": "series_speeds", "reference": spec["reference"], "coatgear_version": __version__,
-            "fold_free_mesh_frequency_Hz": [float(speeds[i]) for i in free], "hysteresis_tol": HYSTERESIS_TOL}
+            "fold_free_mesh_frequency_Hz": [float(speeds[i]) for i in free], "hysteresis_tol": HYSTERESIS_TOL,
+            "n_speeds": N_SPEEDS}
     io.write_table(branches, branches_path, meta)
     return io.write_table(effects, effects_path, meta)
