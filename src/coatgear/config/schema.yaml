@@ -227,7 +227,7 @@ properties:
       thicknesses_um: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 500}, default: [5.0, 15.0, 55.0, 150.0], description: "coating thicknesses of the thickness sweep, um"}
       thickness_moduli_GPa: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 2000}, minItems: 1, default: [105.0, 420.0], description: "coating moduli of the thickness sweep, GPa"}
       report: {type: boolean, default: false, description: "true: `all` computes the FE validation and the report shows it; false: the report shows it only when the FE tables of the current code and config exist (built by `snakemake -j2 fe_validation`)"}
-  reference_case: {type: string, default: uncoated, description: "the case of the paper's Figs. 7, 9, 11 (E_c = E_s)"}
+  reference_case: {type: string, default: uncoated, description: "the case of the paper's Figs. 7, 9, 11 (E_c = E_s); the paper's claims are judged on the cases that differ from it only in E_c. Cases that differ from it in more but from one another only in E_c, with an uncoated member, form a further coating series (the shipped modified_* cases: the pair as made): that member is their reference, they get figures of their own (figures/series_<reference>_*), a report section and FE twins, and the paper's figures leave them out"}
   cases:
     type: object
     description: "Named coating cases: each overrides sections of the base (coating, operating, dynamics, solver, stiffness, stiffness_table, analysis)."
