@@ -12,6 +12,9 @@ rule warm_numba:
         mem_mb=1000,
         disk_mb=100,  # the compiled kernels in .cache/numba (under 1 MB)
         runtime=15,
+    params:
+        # a planned per-pair case: its kernels too (a change reruns the warm-up, not the cases)
+        per_pair=any(p.resolved["dynamics"].get("mesh_model") == "per_pair" for p in CASES.values()),
     message:
         "compiling the numba kernels (or loading them from the cache)"
     script:

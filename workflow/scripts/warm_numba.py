@@ -2,4 +2,4 @@
 from coatgear.stages.jobserver import script_job
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
-script_job(sm.log[0], "coatgear.stages.dynamics:warm_numba", title="numba warm-up")
+script_job(sm.log[0], "coatgear.stages.dynamics:warm_numba", sm.params.per_pair, title="numba warm-up")

@@ -56,21 +56,39 @@ def _warm_up_system():
     return geom, table_from_pair_curve(geom, s, np.full_like(s, 2e8), 64)
 
 
-def warm_orbit_kernel() -> None:
-    """Compile (or load) the variational kernel of the orbit shooting (used by every case analysis)."""
+def _warm_up_models(per_pair: bool):
+    """The mesh models to compile: the paper's, and with ``per_pair`` the per-pair model on a rounded and
+    relieved pair (its kernels are other specialisations, each about 30 CPU-s cold)."""
+    from ..dynamics import DynamicsParams
+    from ..tooth_modifications import FlankModifications, PairModifications, ProfileRelief, ProfileStart, TipRounding
+
+    models = [DynamicsParams()]
+    if per_pair:
+        flank = FlankModifications(tip_edge=TipRounding(0.2e-3),
+                                   tip_relief=ProfileRelief(10e-6, ProfileStart("length", 3e-3), "linear"))
+        models.append(DynamicsParams(mesh_model="per_pair", modifications=PairModifications(flank, flank)))
+    return models
+
+
+def warm_orbit_kernel(per_pair: bool = False) -> None:
+    """Compile (or load) the variational kernel of the orbit shooting (used by every case analysis); with
+    ``per_pair`` the per-pair model's too."""
     import numpy as np
 
-    from ..dynamics import DynamicsParams, SolverSettings
+    from ..dynamics import SolverSettings
     from ..dynamics import orbits as ob
     from ..dynamics.params import pack
 
     geom, table = _warm_up_system()
-    p, curve = pack(geom, DynamicsParams(), SolverSettings(), table)
-    ob.flow(p, curve, np.zeros(10), 1, variational=True)
+    for params in _warm_up_models(per_pair):
+        p, curve = pack(geom, params, SolverSettings(), table)
+        ob.flow(p, curve, np.zeros(10), 1, variational=True)
 
 
-def warm_numba() -> None:
-    """Compile (or load from cache) every kernel once, before jobs fan out.
+def warm_numba(per_pair: bool = False) -> None:
+    """Compile (or load from cache) every kernel once, before jobs fan out; with ``per_pair`` (a planned case
+    has ``dynamics.mesh_model: per_pair``) the per-pair model's kernels too, so that its jobs, which run two
+    at a time, do not each compile them.
 
     The variational kernel of the orbit shooting (:func:`warm_orbit_kernel`) compiles
     in a second process meanwhile: cold, each takes about 10 s of one core, so on two
@@ -82,11 +100,12 @@ def warm_numba() -> None:
     """
     from ..dynamics import SolverSettings, simulate
 
-    orbit = _start_orbit_warm_up()
+    orbit = _start_orbit_warm_up(per_pair)
     try:
         geom, table = _warm_up_system()
-        simulate(table, geom, solver=SolverSettings(span_mesh_periods=4, samples_per_mesh_period=16),
-                 case="warm-up")
+        for params in _warm_up_models(per_pair):
+            simulate(table, geom, params, solver=SolverSettings(span_mesh_periods=4, samples_per_mesh_period=16),
+                     case="warm-up")
     finally:
         code, err = orbit()
     if code != 0:
@@ -94,7 +113,7 @@ def warm_numba() -> None:
     logger.info("  kernels compiled or loaded from the numba cache (the orbit kernel in a second process)")
 
 
-def _start_orbit_warm_up():
+def _start_orbit_warm_up(per_pair: bool = False):
     """Start :func:`warm_orbit_kernel` in a second process; a function that waits for it: (exit status, stderr)."""
     import os
     import subprocess
@@ -111,7 +130,7 @@ def _start_orbit_warm_up():
             code = 0
             try:
                 os.close(read_fd)
-                warm_orbit_kernel()
+                warm_orbit_kernel(per_pair)
             except BaseException:
                 code = 1
                 try:
@@ -131,7 +150,7 @@ def _start_orbit_warm_up():
         return wait
     # os._exit: the compiled code is in the cache; the interpreter's teardown would add 0.3 CPU-s
     proc = subprocess.Popen([sys.executable, "-c", "from coatgear.stages.dynamics import warm_orbit_kernel; "
-                             "warm_orbit_kernel(); import os; os._exit(0)"],
+                             f"warm_orbit_kernel({bool(per_pair)}); import os; os._exit(0)"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
     def wait_proc():
