@@ -718,7 +718,11 @@ class WorkflowPlan:
         same modulus the reference, or else the first by name, is kept). Returns
         ``{"cases": [names by E_c], "E_c_GPa": [...], "left_out": {name: reason}}``.
         """
-        return coating_series(self.cases, self.config["reference_case"])
+        series = coating_series(self.cases, self.config["reference_case"])
+        # a further series' members are judged in their own series: no note that they are left out of this one
+        further = {n for s in self.further_series().values() for n in s["cases"]}
+        series["left_out"] = {n: why for n, why in series["left_out"].items() if n not in further}
+        return series
 
     def further_series(self) -> dict:
         """Coating series beside the paper's (:func:`further_series`): reference name -> series."""

@@ -62,7 +62,7 @@ def run_case_stresses(spec: str | Mapping, steady_path: str | Path | None, out_p
     from .ltca import _inputs
 
     spec = as_params(spec)
-    geom, substrate, coating, _, settings = _inputs(spec)
+    geom, substrate, coating, modifications, settings = _inputs(spec)
     steady = None
     if steady_path is not None:
         import pyarrow.parquet as pq
@@ -71,7 +71,8 @@ def run_case_stresses(spec: str | Mapping, steady_path: str | Path | None, out_p
         steady = pq.read_table(steady_path, columns=["mesh_phase", "W_N"]).to_pandas()
     t0 = time.perf_counter()
     table, meta = case_flank_stresses(geom, substrate, coating, spec["torque_pinion_Nm"], spec["friction_coefficient"],
-                                      settings, n_phase=spec.get("n_phase_stress", STRESS_N_PHASE), steady=steady)
+                                      settings, n_phase=spec.get("n_phase_stress", STRESS_N_PHASE), steady=steady,
+                                      modifications=modifications)
     strength = spec.get("strength_Pa")
     for gear, d in meta["summary"].items():
         for which in ("static", "dynamic"):
@@ -209,7 +210,7 @@ def run_sweep_stresses(spec: str | Mapping, points_path: str | Path, stiffness_p
         case_table = None
         results = [None] * len(sel)
         for gspec, stiff, members in groups.values():
-            geom, substrate, coating, _, settings = _inputs(gspec)
+            geom, substrate, coating, modifications, settings = _inputs(gspec)
             if stiff is None:
                 case_table = io.read_table(stiffness_paths[case])[0] if case_table is None else case_table
                 table = case_table
@@ -226,7 +227,8 @@ def run_sweep_stresses(spec: str | Mapping, points_path: str | Path, stiffness_p
                                                   [r[c] for c in finals], settings.n_phase, pair_curve=curve))
             static, dynamic = sweep_flank_peaks(geom, substrate, coating, gspec["torque_pinion_Nm"],
                                                 gspec["friction_coefficient"], forces, settings,
-                                                n_phase=gspec.get("n_phase_stress", STRESS_N_PHASE))
+                                                n_phase=gspec.get("n_phase_stress", STRESS_N_PHASE),
+                                                modifications=modifications)
             W0 = gspec["torque_pinion_Nm"] / geom.base_radius_pinion_m
             for i, dyn, W in zip(members, dynamic, forces):
                 results[i] = (static, dyn, float(np.max(W) / W0), gspec.get("strength_Pa"))

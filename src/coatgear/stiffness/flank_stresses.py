@@ -218,16 +218,19 @@ def flank_peaks_table(geom, bodies, mu, face_width_m, s_m, force_N, R_p_m, R_g_m
 
 
 class _MeshRows:
-    """The loaded pairs of one case at the kept LTCA phases: positions, curvatures, load shares (static W0)."""
+    """The loaded pairs of one case at the kept LTCA phases: positions, curvatures, load shares (static W0), on
+    the flanks as made (``modifications``: a relieved pair carries less, a rounded tip touches off the path)."""
 
-    def __init__(self, geom, substrate, coating, torque_pinion_Nm, settings=None, n_phase=40):
+    def __init__(self, geom, substrate, coating, torque_pinion_Nm, settings=None, n_phase=40, modifications=None):
+        from ..tooth_modifications import PairModifications
         from .builtin import BuiltinStiffnessSettings, _build_model
         from .ltca import PAIR_OFFSETS, builtin_ltca
 
         settings = BuiltinStiffnessSettings() if settings is None else settings
         self.n_full = settings.n_phase
         self.step = max(int(round(self.n_full / n_phase)), 1)
-        res = builtin_ltca(geom, substrate, coating, torque_pinion_Nm, settings=settings)
+        res = builtin_ltca(geom, substrate, coating, torque_pinion_Nm,
+                           PairModifications() if modifications is None else modifications, settings=settings)
         self.rows_i = np.arange(0, self.n_full, self.step)
         self.bodies = _build_model(geom, substrate, coating, torque_pinion_Nm, settings).bodies
         self.W0 = res.normal_force_N
@@ -241,8 +244,9 @@ class _MeshRows:
 
 
 def case_flank_stresses(geom, substrate, coating, torque_pinion_Nm, mu, settings=None, n_phase=40, steady=None,
-                        dynamic_factor=None, n_lambda=3):
-    """The coating-stress table of one case (module docstring): one row per phase × loaded pair × gear.
+                        dynamic_factor=None, n_lambda=3, modifications=None):
+    """The coating-stress table of one case (module docstring): one row per phase × loaded pair × gear;
+    ``modifications``: the load split of the flanks as made (the LTCA's), else the sharp pair's.
 
     Returns (DataFrame, metadata dict).  Static and dynamic columns (suffix ``_static`` / ``_dynamic``).
     """
@@ -250,7 +254,7 @@ def case_flank_stresses(geom, substrate, coating, torque_pinion_Nm, mu, settings
 
     if not (np.isfinite(mu) and mu >= 0):
         raise ValueError(f"friction coefficient must be ≥ 0, got {mu!r}")
-    m = _MeshRows(geom, substrate, coating, torque_pinion_Nm, settings, n_phase)
+    m = _MeshRows(geom, substrate, coating, torque_pinion_Nm, settings, n_phase, modifications)
     W0 = m.W0
     W_dyn_full, method = dynamic_force_by_phase(steady, phase_grid(m.n_full), W0, dynamic_factor)
     s, Rp, Rg, share = m.s, m.Rp, m.Rg, m.share
@@ -280,7 +284,7 @@ def case_flank_stresses(geom, substrate, coating, torque_pinion_Nm, mu, settings
 
 
 def sweep_flank_peaks(geom, substrate, coating, torque_pinion_Nm, mu, dynamic_forces, settings=None, n_phase=40,
-                      n_lambda=3):
+                      n_lambda=3, modifications=None):
     """Peaks over the mesh, per flank, for several dynamic loads of one stress body (the points of a speed sweep).
 
     ``dynamic_forces``: one array per point of W_dyn at the ``stiffness.n_phase`` grid phases (from
@@ -291,7 +295,7 @@ def sweep_flank_peaks(geom, substrate, coating, torque_pinion_Nm, mu, dynamic_fo
     """
     if not (np.isfinite(mu) and mu >= 0):
         raise ValueError(f"friction coefficient must be ≥ 0, got {mu!r}")
-    m = _MeshRows(geom, substrate, coating, torque_pinion_Nm, settings, n_phase)
+    m = _MeshRows(geom, substrate, coating, torque_pinion_Nm, settings, n_phase, modifications)
     F = [m.share * m.W0] + [m.share * np.asarray(w, dtype=float)[m.ri] for w in dynamic_forces]
     k = len(F)
     out, _ = flank_peaks_table(geom, m.bodies, mu, geom.spec.face_width_m, np.tile(m.s, k), np.concatenate(F),
