@@ -108,8 +108,9 @@ rule series_branches:
 
 rule series_speeds:
     input:
-        lambda wc: [f"results/fe_validation/series_{wc.series}/{c}_branches.parquet"
-                    for c in SERIES_SPEEDS[wc.series]["cases"]],
+        lambda wc: [
+            f"results/fe_validation/series_{wc.series}/{c}_branches.parquet" for c in SERIES_SPEEDS[wc.series]["cases"]
+        ],
     output:
         speeds="results/fe_validation/series_{series}_speeds.parquet",
         branches="results/fe_validation/series_{series}_branches.parquet",

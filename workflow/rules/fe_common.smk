@@ -47,7 +47,10 @@ def _series_speeds():
                     "case": c,
                     "points": pts["cases"][c],
                     "mesh_frequency_Hz": pts["mesh_frequency_Hz"],
-                    "tables": {"builtin": store_path(c, "stiffness"), "fe": store_path(c + FE_TWIN_SUFFIX, "stiffness")},
+                    "tables": {
+                        "builtin": store_path(c, "stiffness"),
+                        "fe": store_path(c + FE_TWIN_SUFFIX, "stiffness"),
+                    },
                 }
                 for c in cases
             },
@@ -74,8 +77,12 @@ def series_speed_files(ref):
 
 
 def fe_validation_outputs():
-    return (list(FE_GATHERED.values()) + FE_FIGURES + ([FE_TWIN_SUMMARY] if FE_TWINS else [])
-            + [f for ref in SERIES_SPEEDS for f in series_speed_files(ref).values()])
+    return (
+        list(FE_GATHERED.values())
+        + FE_FIGURES
+        + ([FE_TWIN_SUMMARY] if FE_TWINS else [])
+        + [f for ref in SERIES_SPEEDS for f in series_speed_files(ref).values()]
+    )
 
 
 def fe_twin_inputs():
@@ -109,9 +116,11 @@ def fe_report_inputs():
     """The FE tables and figure the report shows: when configured (fe_validation.report), when the
     target fe_validation is requested, or when every part of the current key already exists (built
     by an earlier `snakemake -j2 fe_validation`); else nothing."""
-    have = all(os.path.exists(fe_part_file(k, "stats")) for k in FE_PARTS) and all(
-        os.path.exists(store_path(t, "metrics")) for t in FE_TWINS
-    ) and all(os.path.exists(series_speed_files(ref)["speeds"]) for ref in SERIES_SPEEDS)
+    have = (
+        all(os.path.exists(fe_part_file(k, "stats")) for k in FE_PARTS)
+        and all(os.path.exists(store_path(t, "metrics")) for t in FE_TWINS)
+        and all(os.path.exists(series_speed_files(ref)["speeds"]) for ref in SERIES_SPEEDS)
+    )
     if not (FE_SECTION["report"] or FE_REQUESTED or have):
         return {}
     return {

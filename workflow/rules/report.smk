@@ -27,8 +27,11 @@ rule figures:
 
 rule series_figures:
     input:
-        tables=lambda wc: [store_path(c, w) for c in FURTHER_SERIES[wc.series]["cases"]
-                           for w in ("stiffness", "steady", "poincare", "spectrum")],
+        tables=lambda wc: [
+            store_path(c, w)
+            for c in FURTHER_SERIES[wc.series]["cases"]
+            for w in ("stiffness", "steady", "poincare", "spectrum")
+        ],
         summary="results/summary.parquet",
     output:
         series_figure_outputs(),

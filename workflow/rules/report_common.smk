@@ -8,15 +8,23 @@ FURTHER_SERIES = PLAN.further_series()  # reference case -> its coating series (
 def case_figure_files():
     return [f"results/figures/{f.stem}.{ext}" for f in CASE_FIGURES for ext in FIGURE_FORMATS] + [
         f"results/figures/{series_figure_stem(r, f)}.{ext}"
-        for r in FURTHER_SERIES for f in SERIES_FIGURES for ext in FIGURE_FORMATS
+        for r in FURTHER_SERIES
+        for f in SERIES_FIGURES
+        for ext in FIGURE_FORMATS
     ]
 
 
 def series_figure_outputs():
     """The figures of one further coating series (wildcard ``series``: its reference case)."""
     return [
-        report_figure(f"results/figures/series_{{series}}_{f.stem}.{ext}", "figures", f"series_{f.stem}",
-                      f.title.split(": ", 1)[1], "Figures", "Coating series")
+        report_figure(
+            f"results/figures/series_{{series}}_{f.stem}.{ext}",
+            "figures",
+            f"series_{f.stem}",
+            f.title.split(": ", 1)[1],
+            "Figures",
+            "Coating series",
+        )
         for f in SERIES_FIGURES
         for ext in FIGURE_FORMATS
     ]
@@ -45,8 +53,9 @@ def case_figure_inputs(names=None):
 def report_figures():
     figs = [(f"results/figures/{f.stem}.png", f.title) for f in CASE_FIGURES]
     for ref in FURTHER_SERIES:
-        figs += [(f"results/figures/{series_figure_stem(ref, f)}.png", f.title.format(series=ref))
-                 for f in SERIES_FIGURES]
+        figs += [
+            (f"results/figures/{series_figure_stem(ref, f)}.png", f.title.format(series=ref)) for f in SERIES_FIGURES
+        ]
     for specs in (SWEEPS.specs, SWEEPS.continuation):  # brute-force and continuation sweeps of `all`
         for name in sorted(specs):
             figs += [(f"results/figures/{stem}.png", title) for _, stem, title in sweep_figures(name, specs[name])]

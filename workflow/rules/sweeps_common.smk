@@ -64,8 +64,9 @@ def sweep_figure_context(name):
     configured = PLAN.reference.name if PLAN.reference.name in varied else order[0]
     reference, uncoated = difference_reference(varied, configured)
     # a map marks the cases of its base case's group: the paper's, or its further series (the pair as made)
-    group = next((s["cases"] for s in PLAN.further_series().values() if spec["cases"][0] in s["cases"]),
-                 PLAN.paper_group())
+    group = next(
+        (s["cases"] for s in PLAN.further_series().values() if spec["cases"][0] in s["cases"]), PLAN.paper_group()
+    )
     return {
         "marks": case_marks(spec, {c: CASES[c] for c in group}),
         "labels": {c: p.label for c, p in CASES.items()},
