@@ -107,18 +107,23 @@ def effect_text(pct: float, unc: float) -> str:
     return f"{'+' if pct > 0 else ''}{text} %"
 
 
+def _comparison_cells(r) -> str:
+    """The cells of one compared effect: E_c, the two effects, their relative difference, the verdict."""
+    from .html import _e
+
+    ratio = "—" if not math.isfinite(r.difference_over_fe_effect) else f"{r.difference_over_fe_effect:+.2f}"
+    return (f"<td class=\"num\">{r.E_c_GPa:g}</td>"
+            f"<td class=\"num\">{_e(effect_text(r.builtin_effect_pct, r.builtin_effect_unc_pct))}</td>"
+            f"<td class=\"num\">{_e(effect_text(r.fe_effect_pct, r.fe_effect_unc_pct))}</td>"
+            f"<td class=\"num\">{_e(ratio)}</td><td>{_e(r.agreement)}</td>")
+
+
 def model_effects_html(effects: pd.DataFrame, series: str | None = None) -> str:
     """The table of :func:`model_effects` with its reading, for the report's FE section: of the paper's
     coating series, or of the further series whose reference case is ``series`` (the pair as made)."""
     from .html import _e
 
-    body = []
-    for r in effects.itertuples(index=False):
-        ratio = "—" if not math.isfinite(r.difference_over_fe_effect) else f"{r.difference_over_fe_effect:+.2f}"
-        body.append(f"<tr><td>{_e(r.quantity)}</td><td class=\"num\">{r.E_c_GPa:g}</td>"
-                    f"<td class=\"num\">{_e(effect_text(r.builtin_effect_pct, r.builtin_effect_unc_pct))}</td>"
-                    f"<td class=\"num\">{_e(effect_text(r.fe_effect_pct, r.fe_effect_unc_pct))}</td>"
-                    f"<td class=\"num\">{_e(ratio)}</td><td>{_e(r.agreement)}</td></tr>")
+    body = [f"<tr><td>{_e(r.quantity)}</td>{_comparison_cells(r)}</tr>" for r in effects.itertuples(index=False)]
     counts = effects["agreement"].value_counts()
     summary = ", ".join(f"{n} {v}" for v, n in counts.sort_index().items())
     head = "".join(f"<th>{h}</th>" for h in ("Quantity", "E<sub>c</sub> (GPa)", "Effect, built-in stiffness",
@@ -161,14 +166,8 @@ def speed_effects_html(effects: pd.DataFrame, series: str, fold_free_Hz: Sequenc
     for (what, e), g in effects.groupby(["quantity", "E_c_GPa"], sort=False):
         counts = g["agreement"].value_counts().sort_index()
         lines.append(f"<li>{_e(what)}, {e:g} GPa: " + _e(", ".join(f"{n} {v}" for v, n in counts.items())) + "</li>")
-    body = []
-    for r in effects.itertuples(index=False):
-        ratio = "—" if not math.isfinite(r.difference_over_fe_effect) else f"{r.difference_over_fe_effect:+.2f}"
-        body.append(f"<tr><td class=\"num\">{r.mesh_frequency_Hz:g}</td><td>{_e(r.quantity)}</td>"
-                    f"<td class=\"num\">{r.E_c_GPa:g}</td>"
-                    f"<td class=\"num\">{_e(effect_text(r.builtin_effect_pct, r.builtin_effect_unc_pct))}</td>"
-                    f"<td class=\"num\">{_e(effect_text(r.fe_effect_pct, r.fe_effect_unc_pct))}</td>"
-                    f"<td class=\"num\">{_e(ratio)}</td><td>{_e(r.agreement)}</td></tr>")
+    body = [f"<tr><td class=\"num\">{r.mesh_frequency_Hz:g}</td><td>{_e(r.quantity)}</td>{_comparison_cells(r)}</tr>"
+            for r in effects.itertuples(index=False)]
     head = "".join(f"<th>{h}</th>" for h in ("Mesh frequency (Hz)", "Quantity", "E<sub>c</sub> (GPa)",
                                                "Effect, built-in", "Effect, FE", "(built-in − FE) / |FE|", "Models"))
     speeds = sorted(set(effects["mesh_frequency_Hz"]))
