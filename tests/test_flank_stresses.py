@@ -153,3 +153,34 @@ def test_stress_figures_are_in_their_own_catalogue():
         ["sweep_t_stresses"]  # a torque sweep: one stress body per point
     lubricated = {**speed, "parameter": "friction_coating_factor", "friction": {"model": "xu2007"}}
     assert stress_sweep_figures("k", lubricated) == []  # the stresses' traction is the constant μ
+
+
+def test_a_per_pair_response_gives_each_pair_its_own_dynamic_force(paper_geometry):
+    """A steady response with each pair's force (the per-pair mesh model) loads each LTCA row with its own
+    pair's largest force at that phase, not with its static share of W_N; and the relieved pair as made
+    takes the load split of its LTCA (its pairs carry less near the tips than the sharp pair's)."""
+    from coatgear.stiffness.builtin import Material
+    from coatgear.tooth_modifications import FlankModifications, PairModifications, ProfileRelief, ProfileStart
+
+    g = paper_geometry
+    phase = np.arange(720) / 720.0
+    steady = pd.DataFrame({"mesh_phase": phase, "W_N": np.full(720, 3000.0), "W_pair0_N": np.full(720, 1100.0),
+                           "W_pair1_N": np.full(720, 700.0), "W_pairm1_N": np.full(720, 300.0)})
+    table, meta = fs.case_flank_stresses(g, Material(E, NU), None, 60.0, MU, n_phase=24, steady=steady)
+    rows = table[table["gear"] == "pinion"]
+    expected = rows["pair"].map({-1: 300.0, 0: 1100.0, 1: 700.0})
+    np.testing.assert_allclose(rows["normal_force_dynamic_N"], expected)
+    assert "each pair's own" in meta["dynamic_load"]
+    shared = fs.case_flank_stresses(g, Material(E, NU), None, 60.0, MU, n_phase=24, steady=steady[["mesh_phase", "W_N"]])[0]
+    shared = shared[shared["gear"] == "pinion"]
+    np.testing.assert_allclose(shared["normal_force_dynamic_N"], shared["load_share"] * 3000.0)
+    relief = ProfileRelief(20e-6, ProfileStart("length", 4e-3))
+    made = fs.case_flank_stresses(g, Material(E, NU), None, 60.0, MU, n_phase=24,
+                                  modifications=PairModifications(FlankModifications(tip_relief=relief),
+                                                                  FlankModifications(tip_relief=relief)))[0]
+    made = made[made["gear"] == "pinion"]
+    # at phase 0 the sharp pair's entering and leaving pairs share the load; 20 um of relief keeps the
+    # entering pair open, and the leaving one carries it all
+    at0 = lambda t: t[t["mesh_phase"] == 0.0]
+    assert len(at0(shared)) == 2 and len(at0(made)) == 1
+    assert at0(made)["load_share"].iloc[0] == pytest.approx(1.0)

@@ -67,8 +67,12 @@ def run_case_stresses(spec: str | Mapping, steady_path: str | Path | None, out_p
     if steady_path is not None:
         import pyarrow.parquet as pq
 
-        # the two columns only: the steady table has 25 (a tenth of a case's stress cost to read them all)
-        steady = pq.read_table(steady_path, columns=["mesh_phase", "W_N"]).to_pandas()
+        # the force columns only: the steady table has 25 (a tenth of a case's stress cost to read them all);
+        # a per-pair case's each pair's own force too
+        names = pq.read_schema(steady_path).names
+        pairs = [f"W_{t}_N" for t in ("pair0", "pair1", "pairm1")]
+        steady = pq.read_table(steady_path, columns=["mesh_phase", "W_N"] + (
+            pairs if "W_pairm1_N" in names else [])).to_pandas()
     t0 = time.perf_counter()
     table, meta = case_flank_stresses(geom, substrate, coating, spec["torque_pinion_Nm"], spec["friction_coefficient"],
                                       settings, n_phase=spec.get("n_phase_stress", STRESS_N_PHASE), steady=steady,

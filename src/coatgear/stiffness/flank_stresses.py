@@ -243,10 +243,16 @@ class _MeshRows:
         self.pair = np.array(PAIR_OFFSETS)[sel_j].astype(np.int8)
 
 
+#: The per-pair model's response columns ``W_<tag>_N`` of each LTCA pair offset (dynamics/simulate.py).
+PAIR_FORCE_TAGS = {-1: "pairm1", 0: "pair0", 1: "pair1"}
+
+
 def case_flank_stresses(geom, substrate, coating, torque_pinion_Nm, mu, settings=None, n_phase=40, steady=None,
                         dynamic_factor=None, n_lambda=3, modifications=None):
     """The coating-stress table of one case (module docstring): one row per phase × loaded pair × gear;
-    ``modifications``: the load split of the flanks as made (the LTCA's), else the sharp pair's.
+    ``modifications``: the load split of the flanks as made (the LTCA's), else the sharp pair's. ``steady``
+    with each pair's force (``W_pair0_N``, ``W_pair1_N``, ``W_pairm1_N``: the per-pair mesh model) gives each
+    loaded pair its own dynamic force; else each pair carries its static share of the dynamic ``W_N``.
 
     Returns (DataFrame, metadata dict).  Static and dynamic columns (suffix ``_static`` / ``_dynamic``).
     """
@@ -260,6 +266,15 @@ def case_flank_stresses(geom, substrate, coating, torque_pinion_Nm, mu, settings
     s, Rp, Rg, share = m.s, m.Rp, m.Rg, m.share
     L = geom.spec.face_width_m
     F_st, F_dy = share * W0, share * W_dyn_full[m.ri]
+    if steady is not None and len(steady) and all(f"W_{t}_N" in steady.columns for t in PAIR_FORCE_TAGS.values()):
+        # the per-pair mesh model: each pair's own dynamic force, not its static share of the mesh force
+        for j, tag in PAIR_FORCE_TAGS.items():
+            rows = m.pair == j
+            if rows.any():
+                own = steady[["mesh_phase", f"W_{tag}_N"]].rename(columns={f"W_{tag}_N": "W_N"})
+                W_j, _ = dynamic_force_by_phase(own, phase_grid(m.n_full), W0)
+                F_dy[rows] = np.maximum(W_j[m.ri[rows]], 0.0)
+        method = "max over steady periods of each pair's own W_j per mesh phase (per-pair mesh model)"
     # one interpolation table over the t/a range of static and dynamic loads
     both, tables = flank_peaks_table(geom, m.bodies, mu, L, np.concatenate([s, s]), np.concatenate([F_st, F_dy]),
                                      np.concatenate([Rp, Rp]), np.concatenate([Rg, Rg]),
