@@ -54,7 +54,10 @@ def test_series_effects_are_against_each_series_own_reference_and_a_sign_counts_
     # within 3x its resolution (±2 %) at both moduli, so it cannot count
     assert sign_changes(effects, "ref", "m_ref") == (2, 1)
     html = series_html(effects, "ref", {"ref": "uncoated", "m_ref": "as made, uncoated"})
-    assert "Of 2 effects resolved in both series, 1 change sign" in html and "m_ref" in html
+    assert "Of 2 effects on the response resolved in both series, 1 change sign" in html and "m_ref" in html
+    # mesh-stiffness rows never count (a modified pair's built-in table is the sharp pair's)
+    stiff = pd.concat([effects, effects.assign(column="k_mesh_mean_N_per_m", effect_pct=-effects["effect_pct"])])
+    assert sign_changes(stiff, "ref", "m_ref") == (2, 1)
 
 
 def test_tick_labels_of_a_series_drop_what_its_labels_share():

@@ -46,9 +46,11 @@ def resolved(pct: float, unc: float) -> bool:
 
 
 def sign_changes(effects: pd.DataFrame, paper: str, further: str) -> tuple[int, int]:
-    """(quantities × moduli where the two series' effects are both resolved, of them those of opposite sign)."""
-    a = effects[effects["series"] == paper].set_index(["column", "E_c_GPa"])
-    b = effects[effects["series"] == further].set_index(["column", "E_c_GPa"])
+    """(response quantities × moduli where the two series' effects are both resolved, of them those of opposite
+    sign). The mesh-stiffness rows do not count: the built-in table of a modified pair is the sharp pair's."""
+    response = ~effects["column"].str.startswith("k_mesh")
+    a = effects[response & (effects["series"] == paper)].set_index(["column", "E_c_GPa"])
+    b = effects[response & (effects["series"] == further)].set_index(["column", "E_c_GPa"])
     both, flips = 0, 0
     for key in a.index.intersection(b.index):
         ra, rb = a.loc[key], b.loc[key]
@@ -85,7 +87,9 @@ def series_html(effects: pd.DataFrame, paper: str, labels: Mapping[str, str]) ->
             "Quantity", "E<sub>c</sub> (GPa)", f"Paper's pair (against {label_html(labels.get(paper, paper))})",
             f"Pair as made (against {label_html(labels.get(further, further))})"))
         parts += [f"<h3>Series <code>{_e(further)}</code></h3>",
-                  f"<p>Of {both} effects resolved in both series, {flips} change sign on the pair as made.</p>",
+                  f"<p>Of {both} effects on the response resolved in both series, {flips} change sign on the pair "
+                  "as made. (Its mesh-stiffness rows are those of the built-in table, which is the sharp pair's: the "
+                  "per-pair model adds the modifications as separations, so they equal the paper pair's.)</p>",
                   f'<div class="scroll"><table><thead><tr>{head}</tr></thead><tbody>', *body,
                   "</tbody></table></div>"]
     return "\n".join(parts)
