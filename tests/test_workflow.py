@@ -406,3 +406,15 @@ def test_report_opens_in_headless_chromium(base_run, tmp_path):
         shutil.copyfile(shot, os.environ["COATGEAR_REPORT_SCREENSHOT"])
     html = (base_run / "results" / "report.html").read_text()
     assert "Time per stage" in html and "run date" in html and "N/µm" in html
+
+
+def test_the_fe_validation_target_reruns_the_report_with_its_fe_section(base_run, tmp_path, numba_cache):
+    """After `all`, `snakemake fe_validation` plans the report again, with the FE tables as its inputs: the
+    target is read from the command line, since Snakemake sets its dag settings only after the Snakefile is
+    parsed (the first fe_validation once left the report without its FE section). `all` alone does not."""
+    workdir = variant(base_run, tmp_path, lambda c: None)
+    out = snakemake(workdir, numba_cache, "-n", "-j1", "fe_validation")
+    table = (out.stdout + out.stderr).split("Job stats:")[1]
+    jobs = {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", table, re.M)}
+    assert jobs.get("report") == 1 and jobs.get("fe_validation_gather") == 1, jobs
+    assert planned_jobs(workdir, numba_cache) == {}

@@ -17,7 +17,11 @@ FE_PARTS = {
     stage_key("fe_validation", p): p
     for p in twin_tables(fe_validation_parts(FE_SECTION, PLAN.reference.resolved), FE_TWINS)
 }
-FE_REQUESTED = "fe_validation" in (getattr(getattr(workflow, "dag_settings", None), "targets", None) or ())
+# The targets: Snakemake 9 sets workflow.dag_settings only after the Snakefile is parsed, so the command
+# line is read too (else the first `snakemake fe_validation` wrote the report without its FE section).
+FE_REQUESTED = "fe_validation" in (
+    tuple(getattr(getattr(workflow, "dag_settings", None), "targets", None) or ()) + tuple(sys.argv[1:])
+)
 if FE_REQUESTED or FE_SECTION["report"]:  # plan-time check, only when the FE validation is planned to run
     _fe_problems = check_fe_validation(list(FE_PARTS.values())) + check_fe_twins(FE_TWINS)
     if _fe_problems:
