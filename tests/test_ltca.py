@@ -99,7 +99,10 @@ def test_modified_pair_shares_the_load_and_satisfies_complementarity(paper_geome
     closing = res.lte_m[:, None] - res.gap_m
     # loaded pairs: their deflection δ_j(F_j) = F_j/k_j closes the rest of the gap exactly; idle ones stay open
     assert np.allclose(closing[loaded], (res.load_N / np.where(loaded, res.k_pair_secant_N_per_m, 1))[loaded], rtol=1e-10)
-    assert np.all(closing[~loaded & np.isfinite(res.gap_m)] <= 1e-15)
+    # (an idle pair's flank is also moved away by its neighbours' loads through the body: body_deflection_m)
+    idle = ~loaded & np.isfinite(res.gap_m)
+    assert np.all((closing - res.body_deflection_m)[idle] <= 1e-15)
+    assert np.all(res.body_deflection_m[loaded] >= 0)
     assert res.iterations < 30
     # roundings without relief give extended contact under load: pair −1 on the gear's rounding before s_start,
     # pair 1 on the pinion's past s_end
@@ -145,7 +148,9 @@ def test_builtin_harris_map_has_its_minimum_near_the_design_load(paper_geometry)
     table, _ = builtin_stiffness_table(g, STEEL, None, 60.0)
     k_single = table["k_mesh_N_per_m"][table["n_pairs"] == 1].mean()
     T_design = k_single * C * g.base_radius_pinion_m  # ≈ 79 N m
-    torques = T_design * np.linspace(0.6, 1.4, 9)
+    # the coupled double contact (docs/stiffness.md §2.1) moves the minimum to ≈ 1.1 T_design and the V's
+    # right arm rises slower: it is sampled to 1.7 T_design
+    torques = T_design * np.linspace(0.5, 1.7, 13)
     ptp = np.array([np.ptp(builtin_ltca(g, STEEL, None, T, long_tip_relief(g, C), n_phase=200).lte_m) for T in torques])
     i = int(np.argmin(ptp))
     assert 0.85 <= torques[i] / T_design <= 1.15

@@ -164,8 +164,14 @@ def uncoated_curve(geom):
 def test_components_positive_and_bending_dominant_near_tip(uncoated_curve):
     c = uncoated_curve
     comp = [col for col in c.columns if col.startswith("c_") and col != "c_total_m_per_N"]
-    assert len(comp) == 10
-    assert (c[comp].to_numpy() > 0).all()
+    assert len(comp) == 12
+    own = [col for col in comp if "coupling" not in col]
+    assert (c[own].to_numpy() > 0).all()
+    # the neighbour's load through the body: only in double contact, and smaller than the tooth's own terms
+    coupling = c["c_coupling_pinion_m_per_N"] + c["c_coupling_gear_m_per_N"]
+    two = c["n_pairs"] == 2
+    assert (coupling[two] > 0).all() and (coupling[~two] == 0).all()
+    assert (coupling < 0.1 * c["c_total_m_per_N"]).all()
     for gear, row in (("pinion", -1), ("gear", 0)):  # contact at the pinion tip (s_end) / gear tip (s_start)
         vals = {k: c[f"c_{k}_{gear}_m_per_N"].iloc[row] for k in ("bending", "shear", "axial", "foundation", "contact")}
         assert max(vals, key=vals.get) == "bending", vals

@@ -30,7 +30,8 @@ def is_uncoated(resolved: dict) -> bool:
 
 def _model_settings(stiffness: dict, ingested: bool) -> dict:
     """The ``stiffness`` settings the selected model (and an ingested table's resampling) uses."""
-    keep = {"builtin": ("model", "n_phase", "plane"), "fe": ("model", "plane", "fe")}[stiffness["model"]]
+    keep = {"builtin": ("model", "n_phase", "plane", "foundation", "body_coupling"),
+            "fe": ("model", "plane", "fe")}[stiffness["model"]]
     if ingested:
         keep += ("n_phase",)
     return {k: stiffness[k] for k in keep}

@@ -17,7 +17,8 @@ def builtin_settings(d: dict):
     """``stiffness`` section → :class:`coatgear.stiffness.builtin.BuiltinStiffnessSettings`."""
     from ..stiffness.builtin import BuiltinStiffnessSettings
 
-    return BuiltinStiffnessSettings(n_phase=d["n_phase"], plane=d["plane"])
+    return BuiltinStiffnessSettings(n_phase=d["n_phase"], plane=d["plane"], foundation=d["foundation"],
+                                    body_coupling=d["body_coupling"])
 
 
 def table_spec(spec: dict, base_dir: Path, where: str):

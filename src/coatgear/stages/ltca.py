@@ -34,7 +34,8 @@ def ltca_case_spec(name: str, stiffness_params: Mapping) -> dict:
     p = stiffness_params
     return {"case": name, "gear_pair": p["gear_pair"], "substrate": p["substrate"], "coating": p["coating"],
             "torque_pinion_Nm": p["torque_pinion_Nm"],
-            "stiffness": {k: p["stiffness"][k] for k in ("n_phase", "plane") if k in p["stiffness"]}}
+            "stiffness": {k: p["stiffness"][k] for k in ("n_phase", "plane", "foundation", "body_coupling")
+                          if k in p["stiffness"]}}
 
 
 def _inputs(spec: Mapping):
@@ -44,7 +45,10 @@ def _inputs(spec: Mapping):
     from ..stiffness.builtin import BuiltinStiffnessSettings
 
     st = spec["stiffness"]
-    settings = BuiltinStiffnessSettings(n_phase=st.get("n_phase", 360), plane=st.get("plane", "strain"))
+    defaults = BuiltinStiffnessSettings()
+    settings = BuiltinStiffnessSettings(n_phase=st.get("n_phase", 360), plane=st.get("plane", "strain"),
+                                        foundation=st.get("foundation", defaults.foundation),
+                                        body_coupling=st.get("body_coupling", defaults.body_coupling))
     return (mesh_geometry(gear_pair_spec(spec["gear_pair"])), substrate_material(spec["substrate"]),
             coating_layer(spec["coating"]), pair_modifications(spec["gear_pair"]), settings)
 

@@ -94,8 +94,12 @@ def tooth_beam(
     coating_thickness_m: float,
     coat_fillet: bool = True,
     shear_factor: float = 1.2,
+    foundation_coefficients: tuple[float, float, float, float] | None = None,
 ) -> ToothBeam:
-    """Precompute the section integrals of a tooth (E values already plane-stress/strain corrected)."""
+    """Precompute the section integrals of a tooth (E values already plane-stress/strain corrected).
+
+    ``foundation_coefficients``: (L*, M*, P*, Q*) of the foundation term; None = Sainsot's polynomials.
+    """
     y, h = outline.y_m, outline.half_thickness_m
     mask = None
     if not coat_fillet:
@@ -115,7 +119,8 @@ def tooth_beam(
         E_foundation_Pa=float(E_s_Pa),
         face_width_m=float(face_width_m),
         shear_factor=float(shear_factor),
-        sainsot=sainsot_coefficients(outline.h_fi, outline.root_half_angle_rad),
+        sainsot=(sainsot_coefficients(outline.h_fi, outline.root_half_angle_rad) if foundation_coefficients is None
+                 else tuple(float(v) for v in foundation_coefficients)),
     )
 
 
@@ -158,14 +163,33 @@ def beam_compliances_m_per_N(beam: ToothBeam, cg: ContactGeometry) -> tuple[np.n
     return bending, shear, axial
 
 
+def load_line_height_m(beam: ToothBeam, cg: ContactGeometry) -> np.ndarray:
+    """u_f: height above the root circle at which the load line crosses the tooth centreline."""
+    y_cross = cg.y_m - cg.x_m * np.tan(cg.load_angle_rad)
+    return y_cross - beam.outline.root_radius_m
+
+
+def root_load_vector(beam: ToothBeam, cg: ContactGeometry) -> np.ndarray:
+    """(3, n): the root's (radial force, tangential force, moment/r_f) per unit normal force, sign-free.
+
+    The load F along the load line gives the root −F (sin β, cos β, u_f cos β); the deflection along
+    the load line is the same projection of the root's motion (:mod:`.body_ring`).
+    """
+    beta = cg.load_angle_rad
+    u = load_line_height_m(beam, cg) / beam.outline.root_radius_m
+    return np.stack([np.sin(beta), np.cos(beta), u * np.cos(beta)])
+
+
 def foundation_compliance_m_per_N(beam: ToothBeam, cg: ContactGeometry) -> np.ndarray:
-    """Sainsot et al. (2004) fillet-foundation compliance δ_f/F (m/N)."""
+    """Fillet-foundation compliance δ_f/F (m/N) in the form of Sainsot et al. (2004).
+
+    The coefficients are Sainsot's polynomials or the clamped ring's exact ones
+    (:func:`coatgear.stiffness.body_ring.ring_foundation_coefficients`), as the tooth was built.
+    """
     o = beam.outline
     L_, M_, P_, Q_ = beam.sainsot
     beta = cg.load_angle_rad
-    y_cross = cg.y_m - cg.x_m * np.tan(beta)  # load line meets the centreline
-    u_f = y_cross - o.root_radius_m
-    ratio = u_f / o.root_thickness_arc_m
+    ratio = load_line_height_m(beam, cg) / o.root_thickness_arc_m
     return (np.cos(beta) ** 2 / (beam.E_foundation_Pa * beam.face_width_m)) * (
         L_ * ratio**2 + M_ * ratio + P_ * (1.0 + Q_ * np.tan(beta) ** 2)
     )

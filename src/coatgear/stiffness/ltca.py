@@ -38,7 +38,14 @@ import pandas as pd
 
 from ..geometry import MeshGeometry
 from ..tooth_modifications import PairModifications, pair_separation, resolve_pair
-from .builtin import GEARS, BuiltinStiffnessSettings, _build_model, _load_free_compliances, _sum_load_free
+from .builtin import (
+    GEARS,
+    BuiltinStiffnessSettings,
+    _build_model,
+    _load_free_compliances,
+    _sum_load_free,
+    coupling_compliance_m_per_N,
+)
 from .coating import (
     coated_half_width_m,
     layered_approach_compliance_m_per_N,
@@ -91,7 +98,9 @@ class LTCAResult:
     lte_m: loaded static transmission error (rigid approach along the LOA); te_unloaded_m: the
     unloaded geometric TE (the least separation); k_secant = W/(LTE − TE₀); k_tangent = dW/dLTE;
     load_N, load_share, gap_m, k_pair_secant (F_j/(δ − e_j), 0 where not loaded), s_m, region,
-    half_width_m (Hertz half-width, nan where not loaded) and the curvature radii of the touching surfaces.
+    half_width_m (Hertz half-width, nan where not loaded) and the curvature radii of the touching surfaces;
+    body_deflection_m: the deflection of each pair from its neighbours' loads through the gear bodies (zero
+    without ``body_coupling``): an idle pair stays open, lte − gap − body_deflection ≤ 0.
     """
 
     geom: MeshGeometry
@@ -110,6 +119,7 @@ class LTCAResult:
     curvature_pinion_m: np.ndarray
     curvature_gear_m: np.ndarray
     iterations: int
+    body_deflection_m: np.ndarray | None = None  # Σ_k C_jk F_k: what the neighbours' loads move pair j (coupling)
 
     @property
     def load_share(self) -> np.ndarray:
@@ -138,13 +148,60 @@ class LTCAResult:
                 "loaded_fraction_of_period": {str(o): float(np.mean(self.load_N[:, j] > 0)) for j, o in enumerate(PAIR_OFFSETS)}}
 
 
-def solve_ltca(gap_m, compliance, normal_force_N: float, rtol: float = 1e-12, max_iter: int = 100, initial_load_N=None):
+def coupled_fill(gap_m: np.ndarray, compliance_m_per_N: np.ndarray, coupling_m_per_N: np.ndarray,
+                 normal_force_N) -> tuple[np.ndarray, np.ndarray]:
+    """Exact load split of coupled linear springs with gaps: (approach δ per row, loads per pair).
+
+    The pairs' deflections are δ_j = c_j F_j + Σ_k C_jk F_k (C: ``coupling_m_per_N``, (n, m, m),
+    symmetric, zero diagonal: the body coupling of :func:`coatgear.stiffness.builtin.coupling_by_gear_m_per_N`).
+    Solves F_j ≥ 0, δ − e_j − δ_j ≤ 0, F_j (δ − e_j − δ_j) = 0, Σ F_j = W row by row (a linear
+    complementarity problem; its matrix is positive definite, so the solution is unique) by trying
+    the active sets, smallest first: the first whose loads are non-negative and whose other pairs
+    stay open is the solution.  Infinite gaps never touch.
+    """
+    gap = np.asarray(gap_m, dtype=float)
+    c = np.asarray(compliance_m_per_N, dtype=float)
+    C = np.asarray(coupling_m_per_N, dtype=float)
+    n, m = gap.shape
+    W = np.broadcast_to(np.asarray(normal_force_N, dtype=float), (n,))
+    finite = np.isfinite(gap)
+    delta, F = np.full(n, np.nan), np.zeros((n, m))
+    found = np.zeros(n, dtype=bool)
+    subsets = [tuple(j for j in range(m) if mask >> j & 1) for mask in range(1, 2**m)]
+    for idx in sorted(subsets, key=len):
+        rows = np.flatnonzero(~found & finite[:, list(idx)].all(axis=1))
+        if rows.size == 0:
+            continue
+        k = len(idx)
+        A = C[rows][:, idx][:, :, idx] + np.einsum("rj,jl->rjl", c[rows][:, idx], np.eye(k))
+        M = np.zeros((rows.size, k + 1, k + 1))
+        M[:, :k, :k], M[:, :k, k], M[:, k, :k] = A, -1.0, 1.0
+        rhs = np.zeros((rows.size, k + 1))
+        rhs[:, :k], rhs[:, k] = -gap[rows][:, idx], W[rows]
+        sol = np.linalg.solve(M, rhs[..., None])[..., 0]
+        F_A, d = sol[:, :k], sol[:, k]
+        ok = np.all(F_A >= -1e-12 * W[rows, None], axis=1)
+        for j in set(range(m)) - set(idx):
+            opening = d - gap[rows, j] - np.einsum("rk,rk->r", C[rows][:, j, idx], F_A)
+            ok &= ~finite[rows, j] | (opening <= 1e-12 * np.abs(d))
+        take = rows[ok]
+        delta[take] = d[ok]
+        F[np.ix_(take, idx)] = np.maximum(F_A[ok], 0.0)
+        found[take] = True
+    if not found.all():
+        raise ValueError(f"LTCA: no load split found at row {int(np.flatnonzero(~found)[0])}")
+    return delta, F
+
+
+def solve_ltca(gap_m, compliance, normal_force_N: float, rtol: float = 1e-12, max_iter: int = 100, initial_load_N=None,
+               coupling_m_per_N=None):
     """Load sharing of pairs with gaps and load-dependent compliances: (δ, F, iterations).
 
     compliance(F) → secant compliance c(F) (m/N), same shape as F (n, m), evaluated at loads
     floored at LOAD_FLOOR_FRACTION·W.  Iterates the exact water filling of :func:`water_fill`
-    on the compliances at the last loads (a fixed point) until max |ΔF| ≤ rtol·W; ValueError if
-    ``max_iter`` iterations do not get there.
+    (or, with a body coupling matrix (n, m, m), of :func:`coupled_fill`) on the compliances at the
+    last loads (a fixed point) until max |ΔF| ≤ rtol·W; ValueError if ``max_iter`` iterations do
+    not get there.
     """
     gap = np.asarray(gap_m, dtype=float)
     W = float(normal_force_N)
@@ -156,7 +213,10 @@ def solve_ltca(gap_m, compliance, normal_force_N: float, rtol: float = 1e-12, ma
     F = np.asarray(initial_load_N, dtype=float)
     for it in range(1, max_iter + 1):
         c = compliance(np.maximum(F, floor))
-        delta, F_new = water_fill(gap, c, W)
+        if coupling_m_per_N is None:
+            delta, F_new = water_fill(gap, c, W)
+        else:
+            delta, F_new = coupled_fill(gap, c, coupling_m_per_N, W)
         change = np.max(np.abs(F_new - F)) / W
         F = F_new
         if change <= rtol:
@@ -181,6 +241,17 @@ class _PairCompliance:
         self.free = _load_free_compliances(model, pick("s_eval_m"))
         self.c_free = _sum_load_free(self.free)
         self.R_p, self.R_g = pick("curvature_pinion_m"), pick("curvature_gear_m")
+        self.coupling = None
+        if model.settings.body_coupling:  # (n, m, m) between the pairs that can touch, zero elsewhere
+            s_eval = np.stack([sp.s_eval_m for sp in sep_list], 1)
+            n, m = mask.shape
+            self.coupling = np.zeros((n, m, m))
+            for i in range(m):
+                for j in range(m):
+                    both = mask[:, i] & mask[:, j]
+                    if i != j and both.any():
+                        self.coupling[both, i, j] = coupling_compliance_m_per_N(
+                            model, s_eval[both, i], s_eval[both, j], PAIR_OFFSETS[i] - PAIR_OFFSETS[j])
 
     def contact(self, F_flat, with_half_width: bool = False):
         m = self.model
@@ -221,6 +292,18 @@ class _PairCompliance:
         return self._full((d_hi - d_lo) / (hi - lo))
 
 
+def _coupled_tangent(c_tangent: np.ndarray, coupling: np.ndarray, loaded: np.ndarray) -> np.ndarray:
+    """dW/dδ of coupled pairs: 1ᵀ (diag(c_t) + C)_AA⁻¹ 1 over each row's loaded pairs A."""
+    n, m = loaded.shape
+    out = np.empty(n)
+    for pattern in np.unique(loaded, axis=0):
+        rows = np.flatnonzero((loaded == pattern).all(axis=1))
+        idx = np.flatnonzero(pattern)
+        A = coupling[rows][:, idx][:, :, idx] + np.einsum("rj,jl->rjl", c_tangent[rows][:, idx], np.eye(idx.size))
+        out[rows] = np.linalg.solve(A, np.ones((rows.size, idx.size, 1)))[..., 0].sum(axis=1)
+    return out
+
+
 def builtin_ltca(
     geom: MeshGeometry,
     substrate: Material,
@@ -240,17 +323,22 @@ def builtin_ltca(
     reachable = np.isfinite(gap)
     comp = _PairCompliance(model, seps, reachable)
     W = model.normal_force_N
-    delta, F, iters = solve_ltca(gap, comp, W, settings.load_share_rtol, settings.max_load_share_iter)
+    delta, F, iters = solve_ltca(gap, comp, W, settings.load_share_rtol, settings.max_load_share_iter,
+                                 coupling_m_per_N=comp.coupling)
     loaded = F > 0
     with np.errstate(divide="ignore", invalid="ignore"):
         k_pair = np.where(loaded, F / (delta[:, None] - gap), 0.0)
     c_t = comp.tangent(np.maximum(F, LOAD_FLOOR_FRACTION * W))
-    k_tan = np.sum(np.where(loaded, 1.0 / c_t, 0.0), axis=1)
+    if comp.coupling is None:
+        k_tan = np.sum(np.where(loaded, 1.0 / c_t, 0.0), axis=1)
+    else:  # dW/dδ = 1ᵀ (C_t,AA)⁻¹ 1 over the loaded pairs A
+        k_tan = _coupled_tangent(c_t, comp.coupling, loaded)
     te0 = np.min(np.where(reachable, gap, np.inf), axis=1)
     a = np.where(loaded, comp.half_width(np.maximum(F, LOAD_FLOOR_FRACTION * W)), np.nan)
     stack = lambda name: np.stack([getattr(sp, name) for sp in seps], 1)
+    body = np.zeros_like(F) if comp.coupling is None else np.einsum("njk,nk->nj", comp.coupling, F)
     return LTCAResult(geom, phase, W, stack("s_m"), gap, stack("region"), F, delta, te0, W / (delta - te0), k_tan, k_pair,
-                      a, stack("curvature_pinion_m"), stack("curvature_gear_m"), iters)
+                      a, stack("curvature_pinion_m"), stack("curvature_gear_m"), iters, body)
 
 
-__all__ = ["LTCAResult", "PAIR_OFFSETS", "builtin_ltca", "solve_ltca", "water_fill"]
+__all__ = ["LTCAResult", "PAIR_OFFSETS", "builtin_ltca", "coupled_fill", "solve_ltca", "water_fill"]
