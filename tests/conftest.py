@@ -57,6 +57,12 @@ from coatgear.stiffness.table import (  # noqa: E402
     pair_positions_m, phase_grid, table_from_pair_curve, table_from_pairs)
 
 
+#: The built-in model before version 3 (Sainsot's foundation fit, independent pairs). The dynamics tests that look
+#: at a feature at a given frequency (a fold, a period doubling, a grazing dip) located it on this model's table;
+#: they test the integrator and the analysis, not the stiffness model, so they keep their table.
+STIFFNESS_V2 = {"foundation": "sainsot", "body_coupling": False}
+
+
 @pytest.fixture(scope="session")
 def paper_geometry():
     return mesh_geometry(GearPairSpec())

@@ -6,11 +6,13 @@ import pytest
 from coatgear.analysis import analyse_response
 from coatgear.dynamics import DynamicsParams, SolverSettings, simulate
 from coatgear.stiffness.builtin import BuiltinStiffnessSettings, Material, builtin_stiffness_table
+from conftest import STIFFNESS_V2
 
 
 @pytest.fixture(scope="module")
 def uncoated_table(paper_geometry):
-    return builtin_stiffness_table(paper_geometry, Material(210e9, 0.3), None, 60.0, BuiltinStiffnessSettings())[0]
+    return builtin_stiffness_table(paper_geometry, Material(210e9, 0.3), None, 60.0,
+                                   BuiltinStiffnessSettings(**STIFFNESS_V2))[0]
 
 
 def analyse(table, geom, params, n_periods=300):

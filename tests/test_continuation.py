@@ -18,6 +18,7 @@ from coatgear.dynamics import params as P
 from coatgear.dynamics.params import equivalent_torsional_mass_kg, pack
 from coatgear.dynamics.simulate import static_initial_state
 from coatgear.stiffness.builtin import BuiltinStiffnessSettings, Coating, Material, builtin_stiffness_table
+from conftest import STIFFNESS_V2
 
 Z_P = 16
 
@@ -28,7 +29,8 @@ def speed(f_hz):
 
 @pytest.fixture(scope="module")
 def builtin_table(paper_geometry):
-    return builtin_stiffness_table(paper_geometry, Material(210e9, 0.3), None, 60.0, BuiltinStiffnessSettings())[0]
+    return builtin_stiffness_table(paper_geometry, Material(210e9, 0.3), None, 60.0,
+                                   BuiltinStiffnessSettings(**STIFFNESS_V2))[0]
 
 
 def start(geom, table, f_hz, rtol=1e-9, **kw):

@@ -13,8 +13,9 @@ from coatgear.config import ConfigError, plan_cases, plan_workflow, validate_con
 from coatgear.config.plan import plan_sweeps, with_defaults
 from coatgear.figures.catalog import sweep_figures
 from coatgear.stages.continuation import BIFURCATION_COLUMNS, gather, run_continuation
+from conftest import STIFFNESS_V2
 
-BASE = {"stiffness": {"n_phase": 200},
+BASE = {"stiffness": {"n_phase": 200, **STIFFNESS_V2},  # the folds below were located on model version 2
         "cases": {"uncoated": {"coating": {"E_GPa": 210.0}}, "soft": {"coating": {"E_GPa": 105.0}}}}
 FM = {"method": "continuation", "parameter": "mesh_frequency_Hz", "start": 3500.0, "stop": 4500.0,
       "cases": ["uncoated"], "settle_mesh_periods": 60}

@@ -12,10 +12,12 @@ from coatgear.analysis import analyse
 from coatgear.dynamics import DynamicsParams, SolverSettings
 from coatgear.dynamics.simulate import run
 from coatgear.stiffness.builtin import BuiltinStiffnessSettings, Material, builtin_stiffness_table
+from conftest import STIFFNESS_V2
 
 
 def test_in_step_dips_make_the_map_independent_of_the_tolerance(paper_geometry):
-    table, _ = builtin_stiffness_table(paper_geometry, Material(210e9, 0.3), None, 60.0, BuiltinStiffnessSettings())
+    table, _ = builtin_stiffness_table(paper_geometry, Material(210e9, 0.3), None, 60.0,
+                                   BuiltinStiffnessSettings(**STIFFNESS_V2))
     params = DynamicsParams(speed_pinion_rad_per_s=2 * np.pi * 9500.0 / 16)
     rows, events = [], []
     for rtol in (1e-6, 1e-9):
