@@ -20,11 +20,14 @@ from coatgear.dynamics import orbits as ob
 from coatgear.dynamics import pair_kernel as pk
 from coatgear.dynamics.params import P_B, P_CM, P_PB, P_SSTART, P_TMESH, pack
 from coatgear.dynamics.simulate import run, static_initial_state
-from coatgear.stiffness.builtin import Coating, Material, builtin_stiffness_table
+from coatgear.stiffness.builtin import BuiltinStiffnessSettings, Coating, Material, builtin_stiffness_table
 from coatgear.stiffness.ltca import builtin_ltca, water_fill
 from coatgear.tooth_modifications import (
     FlankModifications, PairModifications, ProfileRelief, ProfileStart, TipRounding, pair_separation, resolve_pair,
 )
+from conftest import STIFFNESS_V2
+
+V2 = BuiltinStiffnessSettings(**STIFFNESS_V2)
 
 STEEL = Material(210e9, 0.3)
 PAPER_COATINGS = {"uncoated": None, "soft": Coating(55e-6, 105e9, 0.3), "stiff": Coating(55e-6, 420e9, 0.3)}
@@ -46,7 +49,11 @@ def rounded_relieved(radius_m=0.2e-3, relief_m=10e-6):
 
 @pytest.fixture(scope="module")
 def tables(paper_geometry):
-    return {name: builtin_stiffness_table(paper_geometry, STEEL, c, 60.0)[0] for name, c in PAPER_COATINGS.items()}
+    # model version 2's independent pairs: the per-pair kernel's springs are independent, so only there is the
+    # LTCA the kernel's own quasi-static model (the coupled body: docs/model.md §7), and the features at 4500 Hz
+    # were located on it
+    return {name: builtin_stiffness_table(paper_geometry, STEEL, c, 60.0, V2)[0]
+            for name, c in PAPER_COATINGS.items()}
 
 
 # --- the identity: zero modifications and the paper's STE written for every pair -----------------
@@ -111,7 +118,8 @@ def quasi_static(paper_geometry, tables):
                                 speed_pinion_rad_per_s=2 * np.pi * 5.0 / g.spec.z_pinion)
         r = run(tables["uncoated"], g, params, SolverSettings(rtol=1e-9, span_mesh_periods=4,
                                                                samples_per_mesh_period=360))
-        out[name] = (r.response.iloc[3 * 360:4 * 360].reset_index(drop=True), builtin_ltca(g, STEEL, None, 60.0, m))
+        out[name] = (r.response.iloc[3 * 360:4 * 360].reset_index(drop=True),
+                     builtin_ltca(g, STEEL, None, 60.0, m, V2))
     return out
 
 

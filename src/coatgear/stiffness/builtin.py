@@ -63,7 +63,8 @@ class BuiltinStiffnessSettings:
     foundation: "sainsot" (Sainsot et al. 2004's polynomial fit) or "ring" (the exact solution of
       the same elastic ring, clamped on the bore: :mod:`.body_ring`) for the fillet-foundation term.
     body_coupling: a pair's root deflection also from the load on its neighbour's tooth, through
-      the ring (:mod:`.body_ring`); the pairs then share the load as coupled springs.
+      the ring (:mod:`.body_ring`); the pairs then share the load as coupled springs.  Needs the
+      foundation (``include_foundation``): a rigid body couples nothing.
     """
 
     n_phase: int = 360
@@ -80,6 +81,11 @@ class BuiltinStiffnessSettings:
     max_load_share_iter: int = 100
     foundation: str = "ring"
     body_coupling: bool = True
+
+    @property
+    def coupled_body(self) -> bool:
+        """Pairs coupled through the body: the coupling is on and the body deforms at all."""
+        return self.body_coupling and self.include_foundation
 
     def __post_init__(self):
         if not isinstance(self.n_phase, (int, np.integer)) or self.n_phase < 8:
@@ -175,7 +181,7 @@ def coupling_by_gear_m_per_N(model: _PairModel, s_i_m, s_j_m, offset_difference)
     s_i, s_j = np.broadcast_arrays(np.asarray(s_i_m, dtype=float), np.asarray(s_j_m, dtype=float))
     diff = np.broadcast_to(np.asarray(offset_difference, dtype=int), s_i.shape)
     out = {g: np.zeros(s_i.shape) for g in GEARS}
-    if not model.settings.body_coupling:
+    if not model.settings.coupled_body:
         return out
     spec = model.geom.spec
     E_s, nu_s = model.bodies[0][0], model.bodies[0][1]
@@ -272,7 +278,7 @@ def _shared_loads(model: _PairModel, s_a, s_b, has_b, offset_b=1):
     offset = np.broadcast_to(np.asarray(offset_b, dtype=int), np.shape(s_a))[has_b]
     cab_by_gear = coupling_by_gear_m_per_N(model, s_a[has_b], s_b[has_b], -offset)
     c_ab = cab_by_gear["pinion"] + cab_by_gear["gear"]
-    coupled = model.settings.body_coupling
+    coupled = model.settings.coupled_body
     F_a = np.full(len(s_a), W)
     F_a[has_b] = W * 0.5
     settings = model.settings
@@ -374,7 +380,7 @@ def builtin_stiffness_table(
     F0, F1, free0, free1, con0, con1, a0, a1, cpl0, cpl1 = _shared_loads(model, s0, np.minimum(s1, geom.s_end_m), in1)
     c0 = _sum_load_free(free0) + con0["pinion"] + con0["gear"]
     c1 = _sum_load_free(free1) + con1["pinion"] + con1["gear"]
-    if settings.body_coupling:  # secant F_j/δ of the coupled pairs
+    if settings.coupled_body:  # secant F_j/δ of the coupled pairs
         c0, c1 = c0 + cpl0["pinion"] + cpl0["gear"], c1 + cpl1["pinion"] + cpl1["gear"]
     k0 = 1.0 / c0
     k1 = np.zeros_like(k0)

@@ -242,7 +242,7 @@ class _PairCompliance:
         self.c_free = _sum_load_free(self.free)
         self.R_p, self.R_g = pick("curvature_pinion_m"), pick("curvature_gear_m")
         self.coupling = None
-        if model.settings.body_coupling:  # (n, m, m) between the pairs that can touch, zero elsewhere
+        if model.settings.coupled_body:  # (n, m, m) between the pairs that can touch, zero elsewhere
             s_eval = np.stack([sp.s_eval_m for sp in sep_list], 1)
             n, m = mask.shape
             self.coupling = np.zeros((n, m, m))
