@@ -49,7 +49,7 @@ def fe_validation_figure(comparison: pd.DataFrame, tvms: pd.DataFrame, curves: p
         panel_letter(ax, "b")
         cm = curves[curves["sweep"] == "modulus"]
         for model, style, label in (("layered", "-", "built-in (layered half-plane)"),
-                                    ("hertz_field", ":", "built-in v1 (Hertz field)")):
+                                    ("hertz_field", ":", "built-in, v1's Hertz-field contact")):
             c = cm[cm["contact_model"] == model].sort_values("E_c_GPa")
             ax.plot(c["E_c_GPa"], c["mean_effect_pct"], color=COLORS[0], linestyle=style, linewidth=0.9, label=label)
         pts = comparison[comparison["in_modulus_sweep"]]
@@ -73,7 +73,7 @@ def fe_validation_figure(comparison: pd.DataFrame, tvms: pd.DataFrame, curves: p
             p = pts[np.isclose(pts["E_c_GPa"], E)]
             ax.plot(p["thickness_um"], p["fe_mean_effect_pct"], color=COLORS[2 + i], linestyle="none", marker="o",
                     markersize=3.5, label=f"$E_c$ = {E:g} GPa: FE (points), built-in (line)")
-        ax.plot([], [], color="0.3", linestyle=":", linewidth=0.9, label="built-in v1 (Hertz field)")
+        ax.plot([], [], color="0.3", linestyle=":", linewidth=0.9, label="built-in, v1's Hertz-field contact")
         ax.axhline(0.0, color="0.6", linewidth=0.5)
         ax.set_xscale("log")
         ax.set_xlabel("Coating thickness (µm)")
