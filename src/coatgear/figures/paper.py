@@ -53,6 +53,11 @@ def fig5_stiffness_validation(tables: Mapping[str, pd.DataFrame], iso, ingested:
                    label=r"ISO 6336-1 $c_{\gamma\alpha}$ (mean)")
         ax.axhline(c_prime * scale, color="0.35", linestyle=":", linewidth=0.8,
                    label=r"ISO 6336-1 $c'$ (single pair)")
+        # the ISO lines are references, not data: keep them inside the axes with a margin
+        lo, hi = ax.get_ylim()
+        span = max(hi, c_gamma * scale, c_prime * scale) - min(lo, c_gamma * scale, c_prime * scale)
+        ax.set_ylim(min(lo, min(c_gamma, c_prime) * scale - 0.04 * span),
+                    max(hi, max(c_gamma, c_prime) * scale + 0.04 * span))
         ax.set_xlabel("Pinion rotation angle (deg)")
         ax.set_ylabel(f"Mesh stiffness $k_m$ ({unit})")
         legend_below(fig, ax)
