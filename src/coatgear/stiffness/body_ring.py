@@ -126,7 +126,7 @@ def _transfers(rho_a: float, kap: float, n_harmonics: int):
 
 def ring_flexibility(bore_to_root_ratio: float, root_half_angle_rad: float, delta_theta_rad: float,
                      poisson_ratio: float, plane: str = "strain", n_harmonics: int = N_HARMONICS) -> np.ndarray:
-    """Dimensionless flexibility g (3 × 3) of the clamped ring between two tooth roots.
+    """Dimensionless flexibility g (3 × 3) of the clamped ring between two tooth roots (:func:`_flexibility`).
 
     Rows: the response of the root at angle Δθ (mean radial displacement, mean tangential
     displacement, chord rotation); columns: unit loads on the root at 0 (radial force, tangential
@@ -134,6 +134,14 @@ def ring_flexibility(bore_to_root_ratio: float, root_half_angle_rad: float, delt
     force–force entries are g/(2μL), the force–moment entries g/(2μL r_f) and the moment–moment entry
     g/(2μL r_f²).  Reciprocal: g(Δθ)ᵀ = g(−Δθ).
     """
+    return _flexibility(float(bore_to_root_ratio), float(root_half_angle_rad), float(delta_theta_rad),
+                        float(poisson_ratio), str(plane), int(n_harmonics)).copy()
+
+
+@lru_cache(maxsize=256)
+def _flexibility(bore_to_root_ratio: float, root_half_angle_rad: float, delta_theta_rad: float,
+                 poisson_ratio: float, plane: str, n_harmonics: int) -> np.ndarray:
+    """The sums of :func:`ring_flexibility`, cached per geometry (a table needs two, an LTCA twelve)."""
     rho_a, tf = float(bore_to_root_ratio), float(root_half_angle_rad)
     if not (0.0 < rho_a < 1.0):
         raise ValueError(f"bore/root radius ratio {rho_a!r}: must lie in (0, 1)")
@@ -161,6 +169,7 @@ def ring_flexibility(bore_to_root_ratio: float, root_half_angle_rad: float, delt
         mean_t = (S * d0 * q0 + np.sum(box * (utc * c + uts * s))) / S
         rotation = -(12.0 / S**3) * np.sum(lin * (-urc * s + urs * c))
         g[:, j] = mean_r, mean_t, rotation
+    g.setflags(write=False)
     return g
 
 

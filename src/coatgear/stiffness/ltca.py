@@ -167,9 +167,14 @@ def coupled_fill(gap_m: np.ndarray, compliance_m_per_N: np.ndarray, coupling_m_p
     finite = np.isfinite(gap)
     delta, F = np.full(n, np.nan), np.zeros((n, m))
     found = np.zeros(n, dtype=bool)
+    # first the active set of the uncoupled springs (the coupling is a few per cent: it is nearly always
+    # the solution's), then every active set, smallest first, for the rows where it is not
+    guess = water_fill(gap, c, W)[1] > 0
+    trials = [(tuple(np.flatnonzero(p)), (guess == p).all(axis=1)) for p in np.unique(guess, axis=0)]
     subsets = [tuple(j for j in range(m) if mask >> j & 1) for mask in range(1, 2**m)]
-    for idx in sorted(subsets, key=len):
-        rows = np.flatnonzero(~found & finite[:, list(idx)].all(axis=1))
+    trials += [(idx, np.ones(n, dtype=bool)) for idx in sorted(subsets, key=len)]
+    for idx, candidate in trials:
+        rows = np.flatnonzero(candidate & ~found & finite[:, list(idx)].all(axis=1))
         if rows.size == 0:
             continue
         k = len(idx)
