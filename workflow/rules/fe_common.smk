@@ -105,7 +105,7 @@ def fe_twin_inputs():
 
 def fe_twin_report_reference():
     """The FE twins' reference case and coating series, in the report's ``reference`` form."""
-    from coatgear.config.plan import FE_TWIN_SUFFIX, coating_series
+    from coatgear.config.plan import FE_TWIN_SUFFIX, coating_series, without_notes_for
 
     name = PLAN.reference.name + FE_TWIN_SUFFIX
     further = {  # each further series' twins (the pair as made): its reference and cases
@@ -113,7 +113,9 @@ def fe_twin_report_reference():
         for ref, s in PLAN.further_series().items()
         if ref + FE_TWIN_SUFFIX in FE_TWINS
     }
-    return {"name": name, "series": coating_series(FE_TWINS, name), "further_series": further}
+    members = {c for s in further.values() for c in s["cases"]}
+    series = without_notes_for(coating_series(FE_TWINS, name), members)
+    return {"name": name, "series": series, "further_series": further}
 
 
 def fe_report_inputs():

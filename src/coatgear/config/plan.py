@@ -718,11 +718,8 @@ class WorkflowPlan:
         same modulus the reference, or else the first by name, is kept). Returns
         ``{"cases": [names by E_c], "E_c_GPa": [...], "left_out": {name: reason}}``.
         """
-        series = coating_series(self.cases, self.config["reference_case"])
-        # a further series' members are judged in their own series: no note that they are left out of this one
         further = {n for s in self.further_series().values() for n in s["cases"]}
-        series["left_out"] = {n: why for n, why in series["left_out"].items() if n not in further}
-        return series
+        return without_notes_for(coating_series(self.cases, self.config["reference_case"]), further)
 
     def further_series(self) -> dict:
         """Coating series beside the paper's (:func:`further_series`): reference name -> series."""
@@ -738,6 +735,12 @@ def _without_modulus(resolved: dict) -> str:
     rest = {k: v for k, v in resolved.items() if k != "coating"}
     rest["coating"] = {k: v for k, v in resolved["coating"].items() if k != "E_GPa"}
     return canonical_json(rest)
+
+
+def without_notes_for(series: dict, members: set) -> dict:
+    """``series`` without the left-out notes of ``members``: the cases (or FE twins) of a further series, which
+    are judged in their own series, so no note says they are left out of this one."""
+    return {**series, "left_out": {n: why for n, why in series["left_out"].items() if n not in members}}
 
 
 def coating_series(cases: dict, reference: str) -> dict:

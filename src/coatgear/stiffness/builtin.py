@@ -2,12 +2,14 @@
 
 Per tooth pair at LOA position s (from the pinion tangency point N_p), in series:
 bending + shear + axial compression of both teeth along their generated outline
-(:mod:`.energy`), fillet-foundation (gear body) deflection of both gears
-(Sainsot et al. 2004) and the contact approach of both bodies (:mod:`.coating`,
-layered Hertz/Weber model).  The contact term is load dependent, so in double
-contact the normal load W = T_p / r_bp is shared so that both pairs deflect
-alike (F_j = W k_j / Σk, iterated to convergence); pair stiffness is the secant
-value k_j = F_j / δ_j at that load.  See docs/stiffness.md.
+(:mod:`.energy`), fillet-foundation (gear body) deflection of both gears (the body
+as an elastic ring clamped on the bore, :mod:`.body_ring`, or Sainsot et al. 2004's
+fit of it) and the contact approach of both bodies (:mod:`.coating`, layered
+Hertz/Weber model).  In double contact the pairs are also coupled through the body
+(the neighbour's load deflects a pair's root, :func:`coupling_by_gear_m_per_N`).
+The contact term is load dependent, so the normal load W = T_p / r_bp is shared so
+that both pairs deflect alike (iterated to convergence); pair stiffness is the
+secant value k_j = F_j / δ at that load.  See docs/stiffness.md.
 """
 
 from __future__ import annotations
@@ -342,7 +344,8 @@ def builtin_pair_curve(
 
     Columns: s_m, n_pairs (pairs in contact at that instant), load_N (this pair's normal
     load), c_<component>_<gear>_m_per_N for component ∈ {bending, shear, axial,
-    foundation, contact, coupling (what the neighbour pair's load adds through the body)} and gear ∈ {pinion, gear}, c_total_m_per_N,
+    foundation, contact, coupling (what the neighbour pair's load adds through the body)}
+    and gear ∈ {pinion, gear}, c_total_m_per_N,
     k_pair_N_per_m (secant F/δ), a_m (Hertz half-width), r_contact_<gear>_m and
     load_angle_<gear>_rad.  ``settings.n_contact_points`` uniform positions from
     s_start to s_end.
