@@ -112,7 +112,7 @@ def _annulus_fe(rho_a, n_theta, n_r, cells_half, shift_cells):
 
 
 def test_ring_matches_an_fe_solution_of_the_annulus():
-    """Self and neighbour flexibility within 1 % of a P2 FE annulus (192 × 16 cells; 0.2 % measured)."""
+    """Self and neighbour flexibility within 1 % of a P2 FE annulus (192 × 16 cells; at most 0.48 % measured)."""
     fe_self, fe_next, tf = _annulus_fe(RHO_A, 192, 16, 6, 12)
     ring_self = ring_flexibility(RHO_A, tf, 0.0, NU)
     ring_next = ring_flexibility(RHO_A, tf, 2 * np.pi / 16, NU)
