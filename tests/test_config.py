@@ -245,6 +245,26 @@ def test_stiffness_key_covers_only_the_selected_models_settings(cfg):
                                                 "fe": validate_config(c)["stiffness"]["fe"]}
 
 
+def test_the_builtin_body_settings_are_keyed_validated_and_reach_the_model(cfg):
+    """stiffness.foundation / body_coupling (docs/stiffness.md §2.1): in the built-in key, refused by path."""
+    from coatgear.config.stiffness_models import builtin_settings
+
+    c = copy.deepcopy(cfg)
+    c["cases"]["soft"]["stiffness"] = {"foundation": "sainsot", "body_coupling": False}
+    v2 = plan_cases(validate_config(c))["soft"]
+    assert v2.stiffness_key != plan_cases(cfg)["soft"].stiffness_key
+    settings = builtin_settings(v2.stiffness_params["stiffness"])
+    assert (settings.foundation, settings.body_coupling) == ("sainsot", False)
+    default = builtin_settings(plan_cases(cfg)["soft"].stiffness_params["stiffness"])
+    assert (default.foundation, default.body_coupling) == ("ring", True)
+    for bad, message in (({"foundation": "weber"}, r"stiffness.foundation: 'weber' is not one of"),
+                         ({"body_coupling": "yes"}, r"stiffness.body_coupling: 'yes' is not of type 'boolean'")):
+        c = copy.deepcopy(cfg)
+        c["stiffness"] = {**c.get("stiffness", {}), **bad}
+        with pytest.raises(ConfigError, match=message):
+            validate_config(c)
+
+
 def test_the_coating_series_leaves_out_twins_and_other_operating_points(cfg):
     from coatgear.config import plan_workflow
 
