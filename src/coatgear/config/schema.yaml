@@ -108,8 +108,8 @@ properties:
       model: {enum: [builtin, fe], default: builtin, description: "builtin: the analytical potential-energy model; fe: the 2-D finite-element model (docs/fe.md; about 20 s per table)"}
       n_phase: {type: integer, minimum: 200, maximum: 20000, default: 360, description: mesh phases per mesh period (built-in model and ingested tables)}
       plane: {enum: [strain, stress], default: strain, description: plane strain or plane stress for the tooth slices}
-      foundation: {enum: [ring, sainsot], default: ring, description: "fillet-foundation (gear body) term of the built-in model: ring, the exact solution of the body as an elastic ring clamped on the bore (docs/stiffness.md, section 2.4); sainsot, the polynomial fit of Sainsot et al. 2004 (the built-in model before version 3, 8-14 % softer per pair than FE here)"}
-      body_coupling: {type: boolean, default: true, description: "built-in model: a pair's root also deflects under its neighbour's load, through the ring (docs/stiffness.md, section 2.4); false = independent pairs"}
+      foundation: {enum: [ring, sainsot], default: ring, description: "fillet-foundation (gear body) term of the built-in model: ring, the exact solution of the body as an elastic ring clamped on the bore (docs/stiffness.md, section 2.1); sainsot, the polynomial fit of Sainsot et al. 2004 (the built-in model before version 3, 8-14 % softer per pair than FE here)"}
+      body_coupling: {type: boolean, default: true, description: "built-in model: a pair's root also deflects under its neighbour's load, through the ring (docs/stiffness.md, section 2.1); false = independent pairs"}
       fe:
         type: object
         description: Settings of the FE model (stiffness.model = fe).

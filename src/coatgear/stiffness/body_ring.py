@@ -23,7 +23,7 @@ tractions at a time:
 The sine family follows from the cosine family by the rotation θ → θ − π/(2n).  The tractions of a
 uniform and of a linear load on an arc have closed-form Fourier coefficients, and so have the
 chord means of cos nθ and sin nθ, so each flexibility is a sum over n (terms fall like n⁻³; 4096
-harmonics, converged to 1e-6).  Each term is normalised at the boundary where it is largest, so no
+harmonics, converged to 1e-5).  Each term is normalised at the boundary where it is largest, so no
 power of r_int/r_f overflows.
 
 With the tooth's load F along the line of action at load angle β, crossing the tooth centreline
@@ -32,7 +32,7 @@ u_f cos β), and the deflection along the load line is the same projection of th
 For one tooth this is exactly Sainsot's form δ_f/F = cos²β/(E L) [L*(u_f/S_f)² + M*(u_f/S_f)
 + P*(1 + Q* tan²β)] with L*, M*, P*, Q* from the ring's self-flexibility
 (:func:`ring_foundation_coefficients`); for two teeth at Δθ = 2π/z apart it is their coupling
-(:func:`ring_flexibility` at Δθ; docs/stiffness.md §2.4).
+(:func:`ring_flexibility` at Δθ; docs/stiffness.md §2.1).
 
 Numbers only; reads and writes nothing.
 """
@@ -43,7 +43,7 @@ from functools import lru_cache
 
 import numpy as np
 
-#: Fourier harmonics of the ring solution (the flexibilities change by < 1e-6 from 2048 to 8192)
+#: Fourier harmonics of the ring solution (the flexibilities change by < 1e-5 from 4096 to 8192; tested)
 N_HARMONICS = 4096
 
 

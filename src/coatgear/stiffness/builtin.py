@@ -178,7 +178,7 @@ def coupling_by_gear_m_per_N(model: _PairModel, s_i_m, s_j_m, offset_difference)
     one tooth earlier; an integer or an array of them).  On the pinion the tooth of pair o sits at
     θ = o·2π/z_p, on the gear at θ = −o·2π/z_g (the gears counter-rotate), and both loads push their
     teeth in −e_θ.  Symmetric in i and j (Maxwell–Betti).  {gear: array}; zeros unless
-    ``settings.body_coupling``.
+    ``settings.coupled_body``.
     """
     s_i, s_j = np.broadcast_arrays(np.asarray(s_i_m, dtype=float), np.asarray(s_j_m, dtype=float))
     diff = np.broadcast_to(np.asarray(offset_difference, dtype=int), s_i.shape)

@@ -252,11 +252,12 @@ class _PairCompliance:
             n, m = mask.shape
             self.coupling = np.zeros((n, m, m))
             for i in range(m):
-                for j in range(m):
+                for j in range(i + 1, m):  # C is symmetric (Maxwell–Betti): one evaluation per pair of pairs
                     both = mask[:, i] & mask[:, j]
-                    if i != j and both.any():
-                        self.coupling[both, i, j] = coupling_compliance_m_per_N(
-                            model, s_eval[both, i], s_eval[both, j], PAIR_OFFSETS[i] - PAIR_OFFSETS[j])
+                    if both.any():
+                        C_ij = coupling_compliance_m_per_N(model, s_eval[both, i], s_eval[both, j],
+                                                           PAIR_OFFSETS[i] - PAIR_OFFSETS[j])
+                        self.coupling[both, i, j] = self.coupling[both, j, i] = C_ij
 
     def contact(self, F_flat, with_half_width: bool = False):
         m = self.model
