@@ -78,6 +78,30 @@ rule fe_twin_summary:
         "../scripts/fe_twin_summary.py"
 
 
+rule fe_stress_comparison:
+    # The FE twins' coating stresses of their own solution against the analytic ones (stages/fe_stresses.py).
+    input:
+        [f"results/store/fe_stresses/{c['stiffness_key']}.parquet" for c in FE_STRESS_CASES],
+    output:
+        "results/fe_validation/stresses.parquet",
+    log:
+        "results/logs/fe_validation/stresses.log",
+    conda:
+        "../envs/compute.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        disk_mb=50,
+        runtime=10,
+    params:
+        code=source_hash("fe_stresses"),
+        cases=canonical(FE_STRESS_CASES),
+    message:
+        "FE validation: the gear model's coating stresses against the analytic ones"
+    script:
+        "../scripts/fe_stress_comparison.py"
+
+
 rule series_branches:
     # One case of a further series (the pair as made) swept up and down on its built-in, FE and refined FE
     # tables (stages/series_speeds.py).

@@ -6,6 +6,7 @@
 # inputs (see fe_report_inputs), so it can never show FE numbers of other code or config.
 from coatgear.config.keys import stage_key
 from coatgear.config.plan import FE_TWIN_SUFFIX, check_fe_twins
+from coatgear.stages.fe_stresses import fe_stress_cases
 from coatgear.stages.fe_validation import check_fe_validation, fe_validation_parts, twin_tables
 from coatgear.figures.catalog import FE_VALIDATION_FIGURES
 
@@ -64,6 +65,8 @@ def _series_speeds():
 
 SERIES_SPEEDS = _series_speeds()
 FE_TWIN_SUMMARY = "results/fe_validation/summary.parquet" if FE_TWINS else None
+FE_STRESS_CASES = fe_stress_cases(FE_TWINS)  # the sharp twins' FE stresses against the analytic ones
+FE_STRESS_COMPARISON = "results/fe_validation/stresses.parquet" if FE_STRESS_CASES else None
 FE_FIGURES = [f"results/figures/{f.stem}.{ext}" for f in FE_VALIDATION_FIGURES for ext in FIGURE_FORMATS]
 
 
@@ -85,6 +88,7 @@ def fe_validation_outputs():
         list(FE_GATHERED.values())
         + FE_FIGURES
         + ([FE_TWIN_SUMMARY] if FE_TWINS else [])
+        + ([FE_STRESS_COMPARISON] if FE_STRESS_CASES else [])
         + [f for ref in SERIES_SPEEDS for f in series_speed_files(ref).values()]
     )
 
@@ -133,5 +137,6 @@ def fe_report_inputs():
         "fe_comparison": FE_GATHERED["comparison"],
         "fe_figures": [f"results/figures/{f.stem}.png" for f in FE_VALIDATION_FIGURES],
         **({"fe_summary": FE_TWIN_SUMMARY} if FE_TWINS else {}),
+        **({"fe_stresses": FE_STRESS_COMPARISON} if FE_STRESS_CASES else {}),
         **({"series_speeds": [series_speed_files(ref)["speeds"] for ref in SERIES_SPEEDS]} if SERIES_SPEEDS else {}),
     }

@@ -13,4 +13,5 @@ script_job(sm.log[0], "coatgear.stages.report:run_report", sm.input.summary, [tu
            fe_comparison=getattr(sm.input, "fe_comparison", None), fe_figures=fe_figures,
            fe_summary=getattr(sm.input, "fe_summary", None), fe_reference=sm.params.fe_reference,
            sweep_references=dict(sm.params.sweep_references), stresses=sm.params.stresses,
-           friction=sm.params.friction, series_speeds=list(getattr(sm.input, "series_speeds", [])))
+           friction=sm.params.friction, series_speeds=list(getattr(sm.input, "series_speeds", [])),
+           fe_stresses=getattr(sm.input, "fe_stresses", None))

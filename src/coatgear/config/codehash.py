@@ -35,6 +35,7 @@ STAGE_MODULES = {
     "fe_validation": "coatgear.stages.fe_validation",
     "fe_validation_figures": "coatgear.stages.fe_validation_figures",
     "fe_twins": "coatgear.stages.fe_twins",
+    "fe_stresses": "coatgear.stages.fe_stresses",
     "series_speeds": "coatgear.stages.series_speeds",
     "ltca": "coatgear.stages.ltca",
     "ltca_figures": "coatgear.stages.ltca_figures",

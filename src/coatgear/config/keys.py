@@ -46,6 +46,10 @@ def stiffness_params_of(resolved: dict, table_ref: dict | None) -> dict:
         "coating": None if is_uncoated(resolved) else {k: v for k, v in resolved["coating"].items() if k != "strength"},
         "stiffness": _model_settings(resolved["stiffness"], table_ref is not None),
         "torque_pinion_Nm": resolved["operating"]["torque_pinion_Nm"], "table": table_ref,
+        # the FE model's table job writes the coating stresses of its own solution too (docs/stresses.md), under
+        # the friction traction of the case's constant μ
+        **({"stresses": {"friction_coefficient": resolved["dynamics"]["friction_coefficient"]}}
+           if resolved["stiffness"]["model"] == "fe" and table_ref is None else {}),
     }
 
 

@@ -57,25 +57,32 @@ def _modifications(params: dict):
 
 
 def _fe_model(params: dict, geom):
-    from ..stiffness.fe import fe_stiffness_table
+    """The FE table and, from the same solution, its coating stresses (``metadata["stresses_table"]``, a
+    DataFrame the stiffness stage writes to its own file) when the spec asks for them (``stresses``)."""
+    from ..stiffness.fe import fe_stiffness_and_stresses, fe_stiffness_table
 
-    return fe_stiffness_table(geom, substrate_material(params["substrate"]), coating_layer(params["coating"]),
-                              params["torque_pinion_Nm"], fe_settings(params["stiffness"]["fe"],
-                                                                      params["stiffness"]["plane"]),
-                              _modifications(params))
+    args = (geom, substrate_material(params["substrate"]), coating_layer(params["coating"]), params["torque_pinion_Nm"])
+    settings = fe_settings(params["stiffness"]["fe"], params["stiffness"]["plane"])
+    if params.get("stresses") is None:
+        return fe_stiffness_table(*args, settings, _modifications(params))
+    table, meta, stresses = fe_stiffness_and_stresses(*args, params["stresses"]["friction_coefficient"], settings,
+                                                      _modifications(params))
+    return table, {**meta, "stresses_table": stresses}
 
 
-def fe_resolution(params: dict, table) -> dict:
+def fe_resolution(params: dict, table, stresses=None) -> dict:
     """The FE table's numerical uncertainty from its 2× refined mesh
-    (:func:`coatgear.stiffness.fe.fe_refinement_uncertainty`)."""
+    (:func:`coatgear.stiffness.fe.fe_refinement_uncertainty`); with ``stresses`` (the table's own stress
+    table), theirs too (``"stresses"``: the table with its ``*_unc`` columns)."""
     from ..geometry import mesh_geometry
     from ..stiffness.fe import fe_refinement_uncertainty
 
     geom = mesh_geometry(gear_pair_spec(params["gear_pair"]))
+    mu = None if stresses is None else params["stresses"]["friction_coefficient"]
     return fe_refinement_uncertainty(table, geom, substrate_material(params["substrate"]),
                                      coating_layer(params["coating"]), params["torque_pinion_Nm"],
                                      fe_settings(params["stiffness"]["fe"], params["stiffness"]["plane"]),
-                                     _modifications(params))
+                                     _modifications(params), stresses=stresses, friction_coefficient=mu)
 
 
 #: FE item (stiffness.fe.model.FEModificationError.item) -> config key under the gear's modifications section

@@ -32,18 +32,36 @@ def phase_resolution(params: Mapping, table, base_dir: Path = Path("."), fe: dic
     return {f"{k}_unc": abs(coarse[k] - fine[k]) for k in coarse}
 
 
-def run_stiffness(spec: str | Mapping, key: str, out_path: str | Path, base_dir: Path = Path(".")) -> Path:
+#: the units of an FE stress table (:mod:`coatgear.stiffness.fe.stresses`)
+FE_STRESS_UNITS = {"mesh_phase": "1", "pair": "1 (the FE table's pair 0 or 1)", "gear": "pinion | gear",
+                   "s_m": "m (LOA position from N_p)", "roll_angle_rad": "rad (of the flank's own involute)",
+                   "diameter_m": "m (of the contact point on the flank)", "normal_force_N": "N (torque-equivalent)",
+                   "friction_coefficient_signed": "1 (traction along +x = rolling direction when > 0)",
+                   "half_width_m": "m (from the FE pressure's second moment)", "p0_Pa": "Pa (largest nodal pressure)",
+                   "*_Pa": "Pa", "*_depth_m": "m (below the surface)",
+                   "surface_tension_x_over_a": "1 (x of the surface tension peak / a, along the rolling direction)",
+                   "*_unc*": "|value on the mesh - value on the 2x refined mesh|, same unit"}
+
+
+def run_stiffness(spec: str | Mapping, key: str, out_path: str | Path, base_dir: Path = Path("."),
+                  stresses_path: str | Path | None = None) -> Path:
     """Build the table of one stiffness spec (built-in model or an ingested file) and write it,
-    with the numerical resolution of its statistics in the metadata."""
+    with the numerical resolution of its statistics in the metadata. An FE spec with ``stresses`` also
+    writes, to ``stresses_path``, the coating stresses of its own solution (docs/stresses.md, *FE stresses of
+    the gear model*) with their change on the 2× refined mesh."""
     from ..stiffness.table import TABLE_UNITS, mesh_stiffness_statistics
 
     params = as_params(spec)
+    if (params.get("stresses") is not None) != (stresses_path is not None):
+        raise ValueError(f"stiffness key {key}: an FE stress table is written exactly when the spec asks for one "
+                         f"(spec stresses: {params.get('stresses')!r}, output: {stresses_path!r})")
     table, meta = stiffness_table(params, base_dir)
+    stresses = meta["model"].pop("stresses_table", None) if meta.get("source") == "fe" else None
     fe = None
     if params["table"] is None and params["stiffness"]["model"] == "fe":
         from ..config.stiffness_models import fe_resolution
 
-        fe = fe_resolution(params, table)
+        fe = fe_resolution(params, table, stresses)
         # per mesh position |k_h − k_h/2| (N/m), beside the table-level values of ``resolution``
         meta["resolution_per_position"] = {"k_mesh_N_per_m_unc": fe["per_position_N_per_m"],
                                            "method": "|k_h - k_h/2|, settings.refined(2)", "refined": fe["refined"]}
@@ -54,4 +72,12 @@ def run_stiffness(spec: str | Mapping, key: str, out_path: str | Path, base_dir:
     logger.info(f"  source: {meta['source']}, {len(table)} phases; k_mesh mean {st['k_mesh_mean_N_per_m']:.6g} "
                 f"± {resolution['k_mesh_mean_N_per_m_unc']:.2g} N/m, min {st['k_mesh_min_N_per_m']:.6g}, "
                 f"max {st['k_mesh_max_N_per_m']:.6g}")
+    if stresses_path is not None:
+        t = meta["model"]["timings"]
+        logger.info(f"  FE stresses: {len(stresses)} rows in {t['stresses_wall_s']:.2f} s wall, "
+                    f"{t['stresses_cpu_s']:.2f} CPU-s of the table's {t['total_wall_s']:.1f} s")
+        io.write_table(fe["stresses"], stresses_path,
+                       {"stage": "stiffness", "what": "FE coating stresses", "key": key, "params": params,
+                        "units": FE_STRESS_UNITS, "friction_coefficient": params["stresses"]["friction_coefficient"],
+                        "timings": {"table": t, "refined": fe["refined"]["timings"]}})
     return io.write_table(table, out_path, meta)

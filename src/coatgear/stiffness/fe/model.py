@@ -36,6 +36,7 @@ from .contact import interpolation_matrix, solve_contact
 from .mesh import LAYER, SUBSTRATE, SectorMeshSizes, TriMesh, mesh_sector
 from .sector import gear_sector, involute_points, sector_teeth, outward_normal_right_flank, rotate_cw
 from .settings import FEModelError, FEStiffnessSettings
+from .stresses import ContactLoad, body_stress_model, friction_weights
 
 MODEL_NAME = "coatgear.fe_2d_influence_contact"
 MODEL_VERSION = "1"
@@ -75,6 +76,7 @@ class BodyModel:
     n_elements: int
     timings_s: dict
     flank: FlankOutline | None = None  # the modified loaded flank; None: the sharp, generated involute
+    stress: object = None  # .stresses.BodyStressModel when the stresses are asked for (build_body(stress_ops=True))
 
     def tooth_frame_to_body(self, tooth: int, xy: np.ndarray) -> np.ndarray:
         return rotate_cw(np.atleast_2d(xy), tooth * 2 * np.pi / self.outline.z)
@@ -435,8 +437,10 @@ def check_fe_model(geom: MeshGeometry, substrate: Material, coating: Coating | N
 
 def build_body(geom: MeshGeometry, name: str, substrate: Material, coating: Coating | None,
                settings: FEStiffnessSettings, spacing_m: float, margin_m: float, flanks: tuple | None = None,
-               torque_pinion_Nm: float | None = None, modifications: PairModifications | None = None) -> BodyModel:
-    """Mesh, assemble, factorise one gear and compute its flank-node compliance matrix."""
+               torque_pinion_Nm: float | None = None, modifications: PairModifications | None = None,
+               stress_ops: bool = False) -> BodyModel:
+    """Mesh, assemble, factorise one gear and compute its flank-node compliance matrix; ``stress_ops``: keep
+    what the stress recovery needs (:mod:`.stresses`: the traction operators, with the tangential one)."""
     t0 = time.perf_counter()
     outline, thickness, ranges, bands, sizes = _body_plan(geom, name, coating, settings, margin_m, flanks, substrate,
                                                           torque_pinion_Nm)
@@ -455,7 +459,7 @@ def build_body(geom: MeshGeometry, name: str, substrate: Material, coating: Coat
     body = elastic_body(trimesh, materials, settings.plane, settings.element_order,
                         clamped=lambda x: np.abs(np.hypot(x[0], x[1]) - r_bore) < sag)
     t2 = time.perf_counter()
-    grids, ops, offset = {}, {}, 0
+    grids, ops, ops_t, offset = {}, {}, {}, 0
     if flank is not None:
         e_spacing, _, _ = pair_edge_scales(geom, flanks, substrate, torque_pinion_Nm, settings, spacing_m)
         fine_ranges = {b[0]: b[1] for b in bands if len(b) > 2 and b[2]}
@@ -479,11 +483,20 @@ def build_body(geom: MeshGeometry, name: str, substrate: Material, coating: Coat
         if facets.size == 0:
             raise FEModelError(f"{name}: no mesh facets found on the loaded flank of tooth {tooth}")
         ops[tooth] = facet_traction_operator(body, facets, weights, coord_fn=coord, breaks=ell)
+        if stress_ops:
+            ops_t[tooth] = facet_traction_operator(body, facets, friction_weights(weights), coord_fn=coord, breaks=ell)
     C = _flank_compliance(body, grids, ops)
     t3 = time.perf_counter()
+    stress = None
+    if stress_ops:
+        import scipy.sparse as sp
+
+        stress = body_stress_model(body, sp.vstack([ops[k] for k in grids]).tocsr(),
+                                   sp.vstack([ops_t[k] for k in grids]).tocsr(), trimesh.material, materials,
+                                   settings.plane, coating is not None and coated, thickness)
     return BodyModel(name, outline, body, grids, C, trimesh.n_elements,
                      {"mesh_s": t1 - t0, "assemble_factorise_s": t2 - t1, "compliance_s": t3 - t2,
-                      "n_dofs": body.n_dofs, "n_grid_nodes": offset}, flank)
+                      "n_dofs": body.n_dofs, "n_grid_nodes": offset}, flank, stress)
 
 
 def _flank_grid(lo: float, hi: float, spacing_m: float, fine_spacing_m: float, fine: tuple | None) -> np.ndarray:
@@ -677,6 +690,13 @@ class PositionResult:
     iterations: int
     touching: tuple = ()  # modified pair: per pair (ℓ pinion, ℓ gear, unloaded gap) of the touching point
     own_stiffness_N_per_m: tuple = ()  # modified pair: per pair, its stiffness without its separation (below)
+    loads: tuple = ()  # keep_loads: per pair (pinion ContactLoad, gear ContactLoad), for the stresses
+
+    def _replace_loads(self) -> "PositionResult":
+        """The result without its loads (the per-position list keeps only the numbers)."""
+        from dataclasses import replace
+
+        return replace(self, loads=()) if self.loads else self
 
 
 def _window_side_flank(bm: BodyModel, tooth: int, roll_nominal: float, ell_c: float, half_window_m: float,
@@ -736,7 +756,7 @@ def mortar_transfer(xi_master: np.ndarray, xi_slave: np.ndarray, slave_hat_integ
 
 
 def solve_position(geom: MeshGeometry, pin: BodyModel, gear: BodyModel, s_pairs_m: list[float], torque_Nm: float,
-                   half_window_m: float) -> PositionResult:
+                   half_window_m: float, keep_loads: bool = False) -> PositionResult:
     """Contact solve of all pairs in contact at one instant (shared pinion rotation θ_p).
 
     A modified pair (``pin.flank`` set) centres each pair's contact window on its touching point
@@ -804,7 +824,13 @@ def solve_position(geom: MeshGeometry, pin: BodyModel, gear: BodyModel, s_pairs_
         xi = bk[0].xi_m[act]
         widths.append(float(0.5 * (xi.max() - xi.min())) if xi.size else 0.0)
         peaks.append(float(sol.pressure_Pa[sl].max()))
-    return PositionResult(sol.rigid, tuple(forces), tuple(widths), tuple(peaks), sol.iterations, tuple(touch), own)
+    loads = ()
+    if keep_loads:  # the gear's nodal pressures by the same transfer that carried its displacement (T_gp)
+        loads = tuple((ContactLoad(bk[0].rows, sol.pressure_Pa[o[i]:o[i + 1]].copy(), bk[0].xy_m),
+                       ContactLoad(bk[1].rows, bk[4] @ sol.pressure_Pa[o[i]:o[i + 1]], bk[1].xy_m))
+                      for i, bk in enumerate(blocks))
+    return PositionResult(sol.rigid, tuple(forces), tuple(widths), tuple(peaks), sol.iterations, tuple(touch), own,
+                          loads)
 
 
 # --------------------------------------------------------------------------- public API
@@ -848,38 +874,94 @@ def fe_stiffness_table(geom: MeshGeometry, substrate: Material, coating: Coating
     modelled tooth; None or unmodified: the sharp generated pair.
     Raises :class:`FEModelError` (a ValueError) on bad input or a failed mesh/solve.
     """
+    table, meta, _ = _fe_solve(geom, substrate, coating, torque_pinion_Nm, settings, modifications, None)
+    return table, meta
+
+
+def fe_stiffness_and_stresses(geom: MeshGeometry, substrate: Material, coating: Coating | None,
+                              torque_pinion_Nm: float, friction_coefficient: float,
+                              settings: FEStiffnessSettings = FEStiffnessSettings(),
+                              modifications: PairModifications | None = None):
+    """:func:`fe_stiffness_table` and, from the same solution, the coating stresses of every loaded pair at
+    every position, pinion and gear (:mod:`.stresses`; friction traction μ p, μ = ``friction_coefficient``).
+
+    Returns (table, metadata, stresses DataFrame); the stresses' cost is in ``metadata["timings"]``.
+    """
+    if not (isinstance(friction_coefficient, (int, float)) and np.isfinite(friction_coefficient)
+            and friction_coefficient >= 0):
+        raise FEModelError(f"friction_coefficient={friction_coefficient!r}: must be a finite number ≥ 0")
+    return _fe_solve(geom, substrate, coating, torque_pinion_Nm, settings, modifications, float(friction_coefficient))
+
+
+def _fe_solve(geom, substrate, coating, torque_pinion_Nm, settings, modifications, stress_mu):
     _check_inputs(geom, substrate, coating, torque_pinion_Nm, settings)
     t0, c0 = time.perf_counter(), time.process_time()
     spacing, half_window, margin = contact_scales(geom, substrate, coating, torque_pinion_Nm, settings)
     flanks = pair_flanks(geom, modifications)
+    with_stress = stress_mu is not None
     pin = build_body(geom, "pinion", substrate, coating, settings, spacing, margin, flanks, torque_pinion_Nm,
-                     modifications)
+                     modifications, stress_ops=with_stress)
     gear = build_body(geom, "gear", substrate, coating, settings, spacing, margin, flanks, torque_pinion_Nm,
-                      modifications)
+                      modifications, stress_ops=with_stress)
     t1 = time.perf_counter()
     phase = phase_grid(settings.n_positions)
     s0, s1 = pair_positions_m(geom, phase)
     in1 = s1 <= geom.s_end_m * (1 + 1e-12)
-    k0, k1, results = np.zeros(len(phase)), np.zeros(len(phase)), []
+    k0, k1, results, stress_rows = np.zeros(len(phase)), np.zeros(len(phase)), [], []
     r_bp = geom.base_radius_pinion_m
+    stress_wall = stress_cpu = 0.0
     for i in range(len(phase)):
         pairs = [float(s0[i])] + ([float(s1[i])] if in1[i] else [])
-        res = solve_position(geom, pin, gear, pairs, torque_pinion_Nm, half_window)
+        res = solve_position(geom, pin, gear, pairs, torque_pinion_Nm, half_window, keep_loads=with_stress)
         k0[i] = res.force_N[0] / (r_bp * res.theta_p_rad)
         if in1[i]:
             k1[i] = res.force_N[1] / (r_bp * res.theta_p_rad)
-        results.append(res)
+        if with_stress:
+            w, c = time.perf_counter(), time.process_time()
+            stress_rows += position_stress_rows(geom, pin, gear, float(phase[i]), pairs, res, stress_mu)
+            stress_wall, stress_cpu = stress_wall + time.perf_counter() - w, stress_cpu + time.process_time() - c
+        results.append(res._replace_loads())
     t2 = time.perf_counter()
     table = table_from_pairs(geom, phase, k0, k1)
     if pin.flank is not None:
         own = [[r.own_stiffness_N_per_m[j] if j < len(r.own_stiffness_N_per_m) else 0.0 for r in results]
                for j in range(2)]
         table = with_own_stiffness(table, own[0], own[1])
-    meta = _metadata(geom, substrate, coating, torque_pinion_Nm, settings, table, pin, gear, results,
-                     {"total_wall_s": t2 - t0, "total_cpu_s": time.process_time() - c0, "bodies_s": t1 - t0,
-                      "positions_s": t2 - t1, "per_position_s": (t2 - t1) / len(phase)},
+    timings = {"total_wall_s": t2 - t0, "total_cpu_s": time.process_time() - c0, "bodies_s": t1 - t0,
+               "positions_s": t2 - t1, "per_position_s": (t2 - t1) / len(phase)}
+    if with_stress:
+        timings.update({"stresses_wall_s": stress_wall, "stresses_cpu_s": stress_cpu})
+    meta = _metadata(geom, substrate, coating, torque_pinion_Nm, settings, table, pin, gear, results, timings,
                      spacing, half_window)
-    return table, meta
+    stresses = pd.DataFrame(stress_rows) if with_stress else None
+    return table, meta, stresses
+
+
+def position_stress_rows(geom: MeshGeometry, pin: BodyModel, gear: BodyModel, mesh_phase: float, s_pairs_m: list,
+                         res: PositionResult, mu: float) -> list[dict]:
+    """The stress rows (:mod:`.stresses`) of one solved position: one per loaded pair and gear."""
+    from .stresses import body_displacement, contact_peaks
+
+    L = geom.loa_length_m
+    # friction along the tangent towards each tooth's own tip: −sign(s_pitch − s) on both bodies (.stresses)
+    along_tip = [-mu * float(np.sign(geom.s_pitch_m - s)) for s in s_pairs_m]
+    rows = []
+    for gi, bm in enumerate((pin, gear)):
+        loads = [ld[gi] for ld in res.loads]
+        u = body_displacement(bm.body, bm.stress, loads, along_tip)
+        teeth = LOADED_TEETH[bm.name]
+        for j, (s, load) in enumerate(zip(s_pairs_m, loads)):
+            if res.force_N[j] <= 0 or not np.any(load.pressure_Pa > 0):
+                continue
+            rho = s if gi == 0 else L - s
+            _, _, tangent = _contact_frame(bm.outline, teeth[j], rho)
+            peaks = contact_peaks(bm.body, bm.stress, u, load, tangent, -1.0 if gi == 0 else 1.0)
+            rb = bm.outline.base_radius_m
+            mu_p = mu * float(np.sign(geom.s_pitch_m - s))
+            rows.append({"mesh_phase": mesh_phase, "pair": j, "gear": bm.name, "s_m": s, "roll_angle_rad": rho / rb,
+                         "diameter_m": 2.0 * float(np.hypot(rb, rho)), "normal_force_N": float(res.force_N[j]),
+                         "friction_coefficient_signed": mu_p if gi == 0 else -mu_p, **peaks})
+    return rows
 
 
 def _metadata(geom, substrate, coating, torque, settings, table, pin, gear, results, timings, spacing, window):
@@ -928,7 +1010,8 @@ def uncertainty_settings(settings: FEStiffnessSettings, coating: Coating | None,
 
 def fe_refinement_uncertainty(table: pd.DataFrame, geom: MeshGeometry, substrate: Material, coating: Coating | None,
                               torque_pinion_Nm: float, settings: FEStiffnessSettings = FEStiffnessSettings(),
-                              modifications: PairModifications | None = None, factor: float = 2.0) -> dict:
+                              modifications: PairModifications | None = None, factor: float = 2.0,
+                              stresses: pd.DataFrame | None = None, friction_coefficient: float | None = None) -> dict:
     """The numerical uncertainty of an FE table: its change under ``settings.refined(factor)``.
 
     The table on the given mesh (k_h) is the value; the same table on the mesh refined ``factor``×
@@ -938,16 +1021,49 @@ def fe_refinement_uncertainty(table: pd.DataFrame, geom: MeshGeometry, substrate
     ∝ h^p this equals the error of k_h times (1 − 2^−p) (docs/fe.md §4: |k_h − k_{h/2}| rather
     than a Richardson extrapolation, because p is not the same at every position: the sharp
     tip corner does not converge at all).  Returns ``{"per_position_N_per_m": [...],
-    "statistics": {"<statistic>_unc": ...}, "refined": {...}}``.
+    "statistics": {"<statistic>_unc": ...}, "refined": {...}}``.  With ``stresses`` (the stress table of
+    :func:`fe_stiffness_and_stresses` on the given mesh) and its ``friction_coefficient``, the refined
+    mesh's stresses too, and ``"stresses"``: that table with an ``<column>_unc`` column |f_h − f_h/2| per
+    stress column (NaN where the refined mesh has no such row).
     """
     from ..table import mesh_stiffness_statistics
 
     fine_settings = uncertainty_settings(settings, coating, factor)
-    fine, fine_meta = fe_stiffness_table(geom, substrate, coating, torque_pinion_Nm, fine_settings, modifications)
+    if stresses is None:
+        fine, fine_meta = fe_stiffness_table(geom, substrate, coating, torque_pinion_Nm, fine_settings, modifications)
+    else:
+        fine, fine_meta, fine_stresses = fe_stiffness_and_stresses(geom, substrate, coating, torque_pinion_Nm,
+                                                                   friction_coefficient, fine_settings, modifications)
     k, kf = table["k_mesh_N_per_m"].to_numpy(dtype=float), fine["k_mesh_N_per_m"].to_numpy(dtype=float)
     coarse_st, fine_st = mesh_stiffness_statistics(table), mesh_stiffness_statistics(fine)
-    return {"per_position_N_per_m": [float(v) for v in np.abs(k - kf)],
-            "statistics": {f"{key}_unc": float(abs(coarse_st[key] - fine_st[key])) for key in coarse_st},
-            "refined": {"factor": float(factor), "settings": asdict(fine_settings), "mesh": fine_meta["mesh"],
-                        "timings": fine_meta["timings"], "k_mesh_N_per_m": [float(v) for v in kf],
-                        **{c: [float(v) for v in fine[c]] for c in OWN_COLUMNS if c in fine}}}
+    out = {"per_position_N_per_m": [float(v) for v in np.abs(k - kf)],
+           "statistics": {f"{key}_unc": float(abs(coarse_st[key] - fine_st[key])) for key in coarse_st},
+           "refined": {"factor": float(factor), "settings": asdict(fine_settings), "mesh": fine_meta["mesh"],
+                       "timings": fine_meta["timings"], "k_mesh_N_per_m": [float(v) for v in kf],
+                       **{c: [float(v) for v in fine[c]] for c in OWN_COLUMNS if c in fine}}}
+    if stresses is not None:
+        out["stresses"] = stress_uncertainty(stresses, fine_stresses)
+    return out
+
+
+def stress_uncertainty(stresses: pd.DataFrame, refined: pd.DataFrame) -> pd.DataFrame:
+    """``stresses`` with ``<column>_unc`` = |f_h − f_h/2| per stress column of :data:`.stresses.STRESS_COLUMNS`
+    (and of the contact's a and p0), rows matched by (mesh_phase, pair, gear); NaN where the refined mesh
+    has no such row."""
+    from .stresses import STRESS_COLUMNS
+
+    cols = ("half_width_m", "p0_Pa", *STRESS_COLUMNS)
+    keys = ["mesh_phase", "pair", "gear"]
+    fine = refined[keys + list(cols)].rename(columns={c: f"{c}__fine" for c in cols})
+    merged = stresses.merge(fine, on=keys, how="left", sort=False)
+    out = stresses.copy()
+    for c in cols:
+        out[_unc_name(c)] = np.abs(merged[c].to_numpy(dtype=float) - merged[f"{c}__fine"].to_numpy(dtype=float))
+    return out
+
+
+def _unc_name(column: str) -> str:
+    for unit in ("_Pa", "_m", "_over_a"):
+        if column.endswith(unit):
+            return f"{column[: -len(unit)]}_unc{unit}"
+    return f"{column}_unc"
