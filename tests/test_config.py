@@ -93,7 +93,7 @@ def _hashes_after_editing(tmp_path, monkeypatch, relative: str | None) -> dict:
     ("config/codehash.py", set()),  # the registry of stages is in no stage's closure
     ("dynamics/kernel.py", {"dynamics", "analysis", "sweep", "continuation", "stresses", "fe_twins", "series_speeds"}),  # analysis re-runs at rtol/10; the sweep stresses re-run a few periods; the FE twins on the refined FE table; the pair as made across speed
     ("stiffness/coating.py", {"stiffness", "sweep", "continuation", "fe_validation", "ltca", "stresses",
-                              "series_speeds"}),
+                              "series_speeds", "fe_stresses"}),  # the FE stresses' comparison: the analytic ones
     ("analysis/spectrum.py", {"analysis", "sweep", "fe_twins", "series_speeds"}),
     ("_version.py", set(STAGE_MODULES)),  # the version is written into every table
     ("__init__.py", set()),  # the front door shapes no bytes
@@ -277,3 +277,19 @@ def test_the_coating_series_leaves_out_twins_and_other_operating_points(cfg):
     assert "'stiff' already has E_c = 420" in series["left_out"]["twin"]
     assert "more than the coating modulus" in series["left_out"]["fast"]
     assert "more than the coating modulus" in series["left_out"]["thin"]
+
+
+def test_an_fe_stiffness_key_carries_the_stresses_friction_and_the_builtin_key_does_not(cfg):
+    """The FE table's job also writes the stresses of its own solution (stages/stiffness.py), under the case's
+    constant μ: so μ is in the FE key (two μ, two jobs), and in no built-in key (its stresses are the stress
+    stage's)."""
+    c = copy.deepcopy(cfg)
+    c["cases"]["soft"]["stiffness"] = {"model": "fe"}
+    c["cases"]["rough"] = {"coating": {"E_GPa": 105.0}, "stiffness": {"model": "fe"},
+                           "dynamics": {"friction_coefficient": 0.1}}
+    cases = plan_cases(validate_config(c))
+    assert cases["soft"].stiffness_params["stresses"] == {
+        "friction_coefficient": cases["soft"].resolved["dynamics"]["friction_coefficient"]}
+    assert cases["rough"].stiffness_params["stresses"] == {"friction_coefficient": 0.1}
+    assert cases["rough"].stiffness_key != cases["soft"].stiffness_key
+    assert "stresses" not in cases["stiff"].stiffness_params

@@ -13,7 +13,7 @@ from scipy.optimize import brentq
 import pytest
 
 from coatgear.stiffness.builtin import Coating, Material
-from coatgear.stiffness.fe import FEModelError, FEStiffnessSettings, fe_stiffness_table
+from coatgear.stiffness.fe import FEModelError, FEStiffnessSettings, fe_stiffness_and_stresses, fe_stiffness_table
 from coatgear.stiffness.iso6336 import iso6336_for_geometry
 from coatgear.stiffness.table import validate_table
 
@@ -26,9 +26,19 @@ COARSE = FEStiffnessSettings(n_positions=8, teeth_per_gear=3, contact_size_m=20e
                              grid_per_half_width=4.0)
 
 
+MU = 0.1
+
+
 @pytest.fixture(scope="module")
-def uncoated(paper_geometry):
-    return fe_stiffness_table(paper_geometry, STEEL, None, T_P, COARSE)
+def uncoated_with_stresses(paper_geometry):
+    """The uncoated table with the stresses of its own solution (μ = 0.1); the coated fixture's tables come
+    from fe_stiffness_table, so the E_c = E_s test below also checks that the stresses change no table bit."""
+    return fe_stiffness_and_stresses(paper_geometry, STEEL, None, T_P, MU, COARSE)
+
+
+@pytest.fixture(scope="module")
+def uncoated(uncoated_with_stresses):
+    return uncoated_with_stresses[:2]
 
 
 @pytest.fixture(scope="module")
@@ -53,6 +63,33 @@ def test_table_contract_and_pair_sum(uncoated, paper_geometry):
 def test_coating_with_substrate_modulus_reproduces_uncoated(uncoated, coated):
     np.testing.assert_allclose(coated[210e9]["k_mesh_N_per_m"], uncoated[0]["k_mesh_N_per_m"], rtol=1e-10)
     np.testing.assert_allclose(coated[210e9]["k_pair1_N_per_m"], uncoated[0]["k_pair1_N_per_m"], rtol=1e-10)
+
+
+def test_fe_stress_rows_are_every_loaded_pair_on_both_flanks_with_the_friction_of_its_side(uncoated_with_stresses,
+                                                                                          paper_geometry):
+    """One row per position, loaded pair and flank, at the FE's own pair force; the uncoated flank has no layer
+    columns; friction points away from the pitch point on the driving pinion and towards it on the driven gear
+    (flank_stresses' sign: μ_p = μ sign(s_pitch − s), μ_g = −μ_p), and the surface tension sits at the edge the
+    traction pulls away from (x < 0 for traction along +x, McEwen): on the coarse test mesh too, away from the
+    pitch point and the tip corners. The stresses cost a few per cent of the table (docs/stresses.md)."""
+    table, meta, S = uncoated_with_stresses
+    g = paper_geometry
+    forces = meta["per_position"]["force_N"]
+    assert len(S) == 2 * sum(len(f) for f in forces)
+    for gear in ("pinion", "gear"):
+        rows = S[S["gear"] == gear]
+        got = rows.groupby("mesh_phase", sort=True)["normal_force_N"].apply(list).tolist()
+        assert got == [list(f) for f in forces]
+    assert S["von_mises_layer_max_Pa"].isna().all() and S["interface_shear_max_Pa"].isna().all()
+    assert (S["von_mises_substrate_max_Pa"] > 0).all() and (S["surface_tension_max_Pa"] > 0).all()
+    mu_p = MU * np.sign(g.s_pitch_m - S["s_m"])
+    np.testing.assert_array_equal(S["friction_coefficient_signed"], np.where(S["gear"] == "pinion", mu_p, -mu_p))
+    away = ((S["s_m"] - g.s_pitch_m).abs() > 1e-3) & (S["s_m"] - g.s_start_m > 0.5e-3) & (g.s_end_m - S["s_m"] > 0.5e-3)
+    assert away.sum() >= 8
+    np.testing.assert_array_equal(np.sign(S.loc[away, "surface_tension_x_over_a"]),
+                                  -np.sign(S.loc[away, "friction_coefficient_signed"]))
+    t = meta["timings"]
+    assert 0 < t["stresses_wall_s"] < 0.2 * t["total_wall_s"]
 
 
 def test_stiffness_rises_with_coating_modulus_at_every_position(coated):

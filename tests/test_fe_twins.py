@@ -223,7 +223,8 @@ def test_a_part_refuses_a_table_that_is_not_the_planned_twins(tmp_path, plan, fe
 
 def test_the_dag_has_the_55um_part_wait_for_the_twins_stiffness_jobs_and_no_extra_fe_job(plan, fe_parts):
     """`snakemake --dag dot fe_validation`: the twins' stiffness jobs are the 55 um part's inputs, and the
-    stiffness jobs are the cases' and the twins', once each (the validation adds none)."""
+    stiffness jobs are the cases' and the twins', once each (the validation adds none): the FE twins' by the
+    rule `fe_stiffness` (which writes the stresses of their FE solution too), every other by `stiffness`."""
     import os
     import re
     import subprocess
@@ -238,10 +239,12 @@ def test_the_dag_has_the_55um_part_wait_for_the_twins_stiffness_jobs_and_no_extr
     edges = set(re.findall(r"^\s*(\d+) -> (\d+)", out.stdout, re.M))
     part = next(n for n, (r, wc) in nodes.items() if r == "fe_validation_part" and wc == stage_key("fe_validation",
                                                                                                    fe_parts[55.0]))
-    feeds = {nodes[a][1] for a, b in edges if b == part and nodes.get(a, ("",))[0] == "stiffness"}
+    feeds = {nodes[a][1] for a, b in edges if b == part and nodes.get(a, ("",))[0] == "fe_stiffness"}
     assert feeds == {e["stiffness_key"] for e in fe_parts[55.0]["twin_tables"]}
-    stiffness = [wc for r, wc in nodes.values() if r == "stiffness"]
+    stiffness = [wc for r, wc in nodes.values() if r in ("stiffness", "fe_stiffness")]
     assert sorted(stiffness) == sorted({p.stiffness_key for p in [*plan.cases.values(), *plan.fe_twins.values()]})
+    fe = {wc for r, wc in nodes.values() if r == "fe_stiffness"}
+    assert fe == {p.stiffness_key for p in plan.fe_twins.values()}
 
 
 def test_the_gathered_tables_do_not_depend_on_the_order_of_the_parts_keys(tmp_path, fe_parts, cfg):

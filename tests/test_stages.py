@@ -146,7 +146,17 @@ def test_a_case_can_select_the_fe_stiffness_model(tmp_path):
     config = {**CONFIG, "stiffness": {"model": "fe", "fe": fe},
               "reference_case": "stiff", "cases": {"stiff": {"coating": {"E_GPa": 420.0}}}}
     case = plan_workflow(validate_config(config)).cases["stiff"]
-    run_stiffness(canonical_json(case.stiffness_params), case.stiffness_key, tmp_path / "k.parquet")
+    with pytest.raises(ValueError, match="FE stress table is written exactly when the spec asks"):
+        run_stiffness(canonical_json(case.stiffness_params), case.stiffness_key, tmp_path / "k.parquet")
+    assert not (tmp_path / "k.parquet").exists()
+    run_stiffness(canonical_json(case.stiffness_params), case.stiffness_key, tmp_path / "k.parquet",
+                  stresses_path=tmp_path / "s.parquet")
+    # the FE solution's coating stresses, with their change on the 2x refined mesh
+    stresses, s_meta = read_table(tmp_path / "s.parquet")
+    assert s_meta["friction_coefficient"] == case.resolved["dynamics"]["friction_coefficient"]
+    assert len(stresses) >= 16 and set(stresses["gear"]) == {"pinion", "gear"}
+    assert (stresses["interface_shear_max_Pa"] > 0).all()
+    assert stresses["interface_shear_max_unc_Pa"].notna().all() and (stresses["interface_shear_max_unc_Pa"] >= 0).all()
     table, meta = read_table(tmp_path / "k.parquet")
     validate_table(table)
     assert meta["source"] == "fe" and len(table) == 8

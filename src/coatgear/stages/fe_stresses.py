@@ -58,6 +58,7 @@ def run_fe_stress_comparison(cases: str | Sequence[Mapping], stress_paths: Seque
         logger.info(f"  {entry['case']}: {len(compared)} rows, {int(compared['near_tip_corner'].sum())} at a tip "
                     f"corner")
     table = pd.concat(frames, ignore_index=True)
+    summary.sort(key=lambda r: r["E_c_GPa"])  # stable: each case's rows keep their gear and quantity order
     return io.write_table(table, out_path, {"stage": "fe_stresses", "summary": summary,
                                             "rows": "one per FE row: FE value, its |h - h/2|, analytic at the same "
                                                     "force and position, FE/analytic"})
