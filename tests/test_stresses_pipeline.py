@@ -78,9 +78,10 @@ def test_sweep_peaks_equal_the_case_table_for_the_same_load(paper_geometry):
         assert dyn["pinion"][q] == pytest.approx(s[f"{q}_dynamic_Pa"], rel=0.01)
 
 
-def _sweep_stress_run(tmp_path, cfg, parameter, values):
+def _sweep_stress_run(tmp_path, cfg, parameter, values, periods=None):
     """run_sweep_stresses on a 1-D sweep of ``stiff`` planned from the shipped config (8 re-simulated periods from
-    the static state stand in for the steady orbit: the static stresses do not depend on them)."""
+    the static state stand in for the steady orbit: the static stresses do not depend on them); ``periods``:
+    each point's period (0: none), else period 1."""
     from coatgear.config.stiffness_models import stiffness_table
     from coatgear.stages import stresses as stage
 
@@ -97,8 +98,9 @@ def _sweep_stress_run(tmp_path, cfg, parameter, values):
         spec["point_stiffness"] = own
     table = io.write_table(stiffness_table(case.stiffness_params)[0], tmp_path / "k.parquet", {})
     rows = [{"sweep": "s", "case": "stiff", "direction": "none", "parameter": parameter, "index": i, "value": v,
-             "point_key": f"p{i}", "dynamic_factor": 1.0, **{f"final_state_{k}": 0.0 for k in range(10)}}
-            for i, v in enumerate(values)]
+             "point_key": f"p{i}", "dynamic_factor": 1.0, **{f"final_state_{k}": 0.0 for k in range(10)},
+             "period": n, "periodicity": f"period-{n}" if n else "unsettled"}
+            for i, (v, n) in enumerate(zip(values, periods or [1] * len(values)))]
     points = io.write_table(pd.DataFrame(rows), tmp_path / "points.parquet", {})
     out, _ = io.read_table(stage.run_sweep_stresses(spec, points, {"stiff": table}, tmp_path / "st.parquet"))
     pin = out[out["gear"] == "pinion"].set_index("value")
@@ -120,8 +122,19 @@ def test_a_torque_sweeps_stresses_follow_the_load_and_meet_the_case_at_its_torqu
     assert case["coating"]["E_GPa"] == 420.0
 
 
+def test_a_sweep_points_dynamic_load_is_a_whole_number_of_its_period_or_a_long_record_without_one():
+    from coatgear.stages.stresses import SWEEP_STRESS_PERIODS, UNSETTLED_STRESS_PERIODS, stress_record_periods
+
+    assert [stress_record_periods(n) for n in (1, 2, 4, 8, 6, 3, 16)] == [8, 8, 8, 8, 12, 9, 16]
+    for none in (0, -1, float("nan"), None, 2.5):
+        assert stress_record_periods(none) == UNSETTLED_STRESS_PERIODS > SWEEP_STRESS_PERIODS
+
+
 def test_a_friction_sweeps_interface_shear_grows_with_mu_at_one_load(tmp_path, cfg):
-    pin, own, _, _ = _sweep_stress_run(tmp_path, cfg, "friction_coefficient", [0.02, 0.1])
+    # the second point has no period (an unsettled or chaotic point): its load is taken over the long record
+    pin, own, _, _ = _sweep_stress_run(tmp_path, cfg, "friction_coefficient", [0.02, 0.1], periods=[1, 0])
+    assert pin["re_simulated_mesh_periods"].tolist() == [8, 64]
+    assert pin["periodicity"].tolist() == ["period-1", "unsettled"]
     assert own == {}  # μ changes neither the stiffness nor the body: one group per μ, the case's table
     assert pin.loc[0.1, "interface_shear_max_static_Pa"] > pin.loc[0.02, "interface_shear_max_static_Pa"]
     assert pin.loc[0.1, "surface_tension_max_static_Pa"] > pin.loc[0.02, "surface_tension_max_static_Pa"]

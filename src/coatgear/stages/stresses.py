@@ -34,9 +34,28 @@ STRESS_UNITS = {"mesh_phase": "1", "pair": "1 (offset from pair 0: -1, 0, 1)", "
                 "surface_tension_x_*_over_a": "1 (x of the surface tension peak / a, x along the rolling direction)"}
 
 
-#: mesh periods re-simulated from a sweep point's final state for its W_N per mesh phase (a period-n
-#: orbit up to n = 8 shows every period; a point's own run is 200 or more)
+#: mesh periods re-simulated from a sweep point's final state for its W_N per mesh phase: at least this many,
+#: and a whole number of the point's period (a period-6 orbit gets 12); a point's own run is 200 or more
 SWEEP_STRESS_PERIODS = 8
+#: ... and for a point without a period (unsettled, chaotic, quasi-periodic: no orbit converged), a record this
+#: long, so that the largest load of its attractor is seen rather than that of 8 of its periods
+UNSETTLED_STRESS_PERIODS = 64
+
+
+def stress_record_periods(period) -> int:
+    """The mesh periods a sweep point's dynamic load is taken over: a whole number of its ``period`` (the
+    points table's, in mesh periods), at least :data:`SWEEP_STRESS_PERIODS`; no period (NaN, None, ≤ 0):
+    :data:`UNSETTLED_STRESS_PERIODS`."""
+    import math
+
+    try:
+        n = float(period)
+    except (TypeError, ValueError):
+        return UNSETTLED_STRESS_PERIODS
+    if not math.isfinite(n) or n < 1 or n != int(n):
+        return UNSETTLED_STRESS_PERIODS
+    n = int(n)
+    return n * math.ceil(SWEEP_STRESS_PERIODS / n)
 
 
 def stress_case_spec(name: str, stiffness_params: Mapping, friction_coefficient: float,
@@ -228,7 +247,8 @@ def run_sweep_stresses(spec: str | Mapping, points_path: str | Path, stiffness_p
             for i in members:
                 r = sel.iloc[i]
                 forces.append(point_dynamic_force(table, dgeom, spec["points"][f"{r['case']}/{r['direction']}/{r['index']}"],
-                                                  [r[c] for c in finals], settings.n_phase, pair_curve=curve))
+                                                  [r[c] for c in finals], settings.n_phase,
+                                                  periods=stress_record_periods(r["period"]), pair_curve=curve))
             static, dynamic = sweep_flank_peaks(geom, substrate, coating, gspec["torque_pinion_Nm"],
                                                 gspec["friction_coefficient"], forces, settings,
                                                 n_phase=gspec.get("n_phase_stress", STRESS_N_PHASE),
@@ -240,7 +260,8 @@ def run_sweep_stresses(spec: str | Mapping, points_path: str | Path, stiffness_p
             for gear in ("pinion", "gear"):
                 row = {k: r[k] for k in ("sweep", "case", "direction", "parameter", "index", "value", "point_key")}
                 row.update({"gear": gear, "dynamic_factor": float(r["dynamic_factor"]),
-                            "dynamic_load_factor": load_factor})
+                            "dynamic_load_factor": load_factor, "periodicity": r["periodicity"],
+                            "re_simulated_mesh_periods": stress_record_periods(r["period"])})
                 for q in SWEEP_STRESS_QUANTITIES:
                     row[f"{q}_static_Pa"] = static[gear][q]
                     row[f"{q}_dynamic_Pa"] = dyn[gear][q]
@@ -250,11 +271,16 @@ def run_sweep_stresses(spec: str | Mapping, points_path: str | Path, stiffness_p
                         row[f"safety_factor_{k}_{which}"] = v
                 rows.append(row)
     out = pd.DataFrame(rows)
+    n_long = int((points["period"].map(stress_record_periods) == UNSETTLED_STRESS_PERIODS).sum())
     logger.info(f"  {len(points)} points, {len(out)} rows in {time.perf_counter() - t0:.2g} s "
-                f"({SWEEP_STRESS_PERIODS} mesh periods re-simulated per point)")
+                f"(a whole number of each point's period, ≥ {SWEEP_STRESS_PERIODS} mesh periods, re-simulated; "
+                f"{UNSETTLED_STRESS_PERIODS} for the {n_long} points without a period)")
     return io.write_table(out, out_path, {"stage": "coating_stresses", "product": "sweep", "params": spec,
-                                          "re_simulated_mesh_periods": SWEEP_STRESS_PERIODS,
-                                          "units": {"*_Pa": "Pa", "*_factor": "1", "safety_factor_*": "1"}})
+                                          "re_simulated_mesh_periods": {"periodic": f"a whole number of the point's "
+                                                                        f"period, at least {SWEEP_STRESS_PERIODS}",
+                                                                        "without a period": UNSETTLED_STRESS_PERIODS},
+                                          "units": {"*_Pa": "Pa", "*_factor": "1", "safety_factor_*": "1",
+                                                    "re_simulated_mesh_periods": "mesh periods"}})
 
 
 def run_design_chart(spec: str | Mapping, steady_path: str | Path, out_path: str | Path) -> Path:
