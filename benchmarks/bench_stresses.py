@@ -68,7 +68,8 @@ def main(n=3):
             if prepare:
                 contact_stress._quadrature.cache_clear()
                 return
-            st.run_case_stresses(spec, steady, tmp / "s.parquet", tmp / "f.parquet")
+            st.run_case_stresses(spec, steady, tmp / "s.parquet", tmp / "f.parquet",
+                                 stiffness_path=f"results/cases/{name}/stiffness.parquet")
         case(), stress()  # warm: imports, numba from its cache
         rows[name] = (best(case, n), best(stress, n))
         (cw, cc), (sw, sc) = rows[name]

@@ -103,6 +103,8 @@ def test_stage_writes_the_documented_table(tmp_path):
     W0 = spec["torque_pinion_Nm"] / 0.0338289  # about the nominal force; only the ratio below matters
     phase = np.arange(360) / 360
     steady = io.write_table(pd.DataFrame({"mesh_phase": phase, "W_N": np.full(360, 1.44 * W0)}), tmp_path / "steady.parquet", {})
+    # the load split the LTCA's (a sharp built-in case reads it from its stiffness table, test_stresses_pipeline.py)
+    spec["load_split"] = "ltca"
     df, meta = io.read_table(stage.run_case_stresses(spec, steady, tmp_path / "s.parquet"))
     assert set(DOCUMENTED) <= set(df.columns)
     assert set(df["gear"]) == {"pinion", "gear"} and meta["n_phase"] == 20

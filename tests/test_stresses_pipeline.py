@@ -230,7 +230,12 @@ def test_case_stage_writes_safety_factors_and_the_worst_field(tmp_path, cfg):
     spec = dict(stage.stress_case_spec("stiff", p.stiffness_params, MU, {"interface_shear_Pa": 400e6}), n_phase_stress=12)
     W0 = 60.0 / 0.0338289
     steady = io.write_table(_steady(1.2 * W0), tmp_path / "steady.parquet", {})
-    out = stage.run_case_stresses(spec, steady, tmp_path / "s.parquet", tmp_path / "f.parquet")
+    from coatgear.config.stiffness_models import stiffness_table
+
+    assert spec["load_split"] == "stiffness_table"  # a sharp built-in case: its table's load split
+    k_table, k_meta = stiffness_table(p.stiffness_params)
+    table = io.write_table(k_table, tmp_path / "k.parquet", k_meta)
+    out = stage.run_case_stresses(spec, steady, tmp_path / "s.parquet", tmp_path / "f.parquet", stiffness_path=table)
     _, meta = io.read_table(out)
     s = meta["summary"]["pinion"]
     assert s["safety_factor_interface_shear_dynamic"] == pytest.approx(400e6 / s["interface_shear_max_dynamic_Pa"])
@@ -263,3 +268,35 @@ def test_coatgear_sweep_computes_the_stresses_of_a_sweep_that_has_them(cfg):
     for name, has in (("speed", True), ("torque", True), ("friction", True), ("friction_lubricated", False),
                       ("coating_map", False)):
         assert (f"results/sweeps/{name}/stresses.parquet" in sweep_targets(plan, name)) is has, name
+
+
+def test_a_sharp_pairs_load_split_from_its_builtin_table_is_the_ltcas(paper_geometry, tmp_path):
+    """The stress stage of a sharp built-in case reads the load split from the case's stiffness table instead of
+    solving the LTCA again (stages/stresses.py, load_split): the same rows, positions, curvatures and pair labels,
+    the shares to 1e-12, and the stress table to 1e-9; a modified pair, another phase grid or a table of another
+    model is refused."""
+    from coatgear.stages.stresses import _load_split_table
+    from coatgear.stiffness.builtin import builtin_stiffness_table
+    from coatgear.tooth_modifications import FlankModifications, PairModifications, TipRounding
+
+    g, sub, coat = paper_geometry, Material(E, NU), Coating(55e-6, 420e9, NU)
+    table, _ = builtin_stiffness_table(g, sub, coat, 60.0)
+    ltca = fs._MeshRows(g, sub, coat, 60.0, n_phase=90)
+    read = fs._MeshRows(g, sub, coat, 60.0, n_phase=90, table=table)
+    for name in ("ri", "pair", "mesh_phase", "s", "Rp", "Rg"):
+        np.testing.assert_array_equal(getattr(read, name), getattr(ltca, name), err_msg=name)
+    np.testing.assert_allclose(read.share, ltca.share, rtol=1e-12)
+    assert read.W0 == ltca.W0
+    a, _ = fs.case_flank_stresses(g, sub, coat, 60.0, MU, n_phase=90)
+    b, _ = fs.case_flank_stresses(g, sub, coat, 60.0, MU, n_phase=90, table=table)
+    cols = [c for c in a.columns if a[c].dtype.kind == "f"]
+    np.testing.assert_allclose(b[cols].to_numpy(), a[cols].to_numpy(), rtol=1e-9)
+    rounded = PairModifications(FlankModifications(tip_edge=TipRounding(0.2e-3)), FlankModifications())
+    with pytest.raises(ValueError, match="modified pair is its LTCA's"):
+        fs._MeshRows(g, sub, coat, 60.0, table=table, modifications=rounded)
+    with pytest.raises(ValueError, match="phases, not the grid"):
+        fs._MeshRows(g, sub, coat, 60.0, table=table.iloc[::2])
+    path = io.write_table(table, tmp_path / "fe.parquet", {"source": "fe"})
+    with pytest.raises(ValueError, match="source is 'fe'"):
+        _load_split_table({"case": "x", "load_split": "stiffness_table"}, path)
+    assert _load_split_table({"case": "x", "load_split": "ltca"}, None) is None

@@ -4,6 +4,8 @@
 rule stresses_case:
     input:
         steady=lambda wc: store_path(wc.case, "steady"),
+        # a sharp built-in case's load split is its stiffness table's (stages/stresses.py, stress_case_spec)
+        stiffness=lambda wc: stress_split_table(wc.case),
     output:
         table="results/stresses/{case}.parquet",
         field="results/stresses/field/{case}.parquet",

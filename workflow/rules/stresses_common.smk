@@ -111,3 +111,8 @@ def design_chart_marks():
         for n, p in sorted(STRESS_CASES.items())
         if p.stiffness_params["coating"] is not None
     ]
+
+
+def stress_split_table(case):
+    """The case's stiffness table when its stresses read their load split from it, else no input."""
+    return store_path(case, "stiffness") if STRESS_SPECS[case]["load_split"] == "stiffness_table" else []

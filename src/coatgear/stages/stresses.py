@@ -61,27 +61,33 @@ def stress_record_periods(period) -> int:
 def stress_case_spec(name: str, stiffness_params: Mapping, friction_coefficient: float,
                      strength_Pa: Mapping | None = None) -> dict:
     """The inputs of one case's stresses: the LTCA's (:func:`.ltca.ltca_case_spec`), μ and, if the case gives
-    one, the coating's strength in Pa (``interface_shear_Pa``, ``layer_von_mises_Pa``)."""
+    one, the coating's strength in Pa (``interface_shear_Pa``, ``layer_von_mises_Pa``). ``load_split``:
+    "stiffness_table" where the case's own stiffness table is the built-in model's of the sharp pair, whose
+    per-pair split is the LTCA's (the stage reads it instead of solving the LTCA again), else "ltca"."""
     from .ltca import ltca_case_spec
 
+    sharp_builtin = (stiffness_params["stiffness"]["model"] == "builtin" and stiffness_params.get("table") is None
+                     and not stiffness_params["gear_pair"].get("modifications"))
     spec = {**ltca_case_spec(name, stiffness_params), "friction_coefficient": float(friction_coefficient),
-            "n_phase_stress": STRESS_N_PHASE}
+            "n_phase_stress": STRESS_N_PHASE, "load_split": "stiffness_table" if sharp_builtin else "ltca"}
     if strength_Pa:
         spec["strength_Pa"] = dict(strength_Pa)
     return spec
 
 
 def run_case_stresses(spec: str | Mapping, steady_path: str | Path | None, out_path: str | Path,
-                      field_path: str | Path | None = None) -> Path:
+                      field_path: str | Path | None = None, stiffness_path: str | Path | None = None) -> Path:
     """One case's stress table (docs/stresses.md) with its per-gear summary (dynamic stress factors, safety
     factors where the case gives a strength) in the metadata; ``field_path``: the stress field of the
-    pinion flank at the worst mesh position under the dynamic load."""
+    pinion flank at the worst mesh position under the dynamic load; ``stiffness_path``: the case's stiffness
+    table, whose load split a spec with ``load_split: stiffness_table`` uses (:func:`stress_case_spec`)."""
     from ..stiffness.flank_stresses import case_flank_stresses, safety_factors, stress_field, worst_row
     from ..stiffness.builtin import _build_model
     from .ltca import _inputs
 
     spec = as_params(spec)
     geom, substrate, coating, modifications, settings = _inputs(spec)
+    split_table = _load_split_table(spec, stiffness_path)
     steady = None
     if steady_path is not None:
         import pyarrow.parquet as pq
@@ -95,7 +101,7 @@ def run_case_stresses(spec: str | Mapping, steady_path: str | Path | None, out_p
     t0 = time.perf_counter()
     table, meta = case_flank_stresses(geom, substrate, coating, spec["torque_pinion_Nm"], spec["friction_coefficient"],
                                       settings, n_phase=spec.get("n_phase_stress", STRESS_N_PHASE), steady=steady,
-                                      modifications=modifications)
+                                      modifications=modifications, table=split_table)
     strength = spec.get("strength_Pa")
     for gear, d in meta["summary"].items():
         for which in ("static", "dynamic"):
@@ -128,6 +134,19 @@ def run_case_stresses(spec: str | Mapping, steady_path: str | Path | None, out_p
                                                      "*_Pa": "Pa"}})
         logger.info(f"  field at the worst position: roll angle {where['roll_angle_rad']:.4f} rad ({col})")
     return out
+
+
+def _load_split_table(spec: Mapping, stiffness_path: str | Path | None):
+    """The stiffness table whose load split the stresses use (a sharp built-in case), or None (the LTCA's)."""
+    if spec.get("load_split", "ltca") != "stiffness_table":
+        return None
+    if stiffness_path is None:
+        raise ValueError(f"case {spec.get('case')!r}: load_split = stiffness_table needs the case's stiffness table")
+    table, meta = io.read_table(stiffness_path)
+    if meta.get("source") != "builtin":
+        raise ValueError(f"{stiffness_path}: the load split is read from a built-in stiffness table, this one's "
+                         f"source is {meta.get('source')!r}")
+    return table
 
 
 def point_dynamic_force(table, geom, dynamics: Mapping, final_state, n_phase: int, periods: int = SWEEP_STRESS_PERIODS,
@@ -249,10 +268,11 @@ def run_sweep_stresses(spec: str | Mapping, points_path: str | Path, stiffness_p
                 forces.append(point_dynamic_force(table, dgeom, spec["points"][f"{r['case']}/{r['direction']}/{r['index']}"],
                                                   [r[c] for c in finals], settings.n_phase,
                                                   periods=stress_record_periods(r["period"]), pair_curve=curve))
+            split = table if gspec.get("load_split", "ltca") == "stiffness_table" else None
             static, dynamic = sweep_flank_peaks(geom, substrate, coating, gspec["torque_pinion_Nm"],
                                                 gspec["friction_coefficient"], forces, settings,
                                                 n_phase=gspec.get("n_phase_stress", STRESS_N_PHASE),
-                                                modifications=modifications)
+                                                modifications=modifications, table=split)
             W0 = gspec["torque_pinion_Nm"] / geom.base_radius_pinion_m
             for i, dyn, W in zip(members, dynamic, forces):
                 results[i] = (static, dyn, float(np.max(W) / W0), gspec.get("strength_Pa"))

@@ -219,9 +219,15 @@ def flank_peaks_table(geom, bodies, mu, face_width_m, s_m, force_N, R_p_m, R_g_m
 
 class _MeshRows:
     """The loaded pairs of one case at the kept LTCA phases: positions, curvatures, load shares (static W0), on
-    the flanks as made (``modifications``: a relieved pair carries less, a rounded tip touches off the path)."""
+    the flanks as made (``modifications``: a relieved pair carries less, a rounded tip touches off the path).
 
-    def __init__(self, geom, substrate, coating, torque_pinion_Nm, settings=None, n_phase=40, modifications=None):
+    ``table``: the case's built-in stiffness table of the sharp pair (the same body, torque and settings), whose
+    per-pair split is the LTCA's of the sharp pair (docs/modifications.md §3: to 1e-9; measured 4e-15 on the
+    paper's stiff case) and whose radii of curvature are the involutes' s and N_pN_g − s: read from it, the
+    LTCA is not solved again (a third of the stresses' cost of a case). Refused on a modified pair."""
+
+    def __init__(self, geom, substrate, coating, torque_pinion_Nm, settings=None, n_phase=40, modifications=None,
+                 table=None):
         from ..tooth_modifications import PairModifications
         from .builtin import BuiltinStiffnessSettings, _build_model
         from .ltca import PAIR_OFFSETS, builtin_ltca
@@ -229,10 +235,13 @@ class _MeshRows:
         settings = BuiltinStiffnessSettings() if settings is None else settings
         self.n_full = settings.n_phase
         self.step = max(int(round(self.n_full / n_phase)), 1)
-        res = builtin_ltca(geom, substrate, coating, torque_pinion_Nm,
-                           PairModifications() if modifications is None else modifications, settings=settings)
         self.rows_i = np.arange(0, self.n_full, self.step)
         self.bodies = _build_model(geom, substrate, coating, torque_pinion_Nm, settings).bodies
+        if table is not None:
+            self._from_table(geom, torque_pinion_Nm, table, modifications)
+            return
+        res = builtin_ltca(geom, substrate, coating, torque_pinion_Nm,
+                           PairModifications() if modifications is None else modifications, settings=settings)
         self.W0 = res.normal_force_N
         sel_i, sel_j = np.nonzero(res.load_N[self.rows_i] > 0)
         self.ri = self.rows_i[sel_i]
@@ -242,17 +251,40 @@ class _MeshRows:
         self.mesh_phase = res.mesh_phase[self.ri]
         self.pair = np.array(PAIR_OFFSETS)[sel_j].astype(np.int8)
 
+    def _from_table(self, geom, torque_pinion_Nm, table, modifications):
+        from .table import pair_positions_m, phase_grid
+
+        if modifications is not None and not modifications.is_unmodified:
+            raise ValueError("the load split of a modified pair is its LTCA's, not the sharp stiffness table's")
+        phase = table["mesh_phase"].to_numpy(dtype=float)
+        if len(phase) != self.n_full or not np.allclose(phase, phase_grid(self.n_full), rtol=0, atol=1e-12):
+            raise ValueError(f"the stiffness table has {len(phase)} phases, not the grid of stiffness.n_phase = "
+                             f"{self.n_full}")
+        k = table["k_mesh_N_per_m"].to_numpy(dtype=float)
+        shares = np.stack([table["k_pair0_N_per_m"].to_numpy(dtype=float) / k,
+                           table["k_pair1_N_per_m"].to_numpy(dtype=float) / k], axis=1)
+        s_all = np.stack(pair_positions_m(geom, phase), axis=1)
+        self.W0 = float(torque_pinion_Nm / geom.base_radius_pinion_m)
+        sel_i, sel_j = np.nonzero(shares[self.rows_i] > 0)
+        self.ri = self.rows_i[sel_i]
+        self.s = s_all[self.ri, sel_j]
+        self.Rp, self.Rg = self.s.copy(), geom.loa_length_m - self.s
+        self.share = shares[self.ri, sel_j]
+        self.mesh_phase = phase[self.ri]
+        self.pair = sel_j.astype(np.int8)  # the table's pairs 0 and 1 are the LTCA's offsets 0 and +1
+
 
 #: The per-pair model's response columns ``W_<tag>_N`` of each LTCA pair offset (dynamics/simulate.py).
 PAIR_FORCE_TAGS = {-1: "pairm1", 0: "pair0", 1: "pair1"}
 
 
 def case_flank_stresses(geom, substrate, coating, torque_pinion_Nm, mu, settings=None, n_phase=40, steady=None,
-                        dynamic_factor=None, n_lambda=3, modifications=None):
+                        dynamic_factor=None, n_lambda=3, modifications=None, table=None):
     """The coating-stress table of one case (module docstring): one row per phase × loaded pair × gear;
     ``modifications``: the load split of the flanks as made (the LTCA's), else the sharp pair's. ``steady``
     with each pair's force (``W_pair0_N``, ``W_pair1_N``, ``W_pairm1_N``: the per-pair mesh model) gives each
-    loaded pair its own dynamic force; else each pair carries its static share of the dynamic ``W_N``.
+    loaded pair its own dynamic force; else each pair carries its static share of the dynamic ``W_N``. ``table``:
+    the sharp pair's built-in stiffness table, whose load split replaces the LTCA (:class:`_MeshRows`).
 
     Returns (DataFrame, metadata dict).  Static and dynamic columns (suffix ``_static`` / ``_dynamic``).
     """
@@ -260,7 +292,7 @@ def case_flank_stresses(geom, substrate, coating, torque_pinion_Nm, mu, settings
 
     if not (np.isfinite(mu) and mu >= 0):
         raise ValueError(f"friction coefficient must be ≥ 0, got {mu!r}")
-    m = _MeshRows(geom, substrate, coating, torque_pinion_Nm, settings, n_phase, modifications)
+    m = _MeshRows(geom, substrate, coating, torque_pinion_Nm, settings, n_phase, modifications, table)
     W0 = m.W0
     W_dyn_full, method = dynamic_force_by_phase(steady, phase_grid(m.n_full), W0, dynamic_factor)
     s, Rp, Rg, share = m.s, m.Rp, m.Rg, m.share
@@ -299,18 +331,19 @@ def case_flank_stresses(geom, substrate, coating, torque_pinion_Nm, mu, settings
 
 
 def sweep_flank_peaks(geom, substrate, coating, torque_pinion_Nm, mu, dynamic_forces, settings=None, n_phase=40,
-                      n_lambda=3, modifications=None):
+                      n_lambda=3, modifications=None, table=None):
     """Peaks over the mesh, per flank, for several dynamic loads of one stress body (the points of a speed sweep).
 
     ``dynamic_forces``: one array per point of W_dyn at the ``stiffness.n_phase`` grid phases (from
     :func:`dynamic_force_by_phase`).  One LTCA and one set of interpolation tables serve every point
-    (the body, torque and μ are the same; only the load differs).  Returns (static, [dynamic per point]),
+    (the body, torque and μ are the same; only the load differs; ``table``: as :func:`case_flank_stresses`).
+    Returns (static, [dynamic per point]),
     each a dict gear → dict over :data:`SUMMARY_COLUMNS` of the peak value (Pa, NaN where the flank
     has no layer), plus ``p0_max`` (Pa).
     """
     if not (np.isfinite(mu) and mu >= 0):
         raise ValueError(f"friction coefficient must be ≥ 0, got {mu!r}")
-    m = _MeshRows(geom, substrate, coating, torque_pinion_Nm, settings, n_phase, modifications)
+    m = _MeshRows(geom, substrate, coating, torque_pinion_Nm, settings, n_phase, modifications, table)
     F = [m.share * m.W0] + [m.share * np.asarray(w, dtype=float)[m.ri] for w in dynamic_forces]
     k = len(F)
     out, _ = flank_peaks_table(geom, m.bodies, mu, geom.spec.face_width_m, np.tile(m.s, k), np.concatenate(F),
