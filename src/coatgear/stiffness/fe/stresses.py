@@ -36,7 +36,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ..contact_stress import derived_stresses, surface_window_a
-from .mesh import LAYER, SUBSTRATE
+from .mesh import SUBSTRATE
 
 #: the stress columns of an FE row (Pa, m, or x/a), named as the analytic table's static columns
 STRESS_COLUMNS = ("von_mises_layer_max_Pa", "von_mises_layer_depth_m", "von_mises_substrate_max_Pa",
