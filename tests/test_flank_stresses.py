@@ -186,3 +186,56 @@ def test_a_per_pair_response_gives_each_pair_its_own_dynamic_force(paper_geometr
     at0 = lambda t: t[t["mesh_phase"] == 0.0]
     assert len(at0(shared)) == 2 and len(at0(made)) == 1
     assert at0(made)["load_share"].iloc[0] == pytest.approx(1.0)
+
+
+def test_a_lubricated_cases_traction_is_its_models_mu_at_each_rows_load(paper_geometry, tmp_path):
+    """config/examples/dlc_friction.yaml (Xu et al. 2007, coating factor 0.7): the stress spec carries the
+    resolved model; each row's traction is the model's |μ| at the row's own load and kinematics
+    (dynamics.friction.pair_mu, what the kernel gives that pair), so the static rows match mu_along_path at
+    their load shares; the DLC case's μ is its coating factor times the steel one's at the same rows; the peak
+    tables' linear interpolation in μ is within 0.5 % of direct evaluation."""
+    from coatgear.config import load_config, plan_cases
+    from coatgear.config.codehash import PACKAGE_DIR
+    from coatgear.config.convert_friction import friction_settings
+    from coatgear.dynamics import friction as fr
+    from coatgear.stages import stresses as stage
+
+    plans = plan_cases(load_config(PACKAGE_DIR.parents[1] / "config" / "examples" / "dlc_friction.yaml"))
+    tables = {}
+    for name in ("dlc", "steel"):
+        p = plans[name]
+        d = p.resolved["dynamics"]
+        spec = dict(stage.stress_case_spec(name, p.stiffness_params, d["friction_coefficient"], None,
+                                           d.get("friction"), p.resolved["operating"]["speed_pinion_rad_per_s"]),
+                    n_phase_stress=24, load_split="ltca")
+        assert spec["lubricated_friction"]["friction"]["model"] == "xu2007"
+        out = stage.run_case_stresses(spec, None, tmp_path / f"{name}.parquet")
+        tables[name], meta = io.read_table(out)
+        assert str(meta["friction_coefficient"]).startswith("per row, from the case's lubricated model")
+    g = paper_geometry
+    dlc, steel = tables["dlc"], tables["steel"]
+    p = plans["dlc"]
+    d = p.resolved["dynamics"]
+    c = fr.pack(friction_settings(d, coated=True), d["friction"]["contact_modulus_GPa"] * 1e9)
+    pin = dlc[dlc["gear"] == "pinion"]
+    k = fr.path_kinematics(g, p.resolved["operating"]["speed_pinion_rad_per_s"], pin["s_m"].to_numpy())
+    w = pin["normal_force_static_N"].to_numpy() / g.spec.face_width_m
+    expect = np.array([abs(fr.pair_mu(c, *a)) for a in zip(w, k["sliding_m_per_s"], k["entraining_m_per_s"],
+                                                             k["radius_m"])])
+    np.testing.assert_allclose(pin["friction_coefficient_static_signed"].abs(), expect, rtol=1e-9, atol=1e-15)
+    assert 0.01 < expect.max() < 0.15 and expect.min() < 0.2 * expect.max()  # it falls to ~0 at the pitch point
+    # the coated case's μ is 0.7 times the steel one's under the same oil (Xu's regression has no E dependence
+    # beyond the steel E* it is given), at the same loads and positions
+    ratio = (dlc["friction_coefficient_static_signed"].abs() / steel["friction_coefficient_static_signed"].abs())
+    np.testing.assert_allclose(ratio[steel["friction_coefficient_static_signed"] != 0], 0.7, rtol=0.02)
+    # interpolation in μ against the tables built at each row's own μ (the constant path, one node each)
+    body = (210e9, 0.3, 420e9, 0.3, 55e-6)
+    s = pin["s_m"].to_numpy()[:6]
+    F = pin["normal_force_static_N"].to_numpy()[:6]
+    mu_rows = expect[:6]
+    got, _ = fs.flank_peaks_table(g, (body, body), mu_rows, g.spec.face_width_m, s, F, s, g.loa_length_m - s)
+    for i in range(len(s)):
+        one, _ = fs.flank_peaks_table(g, (body, body), float(mu_rows[i]), g.spec.face_width_m, s[i:i + 1],
+                                      F[i:i + 1], s[i:i + 1], g.loa_length_m - s[i:i + 1])
+        for q in ("interface_shear_max_Pa", "von_mises_layer_max_Pa", "surface_tension_max_Pa"):
+            assert got["pinion"][q][i] == pytest.approx(one["pinion"][q][0], rel=5e-3), (i, q)

@@ -300,3 +300,17 @@ def test_a_sharp_pairs_load_split_from_its_builtin_table_is_the_ltcas(paper_geom
     with pytest.raises(ValueError, match="source is 'fe'"):
         _load_split_table({"case": "x", "load_split": "stiffness_table"}, path)
     assert _load_split_table({"case": "x", "load_split": "ltca"}, None) is None
+
+
+def test_a_lubricated_cases_sweep_points_take_the_models_mu_at_their_own_speed(tmp_path, cfg):
+    """A speed sweep of a case with a lubricated model (Xu et al. 2007): each point is a group of its own, its
+    traction the model's μ at that point's speed (the entraining velocity changes the film), not the constant
+    friction_coefficient: the static peaks of the same load differ between the two speeds."""
+    c = copy.deepcopy(cfg)
+    c["cases"]["stiff"]["dynamics"] = {"friction": {"model": "xu2007", "lubricant": {"viscosity_mPa_s": 23.2},
+                                                    "roughness_um": 0.4}}
+    pin, own, _, plan = _sweep_stress_run(tmp_path, c, "mesh_frequency_Hz", [200.0, 2000.0])
+    assert plan.cases["stiff"].resolved["dynamics"]["friction"]["model"] == "xu2007"
+    lo, hi = (pin.loc[f, "surface_tension_max_static_Pa"] for f in (200.0, 2000.0))
+    assert lo != pytest.approx(hi, rel=1e-3)
+    assert pin.loc[200.0, "p0_max_static_Pa"] == pytest.approx(pin.loc[2000.0, "p0_max_static_Pa"], rel=1e-12)

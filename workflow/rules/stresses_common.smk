@@ -15,6 +15,8 @@ STRESS_SPECS = {
             p.stiffness_params,
             p.resolved["dynamics"]["friction_coefficient"],
             strength_Pa(p.resolved["coating"].get("strength")),
+            p.resolved["dynamics"].get("friction"),  # a lubricated model (resolved), else the constant mu
+            p.resolved["operating"]["speed_pinion_rad_per_s"],
         ),
         "label": p.label,
     }

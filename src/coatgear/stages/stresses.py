@@ -59,11 +59,15 @@ def stress_record_periods(period) -> int:
 
 
 def stress_case_spec(name: str, stiffness_params: Mapping, friction_coefficient: float,
-                     strength_Pa: Mapping | None = None) -> dict:
+                     strength_Pa: Mapping | None = None, friction: Mapping | None = None,
+                     speed_pinion_rad_per_s: float | None = None) -> dict:
     """The inputs of one case's stresses: the LTCA's (:func:`.ltca.ltca_case_spec`), μ and, if the case gives
     one, the coating's strength in Pa (``interface_shear_Pa``, ``layer_von_mises_Pa``). ``load_split``:
     "stiffness_table" where the case's own stiffness table is the built-in model's of the sharp pair, whose
-    per-pair split is the LTCA's (the stage reads it instead of solving the LTCA again), else "ltca"."""
+    per-pair split is the LTCA's (the stage reads it instead of solving the LTCA again), else "ltca".
+    ``friction``: the case's resolved lubricated model (``dynamics.friction``, :func:`coatgear.config.
+    convert_friction.resolve_friction`), with ``speed_pinion_rad_per_s``: the traction of each row is then
+    that model's μ at the row's load and kinematics, as the kernel's (docs/stresses.md)."""
     from .ltca import ltca_case_spec
 
     sharp_builtin = (stiffness_params["stiffness"]["model"] == "builtin" and stiffness_params.get("table") is None
@@ -72,7 +76,37 @@ def stress_case_spec(name: str, stiffness_params: Mapping, friction_coefficient:
             "n_phase_stress": STRESS_N_PHASE, "load_split": "stiffness_table" if sharp_builtin else "ltca"}
     if strength_Pa:
         spec["strength_Pa"] = dict(strength_Pa)
+    if friction is not None:
+        if speed_pinion_rad_per_s is None:
+            raise ValueError(f"case {name!r}: a lubricated friction model's stresses need the pinion speed")
+        spec["lubricated_friction"] = {"friction": dict(friction), "speed_pinion_rad_per_s": float(speed_pinion_rad_per_s)}
     return spec
+
+
+def stress_friction(spec: Mapping, geom):
+    """The traction of a stress spec: its constant μ, or (a lubricated model) a function (s_m, normal force N)
+    → |μ| per row: :func:`coatgear.dynamics.friction.pair_mu` at the row's load per unit face width, sliding
+    and entraining velocities and radius of curvature at the pinion speed (:func:`~coatgear.dynamics.
+    friction.path_kinematics`), coating factor included: the μ the kernel gives that pair at that load."""
+    lub = spec.get("lubricated_friction")
+    if lub is None:
+        return float(spec["friction_coefficient"])
+    import numpy as np
+
+    from ..config.convert_friction import friction_settings
+    from ..dynamics import friction as fr
+
+    dyn = {"friction": lub["friction"], "friction_coefficient": spec["friction_coefficient"]}
+    c = fr.pack(friction_settings(dyn, coated=True), lub["friction"]["contact_modulus_GPa"] * 1e9)
+    b = geom.spec.face_width_m
+
+    def mu(s_m, force_N):
+        k = fr.path_kinematics(geom, lub["speed_pinion_rad_per_s"], s_m)
+        w = np.asarray(force_N, dtype=float) / b
+        return np.array([abs(fr.pair_mu(c, wi, vs, ve, r)) if wi > 0 else 0.0 for wi, vs, ve, r in
+                         zip(w, k["sliding_m_per_s"], k["entraining_m_per_s"], k["radius_m"])])
+
+    return mu
 
 
 def run_case_stresses(spec: str | Mapping, steady_path: str | Path | None, out_path: str | Path,
@@ -99,7 +133,7 @@ def run_case_stresses(spec: str | Mapping, steady_path: str | Path | None, out_p
         steady = pq.read_table(steady_path, columns=["mesh_phase", "W_N"] + (
             pairs if "W_pairm1_N" in names else [])).to_pandas()
     t0 = time.perf_counter()
-    table, meta = case_flank_stresses(geom, substrate, coating, spec["torque_pinion_Nm"], spec["friction_coefficient"],
+    table, meta = case_flank_stresses(geom, substrate, coating, spec["torque_pinion_Nm"], stress_friction(spec, geom),
                                       settings, n_phase=spec.get("n_phase_stress", STRESS_N_PHASE), steady=steady,
                                       modifications=modifications, table=split_table)
     strength = spec.get("strength_Pa")
@@ -242,12 +276,19 @@ def run_sweep_stresses(spec: str | Mapping, points_path: str | Path, stiffness_p
         for i, r in enumerate(sel.itertuples(index=False)):
             where = f"{r.case}/{r.direction}/{r.index}"
             stiff = own.get(where)
-            mu = float(spec["points"][where]["dynamics"]["friction_coefficient"])
-            key = (None if stiff is None else content_hash(stiff), mu)
+            point = spec["points"][where]
+            mu = float(point["dynamics"]["friction_coefficient"])
+            # a lubricated model's μ follows the point's own speed and friction block: a group of its own
+            lub = point["dynamics"].get("friction")
+            lub = None if lub is None else {"friction": lub,
+                                            "speed_pinion_rad_per_s": point["operating"]["speed_pinion_rad_per_s"]}
+            key = (None if stiff is None else content_hash(stiff), mu, None if lub is None else content_hash(lub))
             if key not in groups:
                 body = cspec if stiff is None else {**stress_case_spec(case, stiff, mu, cspec.get("strength_Pa")),
                                                     "label": cspec.get("label", case)}
-                groups[key] = ({**body, "friction_coefficient": mu}, stiff, [])
+                body = {k: v for k, v in body.items() if k != "lubricated_friction"}
+                groups[key] = ({**body, "friction_coefficient": mu, **({} if lub is None else
+                                                                       {"lubricated_friction": lub})}, stiff, [])
             groups[key][2].append(i)
         case_table = None
         results = [None] * len(sel)
@@ -270,7 +311,7 @@ def run_sweep_stresses(spec: str | Mapping, points_path: str | Path, stiffness_p
                                                   periods=stress_record_periods(r["period"]), pair_curve=curve))
             split = table if gspec.get("load_split", "ltca") == "stiffness_table" else None
             static, dynamic = sweep_flank_peaks(geom, substrate, coating, gspec["torque_pinion_Nm"],
-                                                gspec["friction_coefficient"], forces, settings,
+                                                stress_friction(gspec, geom), forces, settings,
                                                 n_phase=gspec.get("n_phase_stress", STRESS_N_PHASE),
                                                 modifications=modifications, table=split)
             W0 = gspec["torque_pinion_Nm"] / geom.base_radius_pinion_m

@@ -55,6 +55,9 @@ PEAK_GRID = {"nx": 25, "nz": 13, "n_refine": 13}
 NODES_PER_EFOLD = 4
 LOAD_FLOOR = 0.05
 N_LINE = 241
+#: a lubricated case's μ varies along the path: its peak tables are built at this many |μ| evenly over the
+#: rows' range and interpolated linearly in μ (measured against direct evaluation: tests/test_flank_stresses.py)
+MU_NODES = 3
 
 PEAK_KEYS = ("vm_layer", "vm_layer_depth", "vm_sub", "vm_sub_depth", "if_shear", "if_sz_tension", "if_sz_compression",
              "surf_sx", "surf_x")
@@ -169,8 +172,10 @@ def dynamic_force_by_phase(steady: pd.DataFrame | None, mesh_phase, static_force
 def flank_peaks_table(geom, bodies, mu, face_width_m, s_m, force_N, R_p_m, R_g_m, n_lambda=3, tables=None):
     """Per (row, flank) peaks in Pa and m for loads ``force_N`` at LOA positions ``s_m`` (1-D arrays).
 
-    Returns (dict gear → dict of arrays, tables).  ``tables``: reuse the interpolation tables
-    (built over the t/a range of these rows if None).
+    ``mu``: the Coulomb coefficient of every row, or one |μ| per row (a lubricated model: the tables are then
+    built at :data:`MU_NODES` values of μ and interpolated linearly in it).  Returns (dict gear → dict of
+    arrays, tables).  ``tables``: reuse the interpolation tables (built over the t/a range of these rows if
+    None).
     """
     from .coating import coated_half_width_m
 
@@ -186,23 +191,27 @@ def flank_peaks_table(geom, bodies, mu, face_width_m, s_m, force_N, R_p_m, R_g_m
                                dtype=float).reshape(-1)
     a_safe = np.where(loaded, a, 1.0)
     p0 = np.where(loaded, 2.0 * F / (np.pi * a_safe * face_width_m), 0.0)
-    mu_p = mu * np.sign(geom.s_pitch_m - np.asarray(s_m))
+    mu_rows, mu_nodes = _friction_rows(mu, F.shape, loaded)
+    mu_p = mu_rows * np.sign(geom.s_pitch_m - np.asarray(s_m))
     out = {}
     if tables is None:
         tables = {}
     for gi, (name, body, sign) in enumerate(zip(("pinion", "gear"), bodies, (1.0, -1.0))):
         t = body[4]
         lam = t / a_safe if t > 0 else np.ones_like(a)
-        key = tuple(float(b) for b in body)  # pinion and gear share a table when their bodies are equal
-        if key not in tables:
-            # the table spans the rows that carry at least LOAD_FLOOR of the largest load (a lighter row has
-            # a → 0, t/a → ∞ and a negligible stress: it takes the table's end value, np.interp clamps),
-            # with NODES_PER_EFOLD nodes per e-fold of t/a and at least n_lambda
-            on = lam[loaded & (F >= LOAD_FLOOR * F.max())] if loaded.any() else np.ones(1)
-            lo, hi = float(on.min()), float(on.max())
-            n = max(n_lambda, int(np.ceil(NODES_PER_EFOLD * np.log(hi / lo))) + 1)
-            tables[key] = _PeakTable(body, mu, lo, hi, n)
-        nv = tables[key](lam)
+        # the table spans the rows that carry at least LOAD_FLOOR of the largest load (a lighter row has
+        # a → 0, t/a → ∞ and a negligible stress: it takes the table's end value, np.interp clamps),
+        # with NODES_PER_EFOLD nodes per e-fold of t/a and at least n_lambda
+        on = lam[loaded & (F >= LOAD_FLOOR * F.max())] if loaded.any() else np.ones(1)
+        lo, hi = float(on.min()), float(on.max())
+        n = max(n_lambda, int(np.ceil(NODES_PER_EFOLD * np.log(hi / lo))) + 1)
+        by_node = []
+        for m_k in mu_nodes:
+            key = (*(float(b) for b in body), float(m_k))  # pinion and gear share a table when their bodies are equal
+            if key not in tables:
+                tables[key] = _PeakTable(body, m_k, lo, hi, n)
+            by_node.append(tables[key](lam))
+        nv = by_node[0] if len(by_node) == 1 else _interpolate_in_mu(by_node, mu_nodes, mu_rows)
         mu_g = sign * mu_p
         flip = np.where(mu_g < 0, -1.0, 1.0)  # mirror x for friction in −x
         nofric = mu_g == 0
@@ -215,6 +224,33 @@ def flank_peaks_table(geom, bodies, mu, face_width_m, s_m, force_N, R_p_m, R_g_m
                "surface_tension_x_over_a": np.where(nofric, np.nan, flip * nv["surf_x"])}
         out[name] = res
     return out, tables
+
+
+def _friction_rows(mu, shape, loaded):
+    """(signed-free μ of every row, the μ nodes of the peak tables): one node for a constant μ, else
+    :data:`MU_NODES` over the loaded rows' range."""
+    m = np.asarray(mu, dtype=float)
+    if m.ndim == 0:
+        return np.full(shape, float(m)), np.array([float(m)])
+    m = np.abs(np.broadcast_to(m, shape)).astype(float)
+    span = m[loaded] if loaded.any() else m
+    lo, hi = float(span.min()), float(span.max())
+    if hi - lo <= 1e-9 * max(hi, 1e-12):
+        return m, np.array([lo])
+    return m, np.linspace(lo, hi, MU_NODES)
+
+
+def _interpolate_in_mu(by_node, nodes, mu_rows):
+    """Each row's peaks linearly between the two μ nodes around its μ (clamped at the ends)."""
+    pos = np.interp(mu_rows, nodes, np.arange(len(nodes), dtype=float))
+    i0 = np.clip(np.floor(pos).astype(int), 0, len(nodes) - 2)
+    f = pos - i0
+    rows = np.arange(mu_rows.size)
+    out = {}
+    for k in by_node[0]:
+        V = np.stack([np.broadcast_to(v[k], mu_rows.shape) for v in by_node])
+        out[k] = (1.0 - f) * V[i0, rows] + f * V[i0 + 1, rows]
+    return out
 
 
 class _MeshRows:
@@ -281,7 +317,9 @@ PAIR_FORCE_TAGS = {-1: "pairm1", 0: "pair0", 1: "pair1"}
 def case_flank_stresses(geom, substrate, coating, torque_pinion_Nm, mu, settings=None, n_phase=40, steady=None,
                         dynamic_factor=None, n_lambda=3, modifications=None, table=None):
     """The coating-stress table of one case (module docstring): one row per phase × loaded pair × gear;
-    ``modifications``: the load split of the flanks as made (the LTCA's), else the sharp pair's. ``steady``
+    ``modifications``: the load split of the flanks as made (the LTCA's), else the sharp pair's. ``mu``: the
+    constant μ, or a function (s_m, normal_force_N) → |μ| per row (a lubricated model, at each row's own
+    position and static or dynamic load). ``steady``
     with each pair's force (``W_pair0_N``, ``W_pair1_N``, ``W_pairm1_N``: the per-pair mesh model) gives each
     loaded pair its own dynamic force; else each pair carries its static share of the dynamic ``W_N``. ``table``:
     the sharp pair's built-in stiffness table, whose load split replaces the LTCA (:class:`_MeshRows`).
@@ -290,7 +328,7 @@ def case_flank_stresses(geom, substrate, coating, torque_pinion_Nm, mu, settings
     """
     from .table import phase_grid
 
-    if not (np.isfinite(mu) and mu >= 0):
+    if not callable(mu) and not (np.isfinite(mu) and mu >= 0):
         raise ValueError(f"friction coefficient must be ≥ 0, got {mu!r}")
     m = _MeshRows(geom, substrate, coating, torque_pinion_Nm, settings, n_phase, modifications, table)
     W0 = m.W0
@@ -307,10 +345,12 @@ def case_flank_stresses(geom, substrate, coating, torque_pinion_Nm, mu, settings
                 W_j, _ = dynamic_force_by_phase(own, phase_grid(m.n_full), W0)
                 F_dy[rows] = np.maximum(W_j[m.ri[rows]], 0.0)
         method = "max over steady periods of each pair's own W_j per mesh phase (per-pair mesh model)"
-    # one interpolation table over the t/a range of static and dynamic loads
-    both, tables = flank_peaks_table(geom, m.bodies, mu, L, np.concatenate([s, s]), np.concatenate([F_st, F_dy]),
-                                     np.concatenate([Rp, Rp]), np.concatenate([Rg, Rg]),
-                                     n_lambda)
+    # one interpolation table over the t/a range of static and dynamic loads; a lubricated model's μ of each
+    # row at its own load (``mu`` callable)
+    s2, F2 = np.concatenate([s, s]), np.concatenate([F_st, F_dy])
+    mu_rows = np.abs(np.asarray(mu(s2, F2), dtype=float)) if callable(mu) else mu
+    both, tables = flank_peaks_table(geom, m.bodies, mu_rows, L, s2, F2, np.concatenate([Rp, Rp]),
+                                     np.concatenate([Rg, Rg]), n_lambda)
     n = s.size
     frames = []
     for gear, rb, rho in (("pinion", geom.base_radius_pinion_m, s), ("gear", geom.base_radius_gear_m, geom.loa_length_m - s)):
@@ -325,7 +365,9 @@ def case_flank_stresses(geom, substrate, coating, torque_pinion_Nm, mu, settings
         frames.append(pd.DataFrame(cols))
     table = pd.concat(frames, ignore_index=True)
     meta = {"n_phase": int(m.rows_i.size), "phase_step_of_ltca_grid": m.step, "normal_force_N": W0,
-            "dynamic_load": method, "friction_coefficient": mu, "n_lambda": n_lambda,
+            "dynamic_load": method, "n_lambda": n_lambda,
+            "friction_coefficient": (f"per row, from the case's lubricated model ({float(np.min(mu_rows)):.4g} to "
+                                     f"{float(np.max(mu_rows)):.4g})") if callable(mu) else mu,
             "dynamic_load_factor": float(np.max(W_dyn_full) / W0), "summary": summarize(table)}
     return table, meta
 
@@ -336,17 +378,20 @@ def sweep_flank_peaks(geom, substrate, coating, torque_pinion_Nm, mu, dynamic_fo
 
     ``dynamic_forces``: one array per point of W_dyn at the ``stiffness.n_phase`` grid phases (from
     :func:`dynamic_force_by_phase`).  One LTCA and one set of interpolation tables serve every point
-    (the body, torque and μ are the same; only the load differs; ``table``: as :func:`case_flank_stresses`).
+    (the body, torque and μ are the same; only the load differs; ``table`` and ``mu``, a constant or a
+    function of (s_m, normal_force_N): as :func:`case_flank_stresses`).
     Returns (static, [dynamic per point]),
     each a dict gear → dict over :data:`SUMMARY_COLUMNS` of the peak value (Pa, NaN where the flank
     has no layer), plus ``p0_max`` (Pa).
     """
-    if not (np.isfinite(mu) and mu >= 0):
+    if not callable(mu) and not (np.isfinite(mu) and mu >= 0):
         raise ValueError(f"friction coefficient must be ≥ 0, got {mu!r}")
     m = _MeshRows(geom, substrate, coating, torque_pinion_Nm, settings, n_phase, modifications, table)
     F = [m.share * m.W0] + [m.share * np.asarray(w, dtype=float)[m.ri] for w in dynamic_forces]
     k = len(F)
-    out, _ = flank_peaks_table(geom, m.bodies, mu, geom.spec.face_width_m, np.tile(m.s, k), np.concatenate(F),
+    s_all, F_all = np.tile(m.s, k), np.concatenate(F)
+    mu_rows = np.abs(np.asarray(mu(s_all, F_all), dtype=float)) if callable(mu) else mu
+    out, _ = flank_peaks_table(geom, m.bodies, mu_rows, geom.spec.face_width_m, s_all, F_all,
                                np.tile(m.Rp, k), np.tile(m.Rg, k), n_lambda)
     n = m.s.size
     peaks = []
