@@ -46,7 +46,7 @@ def main(n=3):
     from coatgear.stages.dynamics import DYNAMICS_PRODUCTS, run_dynamics
     from coatgear.stages.stiffness import run_stiffness
     from coatgear.stages.sweep import run_batch
-    from coatgear.stiffness import contact_stress
+    from coatgear.stiffness import coating, contact_stress
 
     plan = plan_workflow(validate_config(read_yaml("config/config.yaml")), Path.cwd())
     print(f"load average {os.getloadavg()}")
@@ -67,6 +67,7 @@ def main(n=3):
         def stress(prepare=False, spec=spec, steady=steady):
             if prepare:
                 contact_stress._quadrature.cache_clear()
+                coating._layer_correction_table.cache_clear()  # the layered half-width's table, once per job
                 return
             st.run_case_stresses(spec, steady, tmp / "s.parquet", tmp / "f.parquet",
                                  stiffness_path=f"results/cases/{name}/stiffness.parquet")
@@ -97,6 +98,7 @@ def main(n=3):
     def sweep_stress(prepare=False):
         if prepare:
             contact_stress._quadrature.cache_clear()
+            coating._layer_correction_table.cache_clear()
             return
         st.run_sweep_stresses(sspec, points_path, stiff, tmp / "ss.parquet")
     sweep(), sweep_stress()

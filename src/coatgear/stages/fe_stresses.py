@@ -9,13 +9,13 @@ analytic model assumes (a Hertz pressure on a coated half-plane, no tooth bendin
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Mapping, Sequence
 
 import pandas as pd
 
 from .. import io
-from ._spec import as_params
 from .job import logger
 
 
@@ -39,7 +39,7 @@ def run_fe_stress_comparison(cases: str | Sequence[Mapping], stress_paths: Seque
     from ..geometry import mesh_geometry
     from ..stiffness.fe.stresses import analytic_at_fe_rows, comparison_summary
 
-    cases = as_params(cases)
+    cases = json.loads(cases) if isinstance(cases, str) else list(cases)  # a list: the JSON of the rule or Python
     frames, summary = [], []
     for entry, path in zip(cases, stress_paths):
         p = entry["stiffness_params"]

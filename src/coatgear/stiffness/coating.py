@@ -294,16 +294,43 @@ def layered_contact_m_per_N(force_N, face_width_m, R1_m, R2_m, body1, body2, dep
             out.append((S * (approach_shape_g(d / a, nu) - 0.25 + dl), S * (1.0 + sl)))
         return out
 
-    a = np.sqrt(4.0 * P * R * (bodies[0][0] + bodies[1][0]) / np.pi)
-    for _ in range(n_iter):
-        S_eff = sum(s for _, s in terms(a))
-        a_new = np.sqrt(4.0 * P * R * S_eff / np.pi)
-        done = np.max(np.abs(a_new - a) / a_new) <= rtol
-        a = a_new
-        if done:
-            break
+    a = _ritz_half_width(P, R, bodies[0][0] + bodies[1][0], lambda a: [s for _, s in terms(a)], n_iter, rtol)
     tt = terms(a)
     S_eff = tt[0][1] + tt[1][1]
     gap = a**2 / (8.0 * R)
     out = [(2.0 / (np.pi * face_width_m)) * c + gap * s / S_eff / np.asarray(force_N, dtype=float) for c, s in tt]
     return out[0], out[1], a
+
+
+def _ritz_half_width(P, R, S_sum, effective_compliances, n_iter, rtol):
+    """The fixed point a² = (4 P R/π) Σ_i S_i,eff(a) of :func:`layered_contact_m_per_N`, from the bare
+    substrates' Hertz half-width (``S_sum`` = Σ S_i); ``effective_compliances(a)``: [S_i,eff]."""
+    a = np.sqrt(4.0 * P * R * S_sum / np.pi)
+    for _ in range(n_iter):
+        S_eff = sum(effective_compliances(a))
+        a_new = np.sqrt(4.0 * P * R * S_eff / np.pi)
+        done = np.max(np.abs(a_new - a) / a_new) <= rtol
+        a = a_new
+        if done:
+            break
+    return a
+
+
+def layered_half_width_m(force_N, face_width_m, R1_m, R2_m, body1, body2, n_iter: int = 80, rtol: float = 1e-12):
+    """The half-width of the line contact of two coated bodies by the Ritz solution of
+    :func:`layered_contact_m_per_N` (the elliptical pressure that makes the complementary energy of the exact
+    layered half-plane stationary: Hertz with S_i,eff = S_i (1 + λ Δ′(λ)), λ = t/a), without the approach.
+
+    The contact model of the built-in stiffness (``contact_model: layered``); the coating stresses use it too
+    (:mod:`coatgear.stiffness.flank_stresses`). Uncoated: Hertz exactly. ``body`` = (E_s, ν_s, E_c, ν_c, t).
+    """
+    P = np.asarray(force_N, dtype=float) / face_width_m
+    R = R1_m * R2_m / (R1_m + R2_m)
+    bodies = []
+    for E_s, nu_s, E_c, nu_c, t in (body1, body2):
+        bodies.append(((1 - nu_s**2) / E_s, t, t > 0 and not (E_c == E_s and nu_c == nu_s), (E_s, nu_s, E_c, nu_c)))
+
+    def effective(a):
+        return [S * (1.0 + layer_correction(t / a, *mat)[1]) if layered else S for S, t, layered, mat in bodies]
+
+    return _ritz_half_width(P, R, bodies[0][0] + bodies[1][0], effective, n_iter, rtol)

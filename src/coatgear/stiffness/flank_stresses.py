@@ -6,9 +6,10 @@ and for every loaded pair j:
 - normal load F_j = (load share)_j · W (static) or (load share)_j · W_dyn(φ) (dynamic, below);
 - radii of curvature ρ_p = s, ρ_g = N_pN_g − s (roll distances along the line of action; the
   LTCA's ``curvature_*_m``, which also cover a tip rounding), R = ρ_pρ_g/(ρ_p + ρ_g);
-- half-width a of the coated contact (:func:`coatgear.stiffness.coating.coated_half_width_m`: Hertz
-  with the Gao-effective plane moduli of both bodies at their t/a, Johnson 1985 Eq. 4.43 with E*_eff)
-  and p0 = 2F/(πaL) (Johnson Eq. 4.45: the pressure is taken Hertzian on the layered body);
+- half-width a of the coated contact (:func:`coatgear.stiffness.coating.layered_half_width_m`: the Ritz
+  solution of the exact layered half-plane, the built-in stiffness model's contact, Hertz with the
+  effective compliances S_i(1 + λΔ′(λ)) of both bodies at their λ = t/a) and p0 = 2F/(πaL) (Johnson
+  Eq. 4.45: the pressure is taken elliptical on the layered body);
 - per flank the peaks of :mod:`.contact_stress`: von Mises in layer and substrate (value, depth),
   interface (z = t) max |τ_xz|, max tensile and compressive σ_z, surface σ_x max and its x/a.
 
@@ -177,7 +178,7 @@ def flank_peaks_table(geom, bodies, mu, face_width_m, s_m, force_N, R_p_m, R_g_m
     arrays, tables).  ``tables``: reuse the interpolation tables (built over the t/a range of these rows if
     None).
     """
-    from .coating import coated_half_width_m
+    from .coating import layered_half_width_m
 
     F = np.asarray(force_N, dtype=float)
     # a row without load (the teeth apart under the dynamic load: W ≤ 0 on this flank) has no contact and no
@@ -186,8 +187,8 @@ def flank_peaks_table(geom, bodies, mu, face_width_m, s_m, force_N, R_p_m, R_g_m
     a = np.zeros(F.shape)
     if loaded.any():
         # every row at once: the fixed point a → E*_eff(t/a) → a runs until the slowest row has converged
-        a[loaded] = np.asarray(coated_half_width_m(F[loaded], face_width_m, np.asarray(R_p_m, dtype=float)[loaded],
-                                                   np.asarray(R_g_m, dtype=float)[loaded], bodies[0], bodies[1])[0],
+        a[loaded] = np.asarray(layered_half_width_m(F[loaded], face_width_m, np.asarray(R_p_m, dtype=float)[loaded],
+                                                    np.asarray(R_g_m, dtype=float)[loaded], bodies[0], bodies[1]),
                                dtype=float).reshape(-1)
     a_safe = np.where(loaded, a, 1.0)
     p0 = np.where(loaded, 2.0 * F / (np.pi * a_safe * face_width_m), 0.0)
@@ -449,7 +450,7 @@ def design_chart(geom, substrate, coatings, torque_pinion_Nm, mu, dynamic_force,
     Returns a DataFrame: thickness_m, E_c_Pa, interface_shear_max_{static,dynamic}_Pa, their roll angle
     (pinion), p0 max.
     """
-    from .coating import coated_half_width_m
+    from .coating import layered_half_width_m
 
     L = geom.spec.face_width_m
     prepared = []
@@ -457,7 +458,7 @@ def design_chart(geom, substrate, coatings, torque_pinion_Nm, mu, dynamic_force,
         m = _MeshRows(geom, substrate, c, torque_pinion_Nm, settings, n_phase)
         F = np.concatenate([m.share * m.W0, m.share * np.asarray(dynamic_force, dtype=float)[m.ri]])
         Rp, Rg = np.tile(m.Rp, 2), np.tile(m.Rg, 2)
-        a = np.asarray(coated_half_width_m(F, L, Rp, Rg, m.bodies[0], m.bodies[1])[0], dtype=float)
+        a = np.asarray(layered_half_width_m(F, L, Rp, Rg, m.bodies[0], m.bodies[1]), dtype=float)
         prepared.append((c, m, F, a))
     tables = {}
     for c, m, F, a in prepared:  # t/a range per material over every thickness
