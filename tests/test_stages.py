@@ -146,9 +146,12 @@ def test_a_case_can_select_the_fe_stiffness_model(tmp_path):
     config = {**CONFIG, "stiffness": {"model": "fe", "fe": fe},
               "reference_case": "stiff", "cases": {"stiff": {"coating": {"E_GPa": 420.0}}}}
     case = plan_workflow(validate_config(config)).cases["stiff"]
-    with pytest.raises(ValueError, match="FE stress table is written exactly when the spec asks"):
-        run_stiffness(canonical_json(case.stiffness_params), case.stiffness_key, tmp_path / "k.parquet")
-    assert not (tmp_path / "k.parquet").exists()
+    builtin = plan_workflow(validate_config({**CONFIG, "reference_case": "stiff",
+                                             "cases": {"stiff": {"coating": {"E_GPa": 420.0}}}})).cases["stiff"]
+    with pytest.raises(ValueError, match="the spec has no stresses"):
+        run_stiffness(canonical_json(builtin.stiffness_params), builtin.stiffness_key, tmp_path / "b.parquet",
+                      stresses_path=tmp_path / "b_s.parquet")
+    assert not (tmp_path / "b.parquet").exists() and not (tmp_path / "b_s.parquet").exists()
     run_stiffness(canonical_json(case.stiffness_params), case.stiffness_key, tmp_path / "k.parquet",
                   stresses_path=tmp_path / "s.parquet")
     # the FE solution's coating stresses, with their change on the 2x refined mesh

@@ -52,16 +52,19 @@ def run_stiffness(spec: str | Mapping, key: str, out_path: str | Path, base_dir:
     from ..stiffness.table import TABLE_UNITS, mesh_stiffness_statistics
 
     params = as_params(spec)
-    if (params.get("stresses") is not None) != (stresses_path is not None):
-        raise ValueError(f"stiffness key {key}: an FE stress table is written exactly when the spec asks for one "
-                         f"(spec stresses: {params.get('stresses')!r}, output: {stresses_path!r})")
-    table, meta = stiffness_table(params, base_dir)
+    if stresses_path is not None and params.get("stresses") is None:
+        raise ValueError(f"stiffness key {key}: an FE stress table was asked for ({stresses_path}), but the spec "
+                         "has no stresses (only an FE stiffness spec has)")
+    # without a path to write them to (a caller of the library, coatgear.api), the FE stresses are not computed:
+    # the table is the same bytes either way
+    model_params = params if stresses_path is not None else {k: v for k, v in params.items() if k != "stresses"}
+    table, meta = stiffness_table(model_params, base_dir)
     stresses = meta["model"].pop("stresses_table", None) if meta.get("source") == "fe" else None
     fe = None
     if params["table"] is None and params["stiffness"]["model"] == "fe":
         from ..config.stiffness_models import fe_resolution
 
-        fe = fe_resolution(params, table, stresses)
+        fe = fe_resolution(model_params, table, stresses)
         # per mesh position |k_h − k_h/2| (N/m), beside the table-level values of ``resolution``
         meta["resolution_per_position"] = {"k_mesh_N_per_m_unc": fe["per_position_N_per_m"],
                                            "method": "|k_h - k_h/2|, settings.refined(2)", "refined": fe["refined"]}
