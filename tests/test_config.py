@@ -88,7 +88,8 @@ def _hashes_after_editing(tmp_path, monkeypatch, relative: str | None) -> dict:
 
 @pytest.mark.parametrize("relative, expected", [
     ("report/claims.py", {"report", "series_speeds"}),  # the agreement criterion of the pair as made across speed
-    ("figures/paper.py", {"figures", "continuation_figures", "fe_validation_figures", "ltca_figures"}),  # the catalogue imports it
+    ("figures/paper.py", {"figures", "continuation_figures", "fe_validation_figures", "ltca_figures",
+                          "fe_stress_figures"}),  # the catalogue imports it
     ("figures/catalog_stresses.py", {"stresses_figures"}),  # the stress figures' own catalogue
     ("config/codehash.py", set()),  # the registry of stages is in no stage's closure
     ("dynamics/kernel.py", {"dynamics", "analysis", "sweep", "continuation", "stresses", "fe_twins", "series_speeds"}),  # analysis re-runs at rtol/10; the sweep stresses re-run a few periods; the FE twins on the refined FE table; the pair as made across speed

@@ -90,3 +90,30 @@ def test_coated_fe_stresses_against_the_analytic_layer_model(paper_geometry, mid
     away = (rows["s_m"] - g.s_pitch_m).abs() > 1e-3
     np.testing.assert_array_equal(np.sign(rows.loc[away, "surface_tension_x_over_a"]),
                                   -np.sign(rows.loc[away, "friction_coefficient_signed"]))
+
+
+def test_the_fe_stress_figure_is_drawn_byte_identically(tmp_path):
+    """The figure of the comparison table (figures/fe_stresses.py): three cases, a tip-corner row, an uncoated
+    column without interface; drawn twice, the same bytes."""
+    import pandas as pd
+
+    from coatgear.figures.catalog import FE_STRESS_FIGURES
+
+    rows = []
+    for case, E in (("soft@fe", 105.0), ("uncoated@fe", 210.0), ("stiff@fe", 420.0)):
+        for i, s in enumerate(np.linspace(0.011, 0.028, 12)):
+            row = {"case": case, "E_c_GPa": E, "mesh_phase": i / 12, "pair": i % 2, "gear": "pinion", "s_m": s,
+                   "normal_force_N": 1700.0, "near_tip_corner": i == 0}
+            for q in ("half_width_m", "p0_Pa", "von_mises_layer_max_Pa", "von_mises_substrate_max_Pa",
+                      "interface_shear_max_Pa", "surface_tension_max_Pa"):
+                unit = "_m" if q.endswith("_m") else "_Pa"
+                stem = q[: -len(unit)]
+                v = np.nan if (E == 210.0 and q in ("von_mises_layer_max_Pa", "interface_shear_max_Pa")) else 5e8 + i
+                row.update({f"fe_{q}": v, f"fe_{stem}_unc{unit}": 0.01 * v, f"analytic_{q}": 0.98 * v})
+            rows.append(row)
+    table = pd.DataFrame(rows)
+    fig = FE_STRESS_FIGURES[0]
+    a = fig.draw(table, str(tmp_path / "a"))
+    b = fig.draw(table, str(tmp_path / "b"))
+    assert [p.suffix for p in a] == [".png", ".svg"]
+    assert a[0].read_bytes() == b[0].read_bytes() and a[0].stat().st_size > 20_000

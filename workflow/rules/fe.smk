@@ -102,6 +102,28 @@ rule fe_stress_comparison:
         "../scripts/fe_stress_comparison.py"
 
 
+rule fe_stress_figures:
+    input:
+        "results/fe_validation/stresses.parquet",
+    output:
+        FE_STRESS_FIGURE_FILES,
+    log:
+        "results/logs/fe_validation/stress_figures.log",
+    conda:
+        "../envs/figures.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        disk_mb=50,
+        runtime=10,
+    params:
+        code=source_hash("fe_stress_figures"),
+    message:
+        "FE validation: coating-stress figure"
+    script:
+        "../scripts/fe_stress_figures.py"
+
+
 rule series_branches:
     # One case of a further series (the pair as made) swept up and down on its built-in, FE and refined FE
     # tables (stages/series_speeds.py).

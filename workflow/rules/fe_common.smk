@@ -8,7 +8,7 @@ from coatgear.config.keys import stage_key
 from coatgear.config.plan import FE_TWIN_SUFFIX, check_fe_twins
 from coatgear.stages.fe_stresses import fe_stress_cases
 from coatgear.stages.fe_validation import check_fe_validation, fe_validation_parts, twin_tables
-from coatgear.figures.catalog import FE_VALIDATION_FIGURES
+from coatgear.figures.catalog import FE_STRESS_FIGURES, FE_VALIDATION_FIGURES
 
 FE_SECTION = PLAN.config["fe_validation"]
 FE_TWINS = PLAN.fe_twins  # the coating series on FE stiffness: the report's verdicts under both models
@@ -67,6 +67,7 @@ SERIES_SPEEDS = _series_speeds()
 FE_TWIN_SUMMARY = "results/fe_validation/summary.parquet" if FE_TWINS else None
 FE_STRESS_CASES = fe_stress_cases(FE_TWINS)  # the sharp twins' FE stresses against the analytic ones
 FE_STRESS_COMPARISON = "results/fe_validation/stresses.parquet" if FE_STRESS_CASES else None
+FE_STRESS_FIGURE_FILES = [f"results/figures/{f.stem}.{ext}" for f in FE_STRESS_FIGURES for ext in FIGURE_FORMATS]
 FE_FIGURES = [f"results/figures/{f.stem}.{ext}" for f in FE_VALIDATION_FIGURES for ext in FIGURE_FORMATS]
 
 
@@ -88,7 +89,7 @@ def fe_validation_outputs():
         list(FE_GATHERED.values())
         + FE_FIGURES
         + ([FE_TWIN_SUMMARY] if FE_TWINS else [])
-        + ([FE_STRESS_COMPARISON] if FE_STRESS_CASES else [])
+        + ([FE_STRESS_COMPARISON] + FE_STRESS_FIGURE_FILES if FE_STRESS_CASES else [])
         + [f for ref in SERIES_SPEEDS for f in series_speed_files(ref).values()]
     )
 
@@ -137,6 +138,13 @@ def fe_report_inputs():
         "fe_comparison": FE_GATHERED["comparison"],
         "fe_figures": [f"results/figures/{f.stem}.png" for f in FE_VALIDATION_FIGURES],
         **({"fe_summary": FE_TWIN_SUMMARY} if FE_TWINS else {}),
-        **({"fe_stresses": FE_STRESS_COMPARISON} if FE_STRESS_CASES else {}),
+        **(
+            {
+                "fe_stresses": FE_STRESS_COMPARISON,
+                "fe_stress_figures": [f"results/figures/{f.stem}.png" for f in FE_STRESS_FIGURES],
+            }
+            if FE_STRESS_CASES
+            else {}
+        ),
         **({"series_speeds": [series_speed_files(ref)["speeds"] for ref in SERIES_SPEEDS]} if SERIES_SPEEDS else {}),
     }

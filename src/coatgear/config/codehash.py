@@ -36,6 +36,7 @@ STAGE_MODULES = {
     "fe_validation_figures": "coatgear.stages.fe_validation_figures",
     "fe_twins": "coatgear.stages.fe_twins",
     "fe_stresses": "coatgear.stages.fe_stresses",
+    "fe_stress_figures": "coatgear.stages.fe_stress_figures",
     "series_speeds": "coatgear.stages.series_speeds",
     "ltca": "coatgear.stages.ltca",
     "ltca_figures": "coatgear.stages.ltca_figures",

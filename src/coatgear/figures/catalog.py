@@ -408,6 +408,27 @@ FE_VALIDATION_FIGURES = (
 
 
 @dataclass(frozen=True)
+class FEStressFigure:
+    """A figure of the FE stress comparison (``snakemake -j2 fe_validation``): ``draw(compared_table, stem)``."""
+
+    stem: str
+    title: str
+    draw: Callable[[object, str], list]
+
+
+def _fe_stresses(compared, stem):
+    from .fe_stresses import fe_stresses_figure
+
+    return fe_stresses_figure(compared, stem)
+
+
+FE_STRESS_FIGURES = (
+    FEStressFigure("fe_stresses", "Coating stresses along the path of contact: the gear FE model's own solution "
+                                  "against the analytic model (pinion flank)", _fe_stresses),
+)
+
+
+@dataclass(frozen=True)
 class LTCAFigure:
     """A figure of the named target ``snakemake -j2 ltca``: ``draw(harris_table, stem)``."""
 

@@ -34,10 +34,12 @@ def stress_verdict(ratio_median: float, rel_unc_median: float) -> str:
     return UNRESOLVED
 
 
-def fe_stresses_html(summary: Sequence[Mapping], labels: Mapping[str, str]) -> str:
+def fe_stresses_html(summary: Sequence[Mapping], labels: Mapping[str, str],
+                     figures: Sequence[tuple[str, bytes]] = ()) -> str:
     """The subsection of the FE validation: per case, gear and quantity, FE over analytic (median and range
-    over the positions away from the tip corners), the FE's resolution and the verdict."""
-    from .html import _e, label_html
+    over the positions away from the tip corners), the FE's resolution and the verdict; ``figures``: (title,
+    PNG bytes) shown after the table."""
+    from .html import _e, _figure_html, label_html
 
     body = []
     for r in summary:
@@ -57,11 +59,13 @@ def fe_stresses_html(summary: Sequence[Mapping], labels: Mapping[str, str]) -> s
         "included). The analytic model (the section <a href=\"#stresses\">Coating stresses</a>) is evaluated "
         "at the FE's own pair force and position. Ratios are FE over analytic, median and range over the mesh "
         "positions away from the tip corners (within three half-widths of a tip corner the FE contact is the "
-        "corner's, which is singular). Resolution: the FE value's change on the 2× refined mesh, median "
+        "corner's, which is singular). The analytic half-width is the Ritz solution of the exact layered "
+        "half-plane, the built-in stiffness model's own contact. Resolution: the FE value's change on the 2× refined mesh, median "
         "over the rows. Verdict: within 5 % when the difference and the resolution together stay under 5 %; "
         "differ when the difference exceeds 5 % and three times the resolution.</p>",
         "<div class=\"scroll\"><table><thead><tr><th>case</th><th>flank</th><th>quantity</th>"
         "<th>FE / analytic</th><th>range</th><th>FE resolution</th><th>verdict</th></tr></thead><tbody>",
         *body,
         "</tbody></table></div>",
+        *[_figure_html(t, p) for t, p in figures],
     ])

@@ -62,3 +62,4 @@ def run_fe_stress_comparison(cases: str | Sequence[Mapping], stress_paths: Seque
     return io.write_table(table, out_path, {"stage": "fe_stresses", "summary": summary,
                                             "rows": "one per FE row: FE value, its |h - h/2|, analytic at the same "
                                                     "force and position, FE/analytic"})
+

@@ -56,7 +56,8 @@ def run_report(summary_path: str | Path, figures: Sequence[tuple[str, str]], swe
                fe_figures: Sequence[tuple[str, str]] = (), sweep_references: Mapping[str, str] | None = None,
                stresses: str | Mapping | None = None, friction: str | Mapping | None = None,
                fe_summary: str | Path | None = None, fe_reference: str | Mapping | None = None,
-               series_speeds: Sequence[str | Path] = (), fe_stresses: str | Path | None = None) -> Path:
+               series_speeds: Sequence[str | Path] = (), fe_stresses: str | Path | None = None,
+               fe_stress_figures: Sequence[tuple[str, str]] = ()) -> Path:
     """Judge the paper's claims on the summary; write them (Parquet) and the report (HTML).
 
     ``figures``: (PNG path, title) in the order shown; ``sweep_points``: sweep name ->
@@ -79,7 +80,7 @@ def run_report(summary_path: str | Path, figures: Sequence[tuple[str, str]], swe
     compares the coating's effect under the two (:mod:`coatgear.report.models`). ``series_speeds``: each
     further series' comparison of the two across speed (stages/series_speeds.py), shown in the FE section.
     ``fe_stresses``: the gear FE model's coating stresses against the analytic ones (stages/fe_stresses.py),
-    shown in the FE section, or None.
+    shown in the FE section with ``fe_stress_figures`` ((PNG path, title)), or None.
     """
     from ..report.claims import claims_from_summary
     from ..report.html import provenance_info, render_report
@@ -141,7 +142,8 @@ def run_report(summary_path: str | Path, figures: Sequence[tuple[str, str]], swe
             from ..report.fe_stresses import fe_stresses_html
 
             twin_labels = {} if fe_twins is None else dict(zip(fe_twins["case"], fe_twins["label"]))
-            fe_section += "\n" + fe_stresses_html(io.read_table(fe_stresses)[1]["summary"], twin_labels)
+            stress_pngs = [(title, Path(png).read_bytes()) for png, title in fe_stress_figures]
+            fe_section += "\n" + fe_stresses_html(io.read_table(fe_stresses)[1]["summary"], twin_labels, stress_pngs)
     stress_section = None
     if stresses:
         from ..report.stresses import stresses_html
