@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from .. import io
-from .job import logger
+from ._catalogue import draw_catalogue
 
 
 def run_fe_stress_figures(compared_path: str | Path, out_dir: str | Path) -> list[Path]:
@@ -13,9 +13,4 @@ def run_fe_stress_figures(compared_path: str | Path, out_dir: str | Path) -> lis
     (:func:`coatgear.stages.fe_stresses.run_fe_stress_comparison`)."""
     from ..figures.catalog import FE_STRESS_FIGURES
 
-    compared, _ = io.read_table(compared_path)
-    paths = []
-    for fig in FE_STRESS_FIGURES:
-        paths += fig.draw(compared, str(Path(out_dir) / fig.stem))
-        logger.info(f"  {fig.stem}")
-    return paths
+    return draw_catalogue(FE_STRESS_FIGURES, io.read_table(compared_path)[0], out_dir)

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from .. import io
-from .job import logger
+from ._catalogue import draw_catalogue
 
 
 def run_fe_validation_figures(comparison_path: str | Path, tvms_path: str | Path, curves_path: str | Path,
@@ -18,8 +18,4 @@ def run_fe_validation_figures(comparison_path: str | Path, tvms_path: str | Path
                                 curves=io.read_table(curves_path)[0],
                                 tvms_moduli_GPa=tuple(meta["fe_validation"]["tvms_moduli_GPa"]),
                                 thickness_um=float(meta["thickness_um"]), substrate_E_GPa=float(meta["substrate_E_GPa"]))
-    paths = []
-    for fig in FE_VALIDATION_FIGURES:
-        paths += fig.draw(inputs, str(Path(out_dir) / fig.stem))
-        logger.info(f"  {fig.stem}")
-    return paths
+    return draw_catalogue(FE_VALIDATION_FIGURES, inputs, out_dir)

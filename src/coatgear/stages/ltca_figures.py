@@ -5,16 +5,11 @@ from __future__ import annotations
 from pathlib import Path
 
 from .. import io
-from .job import logger
+from ._catalogue import draw_catalogue
 
 
 def run_ltca_figures(harris_path: str | Path, out_dir: str | Path) -> list[Path]:
     """Every figure of :data:`coatgear.figures.catalog.LTCA_FIGURES`."""
     from ..figures.catalog import LTCA_FIGURES
 
-    table, _ = io.read_table(harris_path)
-    paths = []
-    for fig in LTCA_FIGURES:
-        paths += fig.draw(table, str(Path(out_dir) / fig.stem))
-        logger.info(f"  {fig.stem}")
-    return paths
+    return draw_catalogue(LTCA_FIGURES, io.read_table(harris_path)[0], out_dir)
