@@ -209,14 +209,13 @@ def base_run(shared_runs):
 def test_the_report_answers_modulus_or_friction_only_once_the_friction_sweep_is_computed(base_run, numba_cache,
                                                                                         tmp_path):
     import re
-    import shutil
 
-    from test_workflow import snakemake
+    from test_workflow import copy_run, snakemake
 
     from shared_runs import write_config
 
     workdir = tmp_path / "friction"
-    shutil.copytree(base_run, workdir, symlinks=True)
+    copy_run(base_run, workdir)
     config = yaml.safe_load((workdir / "config" / "config.yaml").read_text())
     config["sweeps_full"] = {"friction": {"parameter": "friction_coefficient", "values": [0.04, 0.067],
                                           "cases": ["uncoated", "soft"], "span_mesh_periods": 40,

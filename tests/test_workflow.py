@@ -68,10 +68,17 @@ def base_run(shared_runs):
     return shared_runs["base_run"].result()
 
 
+def copy_run(src: Path, dst: Path, symlinks: bool = True) -> Path:
+    """A copy of a finished run. Leaves out the temporary ``.part`` siblings of atomic writes (coatgear.io): a
+    Snakemake call another test makes in the shared run can create one and rename it away while the copy walks
+    the folder (seen once: the copy then failed on a vanished checksum record's ``.part``)."""
+    shutil.copytree(src, dst, symlinks=symlinks, ignore=shutil.ignore_patterns("*.part"))
+    return dst
+
+
 def variant(base: Path, tmp_path: Path, change) -> Path:
     """A copy of the finished base run (outputs and Snakemake's records) with an edited config."""
-    workdir = tmp_path / "variant"
-    shutil.copytree(base, workdir, symlinks=True)
+    workdir = copy_run(base, tmp_path / "variant")
     config = yaml.safe_load((workdir / "config" / "config.yaml").read_text())
     change(config)
     write_config(workdir, config)
@@ -297,7 +304,7 @@ def test_check_outputs_catches_a_missing_figure(base_run, tmp_path):
 
     assert problems(base_run / "results") == []
     copy = tmp_path / "results"
-    shutil.copytree(base_run / "results", copy)
+    copy_run(base_run / "results", copy, symlinks=False)
     (copy / "figures" / "fig07_x_p_reference.png").unlink()
     assert any("fig07_x_p_reference.png" in p for p in problems(copy))
 
@@ -319,8 +326,7 @@ def _damage(path: Path, how: str) -> None:
 def test_damaged_outputs_are_detected_and_restored_byte_identically(base_run, numba_cache, tmp_path, rotation):
     from coatgear.check_outputs import problems
 
-    wd = tmp_path / "wd"
-    shutil.copytree(base_run, wd, symlinks=True)
+    wd = copy_run(base_run, tmp_path / "wd")
     res = wd / "results"
     targets = [next((res / "store" / "stiffness").glob("*.parquet")),
                next((res / "store" / "dynamics").glob("*/response.parquet")),
