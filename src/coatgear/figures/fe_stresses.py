@@ -11,7 +11,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from .style import COLORS, DOUBLE_COLUMN_IN, panel_letter, render, require
@@ -27,7 +26,6 @@ def fe_stresses_figure(compared: pd.DataFrame, stem) -> list[Path]:
             "FE stress comparison")
     pin = compared[compared["gear"] == "pinion"]
     cases = sorted(pin["case"].unique(), key=lambda c: float(pin.loc[pin["case"] == c, "E_c_GPa"].iloc[0]))
-    substrate_E = 210.0
 
     def column(q, sub):
         """The FE and analytic columns of row quantity q; an uncoated flank's von Mises is the substrate's."""
@@ -41,7 +39,8 @@ def fe_stresses_figure(compared: pd.DataFrame, stem) -> list[Path]:
         for j, case in enumerate(cases):
             sub = pin[pin["case"] == case].sort_values("s_m")
             E = float(sub["E_c_GPa"].iloc[0])
-            name = "uncoated" if np.isclose(E, substrate_E) else f"$E_c$ = {E:g} GPa"
+            uncoated = sub["fe_von_mises_layer_max_Pa"].isna().all()  # an uncoated flank has no layer columns
+            name = "uncoated" if uncoated else f"$E_c$ = {E:g} GPa"
             s_mm = sub["s_m"].to_numpy() * 1e3
             for i, (q, label) in enumerate(ROWS):
                 ax = axes[i, j]
@@ -67,7 +66,7 @@ def fe_stresses_figure(compared: pd.DataFrame, stem) -> list[Path]:
                             label="FE at a tip corner (singular)")
                 if i == 0:
                     ax.set_title(name, fontsize="small")
-                if i == len(ROWS) - 1 or (i == 1 and np.isclose(E, substrate_E)):
+                if i == len(ROWS) - 1 or (i == 1 and uncoated):
                     ax.set_xlabel("LOA position $s$ (mm)")
                 if j == 0:
                     ax.set_ylabel(label)

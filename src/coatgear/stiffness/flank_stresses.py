@@ -228,8 +228,8 @@ def flank_peaks_table(geom, bodies, mu, face_width_m, s_m, force_N, R_p_m, R_g_m
 
 
 def _friction_rows(mu, shape, loaded):
-    """(signed-free μ of every row, the μ nodes of the peak tables): one node for a constant μ, else
-    :data:`MU_NODES` over the loaded rows' range."""
+    """(|μ| of every row, the μ nodes of the peak tables): one node for a constant μ, else :data:`MU_NODES`
+    over the loaded rows' range."""
     m = np.asarray(mu, dtype=float)
     if m.ndim == 0:
         return np.full(shape, float(m)), np.array([float(m)])

@@ -692,12 +692,6 @@ class PositionResult:
     own_stiffness_N_per_m: tuple = ()  # modified pair: per pair, its stiffness without its separation (below)
     loads: tuple = ()  # keep_loads: per pair (pinion ContactLoad, gear ContactLoad), for the stresses
 
-    def _replace_loads(self) -> "PositionResult":
-        """The result without its loads (the per-position list keeps only the numbers)."""
-        from dataclasses import replace
-
-        return replace(self, loads=()) if self.loads else self
-
 
 def _window_side_flank(bm: BodyModel, tooth: int, roll_nominal: float, ell_c: float, half_window_m: float,
                        sign: float) -> _Side:
@@ -920,7 +914,7 @@ def _fe_solve(geom, substrate, coating, torque_pinion_Nm, settings, modification
             w, c = time.perf_counter(), time.process_time()
             stress_rows += position_stress_rows(geom, pin, gear, float(phase[i]), pairs, res, stress_mu)
             stress_wall, stress_cpu = stress_wall + time.perf_counter() - w, stress_cpu + time.process_time() - c
-        results.append(res._replace_loads())
+        results.append(res)
     t2 = time.perf_counter()
     table = table_from_pairs(geom, phase, k0, k1)
     if pin.flank is not None:
